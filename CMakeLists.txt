@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(cellmatrix VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CELLMATRIX_WERROR "Treat warnings as errors" OFF)
+option(CELLMATRIX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(CELLMATRIX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CELLMATRIX_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CELLMATRIX_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CELLMATRIX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Version and git hash end up in every run folder (provenance).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE CELLMATRIX_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CELLMATRIX_GIT_HASH)
+  set(CELLMATRIX_GIT_HASH "unknown")
+endif()
+
+if(CELLMATRIX_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# cellmatrix_add_test(NAME LABEL label SOURCES ... LIBS ...)
+# One GoogleTest executable; every test case becomes a ctest test carrying LABEL
+# (fast: runs in the sanitizer build too; slow: statistical / long runs).
+function(cellmatrix_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT CELLMATRIX_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE CELLMATRIX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             CELLMATRIX_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(src/cellmatrix)
+add_subdirectory(apps/cli)
+if(CELLMATRIX_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(CELLMATRIX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

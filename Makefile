@@ -1,0 +1,48 @@
+# cellmatrix — the two quick-start commands and friends.
+#   make run    install missing Debian packages, build (Release), run the default scenario
+#   make test   the same install and build, then the whole test suite
+#   make bench  build and run the benchmarks (prints `bench: NAME VALUE UNIT` lines)
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: deps configure build run test test-fast bench asan format format-check clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > $(BUILD).configure.log 2>&1 \
+	  || (cat $(BUILD).configure.log; exit 1)
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	./$(BUILD)/cellmatrix run --out runs/default
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-fast: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L fast
+
+bench: build
+	@bash bench/run_benchmarks.sh $(BUILD)
+
+# AddressSanitizer + UBSan build running the fast tests (CI runs this too).
+asan: deps
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCELLMATRIX_SANITIZE=ON \
+	  -DCELLMATRIX_WERROR=ON -DCELLMATRIX_BUILD_BENCH=OFF > build-asan.configure.log 2>&1 \
+	  || (cat build-asan.configure.log; exit 1)
+	@cmake --build build-asan -j $(JOBS)
+	cd build-asan && ctest --output-on-failure -j $(JOBS) -L fast
+
+format:
+	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+format-check:
+	@git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
+
+clean:
+	rm -rf $(BUILD) build-asan $(BUILD).configure.log build-asan.configure.log

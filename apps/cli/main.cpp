@@ -1,0 +1,51 @@
+// cellmatrix — command-line interface: run | validate | describe.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cellmatrix: cell–ECM mechanics with the Cellular Potts Model"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", CELLMATRIX_VERSION " (" CELLMATRIX_GIT_HASH ")");
+
+  cellmatrix::cli::RunOptions run;
+  std::uint64_t seed = 0;
+  std::int64_t mcs = 0;
+  CLI::App* run_app = app.add_subcommand("run", "run a scenario (default: the built-in one)");
+  run_app->add_option("scenario", run.scenario, "scenario TOML file");
+  run_app->add_option("--set", run.overrides, "override a scenario key: KEY=VALUE")
+      ->type_name("KEY=VALUE");
+  auto* seed_option = run_app->add_option("--seed", seed, "random seed (overrides simulation.seed)");
+  auto* mcs_option = run_app->add_option("--mcs", mcs, "MCS to run (overrides simulation.mcs)")
+                         ->check(CLI::NonNegativeNumber);
+  run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");
+  run_app->add_flag("--quiet", run.quiet, "no progress output");
+
+  std::string validate_scenario;
+  std::vector<std::string> validate_overrides;
+  CLI::App* validate_app = app.add_subcommand("validate", "check a scenario without running it");
+  validate_app->add_option("scenario", validate_scenario, "scenario TOML file")->required();
+  validate_app->add_option("--set", validate_overrides, "override a scenario key: KEY=VALUE");
+
+  std::string describe_type;
+  CLI::App* describe_app =
+      app.add_subcommand("describe", "list registered types and their parameters");
+  describe_app->add_option("type", describe_type, "a section or type name (default: all)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (*seed_option) run.seed = seed;
+  if (*mcs_option) run.mcs = mcs;
+
+  if (run_app->parsed()) return cellmatrix::cli::run_command(run);
+  if (validate_app->parsed()) {
+    return cellmatrix::cli::validate_command(validate_scenario, validate_overrides);
+  }
+  return cellmatrix::cli::describe_command(describe_type);
+}

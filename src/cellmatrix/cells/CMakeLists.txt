@@ -1,0 +1,3 @@
+add_library(cellmatrix_cells STATIC cell_registry.cpp)
+target_link_libraries(cellmatrix_cells PUBLIC cellmatrix_lattice)
+cellmatrix_add_test(cells_test LABEL fast SOURCES cell_registry_test.cpp LIBS cellmatrix_cells)

@@ -1,0 +1,16 @@
+// Every random stream id in one place, so no two components ever share a stream.
+#pragma once
+
+#include <cstdint>
+
+namespace cellmatrix {
+
+enum class StreamId : std::uint32_t {
+  kMetropolis = 1,     // copy attempts; substream = MCS
+  kInitialiser = 2,    // initial configuration; substream = initialiser index
+  kStatisticalTest = 99,
+};
+
+inline constexpr std::uint32_t stream_number(StreamId id) { return static_cast<std::uint32_t>(id); }
+
+}  // namespace cellmatrix

@@ -1,0 +1,2 @@
+add_library(cellmatrix_coupling STATIC simulation.cpp)
+target_link_libraries(cellmatrix_coupling PUBLIC cellmatrix_cpm cellmatrix_analysis)

@@ -1,0 +1,100 @@
+// Metropolis dynamics of the CPM (thesis §1.2.1, eq. 2.2, 4.1).
+//
+// One Monte Carlo step (MCS) is N copy attempts, N = number of lattice sites. An attempt
+// picks a uniformly random target site x′ and a uniformly random source x among its
+// copy-neighbourhood sites; attempts with σ(x) = σ(x′) (or x beyond a wall) are rejected
+// before anything is evaluated. Otherwise the constraints may veto it, and it is accepted
+// with probability 1 if ΔH + Y ≤ 0 and exp(−(ΔH + Y)/T) otherwise (the original accepts
+// when exp(−(ΔH+Y)/T) > U, U ∈ [0, 1), so ΔH + Y = 0 is always accepted).
+//
+// Two samplers give the same dynamics in distribution:
+//  * PlainSampler draws all N attempts literally (the reference).
+//  * BoundarySampler keeps the set of sites that have an unlike copy neighbour and the number
+//    U of unlike ordered (target, source) pairs. An attempt is "effective" (different cells)
+//    with probability p = U/(k·N), independently of all other attempts while the
+//    configuration is unchanged, so the number of rejected attempts before the next
+//    effective one is Geometric(p); the effective pair itself is uniform over the unlike pairs
+//    and is drawn by rejection from the boundary set. Time still counts N attempts per MCS.
+//    The equivalence is checked statistically in tests/sampler_equivalence_test.cpp.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "cellmatrix/core/random.hpp"
+#include "cellmatrix/cpm/hamiltonian.hpp"
+#include "cellmatrix/lattice/neighbourhood.hpp"
+
+namespace cellmatrix {
+
+struct SweepStatistics {
+  std::uint64_t attempts = 0;   // all attempts, including those rejected early
+  std::uint64_t evaluated = 0;  // attempts between different cells
+  std::uint64_t vetoed = 0;     // evaluated attempts vetoed by a constraint
+  std::uint64_t accepted = 0;
+  double accepted_delta_energy = 0.0;  // Σ ΔH of accepted copies (the energy ledger)
+
+  SweepStatistics& operator+=(const SweepStatistics& o);
+};
+
+class MetropolisSampler {
+ public:
+  virtual ~MetropolisSampler() = default;
+  virtual std::string_view name() const = 0;
+  // One MCS at temperature T.
+  virtual SweepStatistics sweep(CpmState& state, const Hamiltonian& hamiltonian,
+                                double temperature, RandomStream& random) = 0;
+};
+
+class PlainSampler final : public MetropolisSampler {
+ public:
+  PlainSampler(const Lattice& lattice, const Neighbourhood& copy_stencil);
+  std::string_view name() const override { return "plain"; }
+  SweepStatistics sweep(CpmState& state, const Hamiltonian& hamiltonian, double temperature,
+                        RandomStream& random) override;
+
+ private:
+  std::vector<SiteIndex> offsets_;
+  std::vector<Offset> directions_;
+};
+
+class BoundarySampler final : public MetropolisSampler {
+ public:
+  BoundarySampler(const Lattice& lattice, const Neighbourhood& copy_stencil);
+  std::string_view name() const override { return "boundary"; }
+  SweepStatistics sweep(CpmState& state, const Hamiltonian& hamiltonian, double temperature,
+                        RandomStream& random) override;
+
+  // Number of unlike ordered (target, source) pairs; exposed for tests.
+  std::int64_t unlike_pairs() const { return unlike_pairs_; }
+  std::size_t boundary_size() const { return boundary_.size(); }
+
+ private:
+  void rebuild(const CpmState& state);
+  void after_copy(const CpmState& state, SiteIndex target, CellId old_cell, CellId new_cell);
+  void set_unlike_count(SiteIndex site, int count);
+  int count_unlike(const Lattice& lattice, SiteIndex site) const;
+
+  std::vector<SiteIndex> offsets_;
+  std::vector<Offset> directions_;
+  std::vector<std::uint8_t> unlike_count_;  // per padded index (real sites only)
+  std::vector<SiteIndex> position_;         // index in boundary_, or -1
+  std::vector<SiteIndex> boundary_;         // sites with unlike_count_ > 0
+  std::int64_t unlike_pairs_ = 0;
+  std::uint64_t synced_version_ = ~std::uint64_t{0};
+};
+
+// Metropolis acceptance of a total energy change d = ΔH + Y at temperature T ≥ 0.
+inline bool metropolis_accepts(double d, double temperature, RandomStream& random) {
+  if (d <= 0.0) return true;
+  if (temperature <= 0.0) return false;
+  return random.uniform() < std::exp(-d / temperature);
+}
+
+enum class SamplerKind { kPlain, kBoundary };
+std::unique_ptr<MetropolisSampler> make_sampler(SamplerKind kind, const Lattice& lattice,
+                                                const Neighbourhood& copy_stencil);
+
+}  // namespace cellmatrix

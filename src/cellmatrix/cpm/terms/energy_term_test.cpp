@@ -1,0 +1,162 @@
+// The generic energy-term test: for every registered term, on random configurations with
+// walls and periodic boundaries and many random copy attempts, delta_energy() equals
+// total_energy(after) − total_energy(before), and evaluating changes nothing. A new term
+// only needs a sample configuration in kSamples below (the test fails until it has one).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "cellmatrix/cpm/terms/register_terms.hpp"
+#include "cellmatrix/cpm/testing.hpp"
+#include "cellmatrix/scenario/validate.hpp"
+
+namespace cellmatrix {
+namespace {
+
+using testing::make_random_state;
+using testing::TestLatticeOptions;
+
+// TOML bodies of [energy.<type>] tables exercising each term (kinds: kind1, kind2).
+const std::multimap<std::string, std::string> kSamples = {
+    {"adhesion", R"(J = { "kind1:medium" = 1.25, "kind2:medium" = 3.0, "kind1:kind1" = 2.5,"kind1:kind2" = 0.7, "kind2:kind2" = 4.0 })"},
+    {"adhesion", R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+                    order = 10)"},
+    {"adhesion", R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+                    neighbourhood = "disc"
+                    radius = 6.5)"},
+    {"area_absolute", "lambda = { kind1 = 50, kind2 = 3.5 }"},
+    {"area_relative", "lambda = 500"},
+    {"compression", "lambda = { kind1 = 2e-4, kind2 = 1e-2 }"},
+    {"cell_matrix_adhesion", "lambda = 600\nhalf_area = { kind1 = 1000, kind2 = 20 }"},
+};
+
+std::unique_ptr<EnergyTerm> build(const std::string& type, const std::string& body,
+                                  const CpmState& state) {
+  const EnergyTermFactory* factory = find_energy_term(type);
+  if (factory == nullptr) throw std::logic_error("no term " + type);
+  const ParamValues values =
+      validate_object(toml::parse(body), factory->spec, "sample", "energy." + type);
+  return factory->make(values, TermContext{state.lattice(), state.cells()});
+}
+
+void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
+  RandomStream random(seed, 99, 0);
+  const Lattice& lattice = state.lattice();
+  const auto copy_offsets = Neighbourhood::of_order(2).offsets();
+  int checked = 0;
+  for (int i = 0; i < 4000 && checked < 600; ++i) {
+    const SiteIndex target =
+        lattice.index_of_nth(random.below(static_cast<std::uint32_t>(lattice.site_count())));
+    const Offset d = copy_offsets[random.below(static_cast<std::uint32_t>(copy_offsets.size()))];
+    const SiteIndex source = target + lattice.padded_offset(d);
+    const CellId source_cell = lattice.at(source);
+    const CellId target_cell = lattice.at(target);
+    if (source_cell == kOutsideLattice || source_cell == target_cell) continue;
+    const CopyAttempt attempt{source, target, source_cell, target_cell, d.dx, d.dy};
+
+    const auto before_lattice = lattice.snapshot();
+    const auto before_version = state.version();
+    const double before = term.total_energy(state);
+    const double delta = term.delta_energy(attempt, state);
+    ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
+    ASSERT_EQ(state.version(), before_version);
+
+    state.copy_site(target, source_cell);
+    const double after = term.total_energy(state);
+    const double scale = 1.0 + std::abs(before) + std::abs(after);
+    ASSERT_NEAR(delta, after - before, 1e-10 * scale)
+        << term.name() << " attempt " << i << " target (" << lattice.x_of(target) << ","
+        << lattice.y_of(target) << ")";
+    ++checked;
+    // Keep roughly half of the copies so the configuration wanders.
+    if (random.below(2) == 0) state.copy_site(target, target_cell);
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(EnergyTerms, EveryRegisteredTermHasASample) {
+  for (const EnergyTermFactory& f : energy_term_registry()) {
+    EXPECT_TRUE(kSamples.count(f.spec.type)) << "add a sample for " << f.spec.type;
+  }
+}
+
+TEST(EnergyTerms, DeltaEqualsDifferenceOfTotals) {
+  std::uint64_t seed = 1;
+  for (const auto& [type, body] : kSamples) {
+    for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
+      TestLatticeOptions o;
+      o.boundary_x = b;
+      o.boundary_y = Boundary::kWall;
+      o.width = 26;
+      CpmState state = make_random_state(o, seed++);
+      const auto term = build(type, body, state);
+      SCOPED_TRACE(type + (b == Boundary::kWall ? " walls" : " periodic-x"));
+      check_term(*term, state, seed);
+    }
+  }
+}
+
+TEST(EnergyTerms, AdhesionAtEveryOrder) {
+  for (int order = 1; order <= 10; ++order) {
+    for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
+      TestLatticeOptions o;
+      o.boundary_x = o.boundary_y = b;
+      CpmState state = make_random_state(o, 100 + order);
+      const auto term = build("adhesion",
+                              R"(J = { "kind1:medium" = 1.5, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4.25, "kind2:kind2" = 5 }
+                                 order = )" + std::to_string(order),
+                              state);
+      SCOPED_TRACE("order " + std::to_string(order));
+      check_term(*term, state, 7);
+    }
+  }
+}
+
+// ΔH by hand: a single kind-1 site at (5,5) in medium, von Neumann adhesion J(c,m) = 2:
+// H = 4·2 = 8. Copying it into (6,5) gives a 2-site cell with 6 contacts: ΔH = +4.
+TEST(EnergyTerms, AdhesionByHand) {
+  TestLatticeOptions o;
+  o.cells = 0;
+  CpmState state = make_random_state(o, 1);
+  const CellId c = state.add_cell(1);
+  state.copy_site(state.lattice().index(5, 5), c);
+  const auto term = build("adhesion",
+                          R"(J = { "kind1:medium" = 2, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+                             order = 1)",
+                          state);
+  EXPECT_DOUBLE_EQ(term->total_energy(state), 8.0);
+  const CopyAttempt attempt{state.lattice().index(5, 5), state.lattice().index(6, 5), c,
+                            kMediumCell, -1, 0};
+  EXPECT_DOUBLE_EQ(term->delta_energy(attempt, state), 4.0);
+}
+
+// Area terms by hand for a cell of area 40, target 30, gaining one site.
+TEST(EnergyTerms, AreaTermsByHand) {
+  TestLatticeOptions o;
+  o.cells = 0;
+  CpmState state = make_random_state(o, 1);
+  const CellId c = state.add_cell(1);
+  for (int i = 0; i < 40; ++i) state.copy_site(state.lattice().index(i % 10, i / 10), c);
+  const CopyAttempt grow{state.lattice().index(0, 3), state.lattice().index(0, 4), c,
+                         kMediumCell, 0, -1};
+  auto delta = [&](const std::string& type, const std::string& body) {
+    return build(type, body, state)->delta_energy(grow, state);
+  };
+  EXPECT_DOUBLE_EQ(delta("area_absolute", "lambda = 2"), 2.0 * (11 * 11 - 10 * 10));
+  EXPECT_DOUBLE_EQ(delta("area_relative", "lambda = 900"), 900.0 * (121.0 - 100.0) / 900.0);
+  EXPECT_DOUBLE_EQ(delta("compression", "lambda = 0.5"), 0.5 * (41 * 41 - 40 * 40));
+  EXPECT_DOUBLE_EQ(delta("cell_matrix_adhesion", "lambda = 600\nhalf_area = 1000"),
+                   -600.0 * 41 / 1041 + 600.0 * 40 / 1040);
+}
+
+TEST(EnergyTerms, PerKindValuesMustCoverEveryKind) {
+  CpmState state = make_random_state({}, 1);
+  EXPECT_THROW(build("area_absolute", "lambda = { kind1 = 50 }", state), InputError);
+  EXPECT_THROW(build("area_absolute", "lambda = { kind1 = 50, kind2 = 1, kind9 = 2 }", state),
+               InputError);
+  EXPECT_THROW(build("adhesion", R"(J = { "kind1:medium" = 1 })", state), InputError);
+}
+
+}  // namespace
+}  // namespace cellmatrix

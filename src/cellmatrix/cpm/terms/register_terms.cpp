@@ -1,0 +1,93 @@
+#include "cellmatrix/cpm/terms/register_terms.hpp"
+
+#include "cellmatrix/cpm/terms/adhesion_term.hpp"
+#include "cellmatrix/cpm/terms/area_terms.hpp"
+#include "cellmatrix/cpm/terms/kind_params.hpp"
+
+namespace cellmatrix {
+namespace {
+
+ParamSpec lambda_spec(const std::string& doc) {
+  return {"lambda", ParamType::kRealPerKind, "energy", 0.0, std::nullopt, "", doc, {}};
+}
+
+template <class Law>
+EnergyTermFactory area_factory(std::string doc, std::string lambda_doc) {
+  return {{std::string(Law::kName), std::move(doc), {lambda_spec(lambda_doc)}},
+          [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
+            Law law;
+            law.lambda = per_kind_values(v, "lambda", ctx.cells);
+            return std::make_unique<CellAreaTerm<Law>>(std::move(law));
+          }};
+}
+
+std::vector<EnergyTermFactory> build_registry() {
+  std::vector<EnergyTermFactory> registry;
+
+  std::vector<ParamSpec> adhesion_params = {
+      {"J", ParamType::kKindPairTable, "energy per neighbour pair", std::nullopt, std::nullopt, "",
+       "contact energy J(τ, τ′) per unordered pair of kinds, e.g. { \"cell:medium\" = 1.25 }",
+       {}}};
+  for (ParamSpec& p : neighbourhood_specs(2)) adhesion_params.push_back(std::move(p));
+  registry.push_back(
+      {{"adhesion", "contact energy Σ J(τ,τ′)(1−δ(σ,σ′)) over neighbour pairs (eq. 1.1, 2.1, 4.2)",
+        std::move(adhesion_params)},
+       [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
+         AdhesionParams params{kind_pair_matrix(v, "J", ctx.cells), neighbourhood_from(v)};
+         if (params.neighbourhood.reach() > ctx.lattice.halo()) {
+           throw v.error("order", "neighbourhood reaches beyond the lattice halo");
+         }
+         return std::make_unique<AdhesionTerm>(std::move(params), ctx.lattice,
+                                               ctx.cells.kind_count());
+       }});
+
+  registry.push_back(area_factory<AbsoluteAreaLaw>(
+      "absolute area constraint λ(a−A)² (eq. 1.1, 6.7)", "λ, per unit area² (ch. 6: 50)"));
+  registry.push_back(area_factory<RelativeAreaLaw>(
+      "relative area constraint λ((a−A)/A)² (eq. 2.1, 3.1)", "λ (ch. 2: 500, ch. 3: 250/500)"));
+  registry.push_back(area_factory<CompressionLaw>("compression λa² (eq. 4.2)",
+                                                  "λ, per site² (ch. 4: 2e-4)"));
+  registry.push_back(
+      {{"cell_matrix_adhesion", "saturating cell–matrix adhesion −λ_C·a/(A_h + a) (eq. 4.2)",
+        {lambda_spec("λ_C (ch. 4: 600)"),
+         {"half_area", ParamType::kRealPerKind, "sites", 1e-9, std::nullopt, "1000",
+          "A_h, the area at which the adhesion energy is half its maximum (ch. 4: 1000)", {}}}},
+       [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
+         CellMatrixAdhesionLaw law;
+         law.lambda = per_kind_values(v, "lambda", ctx.cells);
+         law.half_area = per_kind_values(v, "half_area", ctx.cells);
+         return std::make_unique<CellAreaTerm<CellMatrixAdhesionLaw>>(std::move(law));
+       }});
+  return registry;
+}
+
+}  // namespace
+
+std::vector<ParamSpec> neighbourhood_specs(int default_order) {
+  return {{"neighbourhood", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"order\"",
+           "stencil kind: the first `order` distance shells, or a disc of `radius`",
+           {"order", "disc"}},
+          {"order", ParamType::kInteger, "1", 1.0, 10.0, std::to_string(default_order),
+           "neighbourhood order (1 = von Neumann, 2 = Moore, 10 = 56 sites)", {}},
+          {"radius", ParamType::kReal, "sites", 1.0, 10.0, "10",
+           "disc radius for neighbourhood = \"disc\" (all sites with 0 < d ≤ r)", {}}};
+}
+
+Neighbourhood neighbourhood_from(const ParamValues& values) {
+  if (values.text("neighbourhood") == "disc") return Neighbourhood::disc(values.real("radius"));
+  return Neighbourhood::of_order(static_cast<int>(values.integer("order")));
+}
+
+const std::vector<EnergyTermFactory>& energy_term_registry() {
+  static const std::vector<EnergyTermFactory> registry = build_registry();
+  return registry;
+}
+
+const EnergyTermFactory* find_energy_term(const std::string& type) {
+  for (const EnergyTermFactory& f : energy_term_registry()) {
+    if (f.spec.type == type) return &f;
+  }
+  return nullptr;
+}
+
+}  // namespace cellmatrix

@@ -1,0 +1,34 @@
+// The explicit registry of energy terms: one entry per `type` of an [energy.NAME] table.
+// Adding a term = its files + one entry in register_terms.cpp.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "cellmatrix/core/param_spec.hpp"
+#include "cellmatrix/core/param_values.hpp"
+#include "cellmatrix/cpm/energy_term.hpp"
+
+namespace cellmatrix {
+
+// What a factory may read while building a term.
+struct TermContext {
+  const Lattice& lattice;
+  const CellRegistry& cells;
+};
+
+struct EnergyTermFactory {
+  ObjectSpec spec;
+  std::function<std::unique_ptr<EnergyTerm>(const ParamValues&, const TermContext&)> make;
+};
+
+const std::vector<EnergyTermFactory>& energy_term_registry();
+const EnergyTermFactory* find_energy_term(const std::string& type);
+
+// Neighbourhood described by the shared keys `neighbourhood`, `order`, `radius` (used by
+// adhesion and by anything else that takes a configurable stencil).
+Neighbourhood neighbourhood_from(const ParamValues& values);
+std::vector<ParamSpec> neighbourhood_specs(int default_order);
+
+}  // namespace cellmatrix

@@ -1,0 +1,78 @@
+#include "cellmatrix/lattice/lattice.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace cellmatrix {
+namespace {
+
+// Wraps a padded coordinate onto [0, n) for a periodic axis; -1 if it lies beyond a wall.
+int real_coordinate(int c, int n, Boundary boundary) {
+  if (c >= 0 && c < n) return c;
+  if (boundary == Boundary::kWall) return -1;
+  return ((c % n) + n) % n;
+}
+
+}  // namespace
+
+Lattice::Lattice(int width, int height, Boundary boundary_x, Boundary boundary_y, int halo)
+    : width_(width),
+      height_(height),
+      boundary_x_(boundary_x),
+      boundary_y_(boundary_y),
+      halo_(halo),
+      stride_(width + 2 * halo) {
+  if (width < 1 || height < 1) throw std::invalid_argument("lattice extents must be >= 1");
+  if (halo < 1) throw std::invalid_argument("lattice halo must be >= 1");
+  const std::int64_t padded = static_cast<std::int64_t>(stride_) * (height + 2 * halo);
+  if (padded > 0x7FFFFFFF) throw std::invalid_argument("lattice too large for 32-bit indices");
+  cells_.assign(static_cast<std::size_t>(padded), kOutsideLattice);
+  build_real_site_map();
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) set(index(x, y), kMediumCell);
+  }
+}
+
+void Lattice::build_real_site_map() {
+  real_site_.assign(cells_.size(), -1);
+  images_.assign(cells_.size(), {});
+  const int padded_height = height_ + 2 * halo_;
+  for (int py = 0; py < padded_height; ++py) {
+    for (int px = 0; px < stride_; ++px) {
+      const int x = real_coordinate(px - halo_, width_, boundary_x_);
+      const int y = real_coordinate(py - halo_, height_, boundary_y_);
+      const SiteIndex padded = py * stride_ + px;
+      if (x < 0 || y < 0) continue;
+      const SiteIndex real = index(x, y);
+      real_site_[padded] = real;
+      if (padded != real) images_[real].push_back(padded);
+    }
+  }
+}
+
+void Lattice::set(SiteIndex i, CellId cell) {
+  cells_[i] = cell;
+  for (SiteIndex image : images_[i]) cells_[image] = cell;
+}
+
+std::vector<SiteIndex> Lattice::padded_offsets(const Neighbourhood& stencil) const {
+  if (stencil.reach() > halo_) {
+    throw std::logic_error("stencil reach " + std::to_string(stencil.reach()) +
+                           " exceeds lattice halo " + std::to_string(halo_));
+  }
+  std::vector<SiteIndex> offsets;
+  offsets.reserve(stencil.offsets().size());
+  for (const Offset& o : stencil.offsets()) offsets.push_back(padded_offset(o));
+  return offsets;
+}
+
+std::vector<CellId> Lattice::snapshot() const {
+  std::vector<CellId> out;
+  out.reserve(static_cast<std::size_t>(site_count()));
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) out.push_back(at(x, y));
+  }
+  return out;
+}
+
+}  // namespace cellmatrix

@@ -1,0 +1,335 @@
+#include "cellmatrix/scenario/scenario.hpp"
+
+#include <filesystem>
+#include <map>
+#include <utility>
+
+#include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
+#include "cellmatrix/cpm/terms/register_terms.hpp"
+#include "cellmatrix/init/initialiser.hpp"
+#include "cellmatrix/scenario/validate.hpp"
+
+namespace cellmatrix {
+namespace {
+
+// Every stencil a scenario can ask for fits this halo (discs up to r = 10).
+constexpr int kLatticeHalo = 10;
+
+ParamSpec real(std::string key, std::string unit, std::optional<double> min,
+               std::optional<double> max, std::string def, std::string doc) {
+  return {std::move(key), ParamType::kReal, std::move(unit), min, max, std::move(def),
+          std::move(doc), {}};
+}
+ParamSpec integer(std::string key, std::string unit, std::optional<double> min,
+                  std::optional<double> max, std::string def, std::string doc) {
+  return {std::move(key), ParamType::kInteger, std::move(unit), min, max, std::move(def),
+          std::move(doc), {}};
+}
+ParamSpec choice(std::string key, std::vector<std::string> choices, std::string def,
+                 std::string doc) {
+  return {std::move(key), ParamType::kChoice, "", std::nullopt, std::nullopt,
+          "\"" + def + "\"", std::move(doc), std::move(choices)};
+}
+
+const std::map<std::string, ObjectSpec>& sections() {
+  static const std::map<std::string, ObjectSpec> specs = {
+      {"simulation",
+       {"simulation", "run length, seed and sampler",
+        {integer("seed", "1", 0, std::nullopt, "1", "random seed (every stream derives from it)"),
+         integer("mcs", "MCS", 0, std::nullopt, "1000", "Monte Carlo steps to run"),
+         choice("sampler", {"boundary", "plain"}, "boundary",
+                "Metropolis sampler: boundary (fast, same dynamics) or plain (reference)")}}},
+      {"lattice",
+       {"lattice", "the 2D square lattice",
+        {integer("width", "sites", 3, 46000, "", "sites along x"),
+         integer("height", "sites", 3, 46000, "", "sites along y"),
+         real("spacing", "µm", 1e-6, std::nullopt, "2.5",
+              "lattice spacing Δx (ch. 2–4: 2.5 µm, ch. 6: 2 µm)"),
+         choice("boundary_x", {"wall", "periodic"}, "wall", "boundary along x"),
+         choice("boundary_y", {"wall", "periodic"}, "wall", "boundary along y")}}},
+      {"cpm",
+       {"cpm", "Metropolis dynamics (thesis §1.2.1, eq. 2.2)",
+        {real("temperature", "energy", 0, std::nullopt, "1",
+              "cellular temperature T (ch. 2–3: 1, ch. 4: 2, ch. 6: 50)"),
+         integer("copy_neighbourhood", "1", 1, 10, "2",
+                 "order of the copy-target neighbourhood (1 = von Neumann, 2 = Moore)"),
+         choice("connectivity", {"moore", "von_neumann", "none"}, "moore",
+                "connectivity constraint: cells stay 8- or 4-connected, or unconstrained"),
+         integer("frozen_border", "sites", 0, std::nullopt, "0",
+                 "sites next to a wall that never change (original code: 1)")}}},
+      {"output",
+       {"output", "what the run folder receives",
+        {integer("cells_every", "MCS", 0, std::nullopt, "10",
+                 "cells.csv sampling interval (0 = never; MCS 0 and the last MCS always)"),
+         integer("frame_every", "MCS", 0, std::nullopt, "100", "PNG frame interval (0 = none)"),
+         integer("vti_every", "MCS", 0, std::nullopt, "0", "VTK lattice interval (0 = none)"),
+         integer("pixels_per_site", "pixels", 1, 32, "3", "frame magnification"),
+         real("scale_bar_um", "µm", 0, std::nullopt, "0",
+              "scale bar length in frames (0 = a round length about 1/5 of the width)")}}},
+  };
+  return specs;
+}
+
+const ObjectSpec& kind_spec() {
+  static const ObjectSpec spec{
+      "kinds",
+      "a cell kind ([[kinds]] table; the medium is kind 0 and implicit)",
+      {{"name", ParamType::kString, "", std::nullopt, std::nullopt, "", "kind name", {}},
+       real("target_area", "sites", 0, std::nullopt, "0",
+            "target area A of cells of this kind (ch. 2, 3, 6: 50)")}};
+  return spec;
+}
+
+const std::vector<std::string> kTopLevel = {"simulation", "lattice", "cpm",   "kinds",
+                                            "energy",     "init",    "output", "provenance"};
+
+int line_of(const toml::node& node) {
+  return node.source().begin.line > 0 ? static_cast<int>(node.source().begin.line) : 0;
+}
+std::string file_of(const toml::node& node, const std::string& file) {
+  const auto& path = node.source().path;
+  return (path && *path == kOverrideFile) ? std::string(kOverrideFile) : file;
+}
+
+toml::table section_table(const toml::table& root, const std::string& key,
+                          const std::string& file) {
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return {};
+  const toml::table* table = node->as_table();
+  if (table == nullptr) {
+    throw InputError(file_of(*node, file), line_of(*node), key, "'" + key + "' must be a table");
+  }
+  return *table;  // lines are lost in a copy, so validation reads the original below
+}
+
+ParamValues validate_section(const toml::table& root, const std::string& key,
+                             const std::string& file) {
+  if (const toml::node* node = root.get(key)) {
+    if (const toml::table* table = node->as_table()) {
+      return validate_object(*table, sections().at(key), file, key);
+    }
+    section_table(root, key, file);  // throws the type error
+  }
+  return validate_object(toml::table{}, sections().at(key), file, key);
+}
+
+const toml::array* array_of_tables(const toml::table& root, const std::string& key,
+                                   const std::string& file) {
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return nullptr;
+  const toml::array* array = node->as_array();
+  if (array == nullptr || !array->is_array_of_tables()) {
+    throw InputError(file_of(*node, file), line_of(*node), key,
+                     "'" + key + "' must be an array of tables ([[" + key + "]])");
+  }
+  return array;
+}
+
+std::string type_of(const toml::table& table, const std::string& path, const std::string& def,
+                    const std::string& file, const std::vector<std::string>& known) {
+  const toml::node* node = table.get("type");
+  std::string type = def;
+  if (node != nullptr) {
+    if (!node->is_string()) {
+      throw InputError(file_of(*node, file), line_of(*node), path + ".type",
+                       "'" + path + ".type' must be a string");
+    }
+    type = **node->as_string();
+  }
+  if (std::find(known.begin(), known.end(), type) == known.end()) {
+    std::string message = "unknown type '" + type + "' in '" + path + "'";
+    if (auto near = closest_match(type, known)) message += " (did you mean '" + *near + "'?)";
+    const toml::node& where = node ? *node : static_cast<const toml::node&>(table);
+    throw InputError(file_of(where, file), line_of(where), path + ".type", message);
+  }
+  return type;
+}
+
+Scenario validate_root(const toml::table& root, const std::string& file,
+                       const std::string& directory) {
+  for (const auto& [key, node] : root) {
+    const std::string name(key.str());
+    if (std::find(kTopLevel.begin(), kTopLevel.end(), name) != kTopLevel.end()) continue;
+    std::string message = "unknown section '" + name + "'";
+    if (auto near = closest_match(name, kTopLevel)) message += " (did you mean '" + *near + "'?)";
+    throw InputError(file_of(node, file), line_of(node), name, message);
+  }
+  Scenario s{file,
+             directory,
+             validate_section(root, "simulation", file),
+             validate_section(root, "lattice", file),
+             validate_section(root, "cpm", file),
+             validate_section(root, "output", file),
+             {},
+             {},
+             {}};
+  if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
+    for (std::size_t i = 0; i < kinds->size(); ++i) {
+      const std::string path = "kinds." + std::to_string(i);
+      s.kinds.push_back(validate_object(*(*kinds)[i].as_table(), kind_spec(), file, path, {}));
+      const std::string name = s.kinds.back().text("name");
+      if (name == "medium" || name.empty() || name.find(':') != std::string::npos) {
+        throw s.kinds.back().error("name", "kind name '" + name +
+                                               "' is reserved or invalid (no ':' allowed)");
+      }
+      for (std::size_t j = 0; j + 1 < s.kinds.size(); ++j) {
+        if (s.kinds[j].text("name") == name) {
+          throw s.kinds.back().error("name", "kind '" + name + "' is defined twice");
+        }
+      }
+    }
+  }
+  std::vector<std::string> term_types;
+  for (const auto& f : energy_term_registry()) term_types.push_back(f.spec.type);
+  if (const toml::node* energy = root.get("energy")) {
+    const toml::table* table = energy->as_table();
+    if (table == nullptr) {
+      throw InputError(file_of(*energy, file), line_of(*energy), "energy",
+                       "'energy' must be a table of [energy.NAME] tables");
+    }
+    for (const auto& [key, node] : *table) {
+      const std::string name(key.str());
+      const std::string path = "energy." + name;
+      const toml::table* term = node.as_table();
+      if (term == nullptr) {
+        throw InputError(file_of(node, file), line_of(node), path, "'" + path + "' must be a table");
+      }
+      const std::string type = type_of(*term, path, name, file, term_types);
+      s.energy.push_back({name, type, validate_object(*term, find_energy_term(type)->spec, file, path)});
+    }
+  }
+  std::vector<std::string> init_types;
+  for (const auto& f : initialiser_registry()) init_types.push_back(f.spec.type);
+  if (const toml::array* inits = array_of_tables(root, "init", file)) {
+    for (std::size_t i = 0; i < inits->size(); ++i) {
+      const std::string path = "init." + std::to_string(i);
+      const toml::table& table = *(*inits)[i].as_table();
+      const std::string type = type_of(table, path, "", file, init_types);
+      s.init.push_back(
+          {std::to_string(i), type, validate_object(table, find_initialiser(type)->spec, file, path)});
+    }
+  }
+  return s;
+}
+
+Scenario finish_loading(toml::table root, const std::string& file, const std::string& directory,
+                        const ScenarioOptions& options) {
+  for (const std::string& text : options.overrides) apply_override(root, parse_override(text));
+  if (options.seed) {
+    apply_override(root, {"simulation.seed", std::to_string(*options.seed)});
+  }
+  if (options.mcs) apply_override(root, {"simulation.mcs", std::to_string(*options.mcs)});
+  return validate_root(root, file, directory);
+}
+
+}  // namespace
+
+const ObjectSpec& section_spec(const std::string& section) {
+  if (section == "kinds") return kind_spec();
+  return sections().at(section);
+}
+
+std::vector<std::string> section_names() { return {"simulation", "lattice", "cpm", "kinds", "output"}; }
+
+Scenario load_scenario(const std::string& path, const ScenarioOptions& options) {
+  const std::string directory = std::filesystem::path(path).parent_path().string();
+  return finish_loading(load_toml_file(path), path, directory.empty() ? "." : directory, options);
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& name,
+                            const std::string& directory, const ScenarioOptions& options) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(name));
+  } catch (const toml::parse_error& e) {
+    throw InputError(name, static_cast<int>(e.source().begin.line), "",
+                     std::string(e.description()));
+  }
+  return finish_loading(std::move(root), name, directory, options);
+}
+
+toml::table Scenario::resolved() const {
+  toml::table root;
+  root.insert("simulation", simulation.table());
+  root.insert("lattice", lattice.table());
+  root.insert("cpm", cpm.table());
+  toml::array kind_tables;
+  for (const ParamValues& k : kinds) kind_tables.push_back(k.table());
+  if (!kind_tables.empty()) root.insert("kinds", std::move(kind_tables));
+  toml::table energy_tables;
+  for (const NamedObject& e : energy) {
+    toml::table t = e.values.table();
+    t.insert_or_assign("type", e.type);
+    energy_tables.insert(e.name, std::move(t));
+  }
+  if (!energy_tables.empty()) root.insert("energy", std::move(energy_tables));
+  toml::array init_tables;
+  for (const NamedObject& i : init) {
+    toml::table t = i.values.table();
+    t.insert_or_assign("type", i.type);
+    init_tables.push_back(std::move(t));
+  }
+  if (!init_tables.empty()) root.insert("init", std::move(init_tables));
+  root.insert("output", output.table());
+  return root;
+}
+
+Simulation build_simulation(const Scenario& s) {
+  std::vector<CellKind> kinds{{"medium", 0.0}};
+  for (const ParamValues& k : s.kinds) kinds.push_back({k.text("name"), k.real("target_area")});
+  const int width = static_cast<int>(s.lattice.integer("width"));
+  const int height = static_cast<int>(s.lattice.integer("height"));
+  const bool periodic_x = s.lattice.text("boundary_x") == "periodic";
+  const bool periodic_y = s.lattice.text("boundary_y") == "periodic";
+  Lattice lattice(width, height, periodic_x ? Boundary::kPeriodic : Boundary::kWall,
+                  periodic_y ? Boundary::kPeriodic : Boundary::kWall, kLatticeHalo);
+  CellRegistry cells(kinds, periodic_x ? width : 0, periodic_y ? height : 0);
+
+  // A cell's perimeter counts unlike pairs at the adhesion neighbourhood (Moore without one).
+  Neighbourhood perimeter = Neighbourhood::of_order(2);
+  for (const NamedObject& e : s.energy) {
+    if (e.type == "adhesion") perimeter = neighbourhood_from(e.values);
+  }
+  const Neighbourhood copy_stencil =
+      Neighbourhood::of_order(static_cast<int>(s.cpm.integer("copy_neighbourhood")));
+  for (const Neighbourhood* stencil : {&std::as_const(perimeter), &copy_stencil}) {
+    const int needed = 2 * stencil->reach() + 1;
+    if ((periodic_x && width < needed) || (periodic_y && height < needed)) {
+      throw s.lattice.error(periodic_x && width < needed ? "width" : "height",
+                            "a periodic axis must be at least " + std::to_string(needed) +
+                                " sites for the " + stencil->description() + " neighbourhood");
+    }
+  }
+  CpmState state(std::move(lattice), std::move(cells), perimeter);
+
+  Hamiltonian hamiltonian;
+  for (const NamedObject& e : s.energy) {
+    hamiltonian.add_term(find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells()}));
+  }
+  const std::string connectivity = s.cpm.text("connectivity");
+  if (connectivity != "none") {
+    hamiltonian.add_constraint(std::make_unique<ConnectivityConstraint>(
+        connectivity == "moore" ? Connectivity::kMoore : Connectivity::kVonNeumann,
+        state.lattice()));
+  }
+  if (const auto border = s.cpm.integer("frozen_border"); border > 0) {
+    hamiltonian.add_constraint(
+        std::make_unique<FrozenBorderConstraint>(static_cast<int>(border), state.lattice()));
+  }
+
+  for (std::size_t i = 0; i < s.init.size(); ++i) {
+    RandomStream random(s.seed(), stream_number(StreamId::kInitialiser), i);
+    find_initialiser(s.init[i].type)->apply(s.init[i].values, state, random, s.directory);
+  }
+
+  Simulation simulation(std::move(state), std::move(hamiltonian), s.seed());
+  const SamplerKind sampler =
+      s.simulation.text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
+  simulation.add_phase(std::make_unique<CpmSweep>(
+      make_sampler(sampler, simulation.state().lattice(), copy_stencil),
+      s.cpm.real("temperature")));
+  return simulation;
+}
+
+}  // namespace cellmatrix

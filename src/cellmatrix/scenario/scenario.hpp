@@ -1,0 +1,72 @@
+// Scenario files: reading, validating and resolving a TOML scenario, and wiring a Simulation
+// from the module registries.
+//
+// Layout (every key documented by `cellmatrix describe`):
+//   [simulation]      seed, mcs, sampler
+//   [lattice]         width, height (sites), spacing (µm), boundary_x, boundary_y
+//   [cpm]             temperature, copy_neighbourhood, connectivity, frozen_border
+//   [[kinds]]         name, target_area — one table per cell kind (the medium is implicit)
+//   [energy.NAME]     one table per energy term; `type` (default NAME) picks the term
+//   [[init]]          initialisers, applied in order; `type` picks one
+//   [output]          cells_every, frame_every, vti_every, pixels_per_site, scale_bar_um
+//   [provenance]      written by cellmatrix into run folders; ignored on input
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "cellmatrix/core/param_spec.hpp"
+#include "cellmatrix/core/param_values.hpp"
+#include "cellmatrix/coupling/simulation.hpp"
+
+namespace cellmatrix {
+
+struct NamedObject {
+  std::string name;  // table name (energy) or position (init)
+  std::string type;
+  ParamValues values;
+};
+
+struct Scenario {
+  std::string file;       // as given on the command line; "<default>" for the built-in one
+  std::string directory;  // for relative paths inside the scenario
+  ParamValues simulation;
+  ParamValues lattice;
+  ParamValues cpm;
+  ParamValues output;
+  std::vector<ParamValues> kinds;
+  std::vector<NamedObject> energy;
+  std::vector<NamedObject> init;
+
+  std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation.integer("seed")); }
+  std::int64_t mcs() const { return simulation.integer("mcs"); }
+  // Every section with all defaults filled in (the run folder's scenario.toml).
+  toml::table resolved() const;
+};
+
+struct ScenarioOptions {
+  std::vector<std::string> overrides;  // "--set KEY=VALUE" texts
+  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> mcs;
+};
+
+// Reads and validates; throws InputError naming file, line and key on any problem.
+Scenario load_scenario(const std::string& path, const ScenarioOptions& options = {});
+Scenario load_scenario_text(const std::string& text, const std::string& name,
+                            const std::string& directory, const ScenarioOptions& options = {});
+// The built-in default scenario (scenarios/default.toml, compiled in).
+const std::string& default_scenario_text();
+
+// Builds the configured Simulation without observers (the CLI adds those). Semantic errors
+// (an unknown kind name, a neighbourhood longer than a periodic axis) are InputErrors too.
+Simulation build_simulation(const Scenario& scenario);
+
+// The specs of the fixed sections, for `describe`.
+const ObjectSpec& section_spec(const std::string& section);
+std::vector<std::string> section_names();
+
+}  // namespace cellmatrix

@@ -1,0 +1,111 @@
+#include "cellmatrix/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include "cellmatrix/scenario/validate.hpp"
+
+namespace cellmatrix {
+namespace {
+
+const char* kSmall = R"(
+[simulation]
+seed = 3
+mcs = 5
+[lattice]
+width = 40
+height = 30
+[cpm]
+temperature = 2.0
+[[kinds]]
+name = "a"
+target_area = 20
+[[kinds]]
+name = "b"
+target_area = 30
+[energy.adhesion]
+J = { "a:medium" = 1, "b:medium" = 1, "a:a" = 2, "a:b" = 3, "b:b" = 2 }
+[energy.area]
+type = "area_absolute"
+lambda = { a = 1, b = 2 }
+[[init]]
+type = "scatter"
+kind = "a"
+count = 5
+seed_area = 4
+[[init]]
+type = "disc"
+kind = "b"
+area = 25
+center = [5, 5]
+)";
+
+TEST(Scenario, DefaultScenarioLoadsAndBuilds) {
+  const Scenario s = load_scenario_text(default_scenario_text(), "<default>", ".");
+  Simulation sim = build_simulation(s);
+  EXPECT_EQ(sim.state().lattice().width(), 300);
+  // The original seeding rule gives ≈ density·|region|/A = 0.25·298²/50 ≈ 444 cells; the
+  // count is Binomial(88804, 0.005) with sd ≈ 21, so ±105 is a 5-sigma band.
+  EXPECT_NEAR(static_cast<double>(sim.state().cells().cell_count() - 1), 444.0, 105.0);
+}
+
+TEST(Scenario, SmallScenarioBuildsAndRuns) {
+  const Scenario s = load_scenario_text(kSmall, "small.toml", ".");
+  EXPECT_EQ(s.seed(), 3u);
+  ASSERT_EQ(s.energy.size(), 2u);
+  Simulation sim = build_simulation(s);
+  EXPECT_EQ(sim.state().cells().cell_count(), 7u);  // medium + 5 + 1
+  EXPECT_EQ(sim.state().cells().area(6), 25);
+  sim.run(s.mcs());
+  EXPECT_EQ(sim.mcs(), 5);
+  EXPECT_EQ(sim.cpm_sweep()->totals().attempts, 5u * 40 * 30);
+}
+
+TEST(Scenario, OverridesSeedAndMcsApply) {
+  ScenarioOptions options;
+  options.overrides = {"cpm.temperature=7.5", "init.1.area=30"};
+  options.seed = 99;
+  options.mcs = 2;
+  const Scenario s = load_scenario_text(kSmall, "small.toml", ".", options);
+  EXPECT_EQ(s.seed(), 99u);
+  EXPECT_EQ(s.mcs(), 2);
+  EXPECT_DOUBLE_EQ(s.cpm.real("temperature"), 7.5);
+  EXPECT_EQ(s.init[1].values.integer("area"), 30);
+}
+
+TEST(Scenario, ResolvedScenarioRoundTripsToTheSameScenario) {
+  const Scenario s = load_scenario_text(kSmall, "small.toml", ".");
+  const std::string text = format_toml(s.resolved());
+  const Scenario again = load_scenario_text(text, "resolved.toml", ".");
+  EXPECT_EQ(format_toml(again.resolved()), text);
+  EXPECT_NE(text.find("sampler = 'boundary'"), std::string::npos);  // defaults filled in
+}
+
+void expect_error(const std::string& text, const std::string& message_part, int line) {
+  try {
+    build_simulation(load_scenario_text(text, "bad.toml", "."));
+    FAIL() << "no error for: " << message_part;
+  } catch (const InputError& e) {
+    EXPECT_NE(e.located_message().find(message_part), std::string::npos) << e.located_message();
+    EXPECT_EQ(e.line(), line) << e.located_message();
+  }
+}
+
+TEST(Scenario, ErrorsNameFileLineAndKey) {
+  expect_error("[lattice]\nwidth = 10\nheight = 10\n[cpm]\ntemprature = 1\n",
+               "bad.toml:5: unknown key 'cpm.temprature' (did you mean 'cpm.temperature'?)", 5);
+  expect_error("[lattice]\nwidth = 10\nheight = 10\n[energy.x]\ntype = \"adhesionn\"\n",
+               "unknown type 'adhesionn' in 'energy.x' (did you mean 'adhesion'?)", 5);
+  expect_error("[latice]\nwidth = 10\n", "unknown section 'latice' (did you mean 'lattice'?)", 1);
+  expect_error("[lattice]\nwidth = 10\n", "missing required key 'lattice.height'", 1);
+  expect_error("[lattice]\nwidth = 10\nheight = 10\n[cpm]\ntemperature = -1\n",
+               "out of range", 5);
+  expect_error(
+      "[lattice]\nwidth = 10\nheight = 10\n[[kinds]]\nname = \"a\"\n[energy.area]\n"
+      "type = \"area_absolute\"\nlambda = { b = 1 }\n",
+      "unknown cell kind 'b'", 8);
+  expect_error("[lattice]\nwidth = 10\nheight = 10\n[[init]]\ntype = \"disc\"\nkind = \"x\"\n",
+               "unknown cell kind 'x'", 6);
+}
+
+}  // namespace
+}  // namespace cellmatrix
