@@ -15,6 +15,11 @@ option(CELLMATRIX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CELLMATRIX_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict positives on std::string operator+ at -O2/-O3
+# (GCC bug 105329, fixed in GCC 13); Debian 12 ships GCC 12.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(CELLMATRIX_WERROR)
   add_compile_options(-Werror)
 endif()

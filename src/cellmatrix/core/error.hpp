@@ -20,9 +20,15 @@ class InputError : public std::runtime_error {
 
   // "FILE:LINE: message" (or "FILE: message" without a line).
   std::string located_message() const {
-    std::string where = file_;
-    if (line_ > 0) where += ":" + std::to_string(line_);
-    return where.empty() ? std::string(what()) : where + ": " + what();
+    // Built by appending: GCC 12 reports a false -Wrestrict for chained operator+ (PR 105329).
+    std::string text;
+    if (!file_.empty()) {
+      text.append(file_);
+      if (line_ > 0) text.append(":").append(std::to_string(line_));
+      text.append(": ");
+    }
+    text.append(what());
+    return text;
   }
 
  private:

@@ -31,25 +31,96 @@ std::array<std::uint32_t, 4> philox4x32(std::array<std::uint32_t, 4> counter,
   return counter;
 }
 
-RandomStream::RandomStream(std::uint64_t seed, std::uint32_t stream, std::uint64_t substream)
-    : key_{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)},
-      counter_{0u, stream, static_cast<std::uint32_t>(substream),
-               static_cast<std::uint32_t>(substream >> 32)} {}
-
-void RandomStream::refill() {
-  buffer_ = philox4x32(counter_, key_);
-  ++counter_[0];
-  used_ = 0;
+RandomStream::RandomStream(std::uint64_t seed, std::uint32_t stream, std::uint64_t substream) {
+  const std::array<std::uint32_t, 2> key{static_cast<std::uint32_t>(seed),
+                                         static_cast<std::uint32_t>(seed >> 32)};
+  for (std::uint32_t block = 0; block < 2; ++block) {
+    const auto words = philox4x32({block, stream, static_cast<std::uint32_t>(substream),
+                                   static_cast<std::uint32_t>(substream >> 32)},
+                                  key);
+    state_[2 * block] = (static_cast<std::uint64_t>(words[0]) << 32) | words[1];
+    state_[2 * block + 1] = (static_cast<std::uint64_t>(words[2]) << 32) | words[3];
+  }
+  if ((state_[0] | state_[1] | state_[2] | state_[3]) == 0) state_[0] = 1;  // never all-zero
 }
 
-std::uint64_t RandomStream::geometric(double p) {
-  if (p >= 1.0) return 0;
-  // Inversion: floor(ln U / ln(1 - p)) with U in (0, 1].
-  const double draws = std::floor(std::log(uniform_open_zero()) / std::log1p(-p));
-  if (draws >= static_cast<double>(std::numeric_limits<std::uint64_t>::max() / 2)) {
-    return std::numeric_limits<std::uint64_t>::max() / 2;
+namespace {
+
+// Ziggurat tables for the exponential distribution, 256 layers (Marsaglia & Tsang 2000):
+// layer i covers x < x_i; a draw j (32 bit) lands inside the layer's rectangle under the
+// density iff j < k_i, and then x = j·w_i.
+struct ExponentialZiggurat {
+  static constexpr double kTailStart = 7.69711747013104972;
+  static constexpr double kLayerArea = 3.949659822581572e-3;
+  std::array<std::uint32_t, 256> k{};
+  std::array<double, 256> w{};
+  std::array<double, 256> f{};
+
+  ExponentialZiggurat() {
+    constexpr double m = 4294967296.0;  // 2³²
+    double d = kTailStart, t = kTailStart;
+    const double q = kLayerArea / std::exp(-d);
+    k[0] = static_cast<std::uint32_t>((d / q) * m);
+    k[1] = 0;
+    w[0] = q / m;
+    w[255] = d / m;
+    f[0] = 1.0;
+    f[255] = std::exp(-d);
+    for (int i = 254; i >= 1; --i) {
+      d = -std::log(kLayerArea / d + std::exp(-d));
+      k[i + 1] = static_cast<std::uint32_t>((d / t) * m);
+      t = d;
+      f[i] = std::exp(-d);
+      w[i] = d / m;
+    }
   }
+};
+
+const ExponentialZiggurat& ziggurat() {
+  static const ExponentialZiggurat tables;
+  return tables;
+}
+
+}  // namespace
+
+double RandomStream::exponential() {
+  const ExponentialZiggurat& z = ziggurat();
+  const std::uint64_t bits = next_u64();
+  const auto layer = static_cast<unsigned>(bits & 0xFF);
+  const auto coordinate = static_cast<std::uint32_t>(bits >> 32);
+  if (coordinate < z.k[layer]) return coordinate * z.w[layer];  // ~98.9 % of draws
+  return exponential_slow(coordinate, layer);
+}
+
+double RandomStream::exponential_slow(std::uint32_t coordinate, unsigned layer) {
+  const ExponentialZiggurat& z = ziggurat();
+  for (;;) {
+    if (layer == 0) return ExponentialZiggurat::kTailStart - std::log(uniform_open_zero());
+    const double x = coordinate * z.w[layer];
+    if (z.f[layer] + uniform() * (z.f[layer - 1] - z.f[layer]) < std::exp(-x)) return x;
+    const std::uint64_t bits = next_u64();
+    layer = static_cast<unsigned>(bits & 0xFF);
+    coordinate = static_cast<std::uint32_t>(bits >> 32);
+    if (coordinate < z.k[layer]) return coordinate * z.w[layer];
+  }
+}
+
+std::uint64_t RandomStream::geometric_with_log(double log_not_success) {
+  constexpr auto kCap = std::numeric_limits<std::uint64_t>::max() / 2;
+  const double draws = std::floor(exponential() / -log_not_success);
+  if (!(draws < static_cast<double>(kCap))) return kCap;  // also catches p → 0 (NaN/inf)
   return static_cast<std::uint64_t>(draws);
+}
+
+std::uint64_t RandomStream::below_wide(std::uint64_t n) {
+  // Rejection from the largest multiple of n below 2⁶⁴.
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
+                              std::numeric_limits<std::uint64_t>::max() % n;
+  std::uint64_t x;
+  do {
+    x = next_u64();
+  } while (x >= limit);
+  return x % n;
 }
 
 }  // namespace cellmatrix

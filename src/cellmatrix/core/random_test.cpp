@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -75,6 +76,45 @@ TEST(RandomStream, GeometricHasCorrectMean) {
   for (int i = 0; i < n; ++i) sum += static_cast<double>(r.geometric(0.1));
   EXPECT_NEAR(sum / n, 9.0, 5 * std::sqrt(0.9) / 0.1 / std::sqrt(n));
   EXPECT_EQ(r.geometric(1.0), 0u);
+}
+
+// Kolmogorov–Smirnov test of the ziggurat exponential against 1 − e^(−x): with n = 2e5 the
+// critical D at α = 1e-6 is about sqrt(−ln(α/2)/(2n)) ≈ 0.0086.
+TEST(RandomStream, ExponentialMatchesItsDistribution) {
+  RandomStream r(4, 1, 0);
+  const int n = 200000;
+  std::vector<double> x(n);
+  double sum = 0;
+  for (double& v : x) {
+    v = r.exponential();
+    ASSERT_GE(v, 0.0);
+    sum += v;
+  }
+  std::sort(x.begin(), x.end());
+  double d = 0;
+  for (int i = 0; i < n; ++i) {
+    const double cdf = 1 - std::exp(-x[i]);
+    d = std::max({d, std::abs(cdf - static_cast<double>(i) / n),
+                  std::abs(cdf - static_cast<double>(i + 1) / n)});
+  }
+  EXPECT_LT(d, 0.0086);
+  EXPECT_NEAR(sum / n, 1.0, 5 / std::sqrt(n));  // sd of the mean = 1/sqrt(n)
+  EXPECT_GT(x.back(), 7.7);  // the tail beyond the last layer is reached (P ≈ 1 − e^(−91))
+}
+
+// Geometric tail: P(X ≥ m) = (1 − p)^m, checked at a few m with binomial 5-sigma bounds.
+TEST(RandomStream, GeometricTailProbabilities) {
+  RandomStream r(5, 1, 0);
+  const int n = 200000;
+  const double p = 0.07;
+  std::vector<std::uint64_t> draws(n);
+  for (auto& d : draws) d = r.geometric(p);
+  for (int m : {1, 5, 20, 60}) {
+    const double expected = std::pow(1 - p, m);
+    double count = 0;
+    for (auto d : draws) count += d >= static_cast<std::uint64_t>(m);
+    EXPECT_NEAR(count / n, expected, 5 * std::sqrt(expected * (1 - expected) / n)) << "m " << m;
+  }
 }
 
 }  // namespace

@@ -31,18 +31,23 @@ CpmState::CpmState(Lattice lattice, CellRegistry cells, const Neighbourhood& per
 void CpmState::copy_site(SiteIndex target, CellId new_cell) {
   const CellId old_cell = lattice_.at(target);
   if (old_cell == new_cell) return;
+  // Each neighbour n: the pair (target, n) stops being unlike for old_cell unless n is
+  // old_cell, and starts being unlike for new_cell unless n is new_cell; n's own perimeter
+  // changes by the difference.
+  std::int64_t old_change = 0;
+  std::int64_t new_change = 0;
+  const CellId* around = lattice_.data() + target;
   for (SiteIndex offset : perimeter_offsets_) {
-    const CellId neighbour = lattice_.at(target + offset);
+    const CellId neighbour = around[offset];
     if (neighbour == kOutsideLattice) continue;
-    if (neighbour != old_cell) {
-      cells_.add_perimeter(old_cell, -1);
-      cells_.add_perimeter(neighbour, -1);
-    }
-    if (neighbour != new_cell) {
-      cells_.add_perimeter(new_cell, +1);
-      cells_.add_perimeter(neighbour, +1);
-    }
+    const int was_unlike = neighbour != old_cell;
+    const int is_unlike = neighbour != new_cell;
+    old_change -= was_unlike;
+    new_change += is_unlike;
+    if (is_unlike != was_unlike) cells_.add_perimeter(neighbour, is_unlike - was_unlike);
   }
+  cells_.add_perimeter(old_cell, old_change);
+  cells_.add_perimeter(new_cell, new_change);
   const int x = lattice_.x_of(target);
   const int y = lattice_.y_of(target);
   cells_.remove_site(old_cell, x, y);

@@ -1,5 +1,6 @@
 #include "cellmatrix/cpm/metropolis_sampler.hpp"
 
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -70,7 +71,8 @@ SweepStatistics PlainSampler::sweep(CpmState& state, const Hamiltonian& hamilton
 }
 
 BoundarySampler::BoundarySampler(const Lattice& lattice, const Neighbourhood& copy_stencil)
-    : offsets_(lattice.padded_offsets(copy_stencil)), directions_(checked_directions(copy_stencil)) {}
+    : offsets_(lattice.padded_offsets(copy_stencil)),
+      directions_(checked_directions(copy_stencil)) {}
 
 int BoundarySampler::count_unlike(const Lattice& lattice, SiteIndex site) const {
   const CellId own = lattice.at(site);
@@ -84,19 +86,28 @@ int BoundarySampler::count_unlike(const Lattice& lattice, SiteIndex site) const 
 
 void BoundarySampler::set_unlike_count(SiteIndex site, int count) {
   const int old = unlike_count_[site];
+  if (old == count) return;
   unlike_count_[site] = static_cast<std::uint8_t>(count);
   unlike_pairs_ += count - old;
-  if (old == 0 && count > 0) {
-    position_[site] = static_cast<SiteIndex>(boundary_.size());
-    boundary_.push_back(site);
-  } else if (old > 0 && count == 0) {
+  if (old > 0) {  // swap-remove from its list
+    std::vector<SiteIndex>& list = sites_with_[old];
     const SiteIndex slot = position_[site];
-    const SiteIndex last = boundary_.back();
-    boundary_[slot] = last;
+    const SiteIndex last = list.back();
+    list[slot] = last;
     position_[last] = slot;
-    boundary_.pop_back();
+    list.pop_back();
     position_[site] = -1;
   }
+  if (count > 0) {
+    position_[site] = static_cast<SiteIndex>(sites_with_[count].size());
+    sites_with_[count].push_back(site);
+  }
+}
+
+std::size_t BoundarySampler::boundary_size() const {
+  std::size_t n = 0;
+  for (const auto& list : sites_with_) n += list.size();
+  return n;
 }
 
 void BoundarySampler::rebuild(const CpmState& state) {
@@ -104,7 +115,7 @@ void BoundarySampler::rebuild(const CpmState& state) {
   const std::size_t padded = lattice.padded_size();
   unlike_count_.assign(padded, 0);
   position_.assign(padded, -1);
-  boundary_.clear();
+  sites_with_.assign(offsets_.size() + 1, {});
   unlike_pairs_ = 0;
   for (int y = 0; y < lattice.height(); ++y) {
     for (int x = 0; x < lattice.width(); ++x) {
@@ -136,40 +147,72 @@ void BoundarySampler::after_copy(const CpmState& state, SiteIndex target, CellId
   synced_version_ = state.version();
 }
 
+// The next effective attempt: how many ineffective attempts precede it, and a uniformly
+// random unlike (target, source) pair from one random number r ∈ [0, U): the list of sites
+// with u unlike neighbours (weight u·|list|), the site (r / u) and its (r mod u)-th unlike
+// neighbour (found by resolve()).
+BoundarySampler::Candidate BoundarySampler::draw_candidate(RandomStream& random,
+                                                           double log_not_effective) const {
+  Candidate c;
+  c.skipped = random.geometric_with_log(log_not_effective);
+  std::uint64_t r = random.below_u64(static_cast<std::uint64_t>(unlike_pairs_));
+  std::size_t u = 1;
+  for (;; ++u) {
+    const std::uint64_t weight = u * sites_with_[u].size();
+    if (r < weight) break;
+    r -= weight;
+  }
+  c.target = sites_with_[u][r / u];
+  c.which = static_cast<std::uint32_t>(r % u);
+  return c;
+}
+
+CopyAttempt BoundarySampler::resolve(const Lattice& lattice, const Candidate& c) const {
+  const CellId target_cell = lattice.at(c.target);
+  std::size_t direction = 0;
+  if (offsets_.size() <= 64) {
+    // Branch-free: a bit mask of the unlike neighbours, then its (which)-th set bit.
+    std::uint64_t unlike = 0;
+    for (std::size_t d = 0; d < offsets_.size(); ++d) {
+      const CellId other = lattice.at(c.target + offsets_[d]);
+      unlike |= static_cast<std::uint64_t>(other != target_cell && other != kOutsideLattice) << d;
+    }
+    for (std::uint32_t skip = c.which; skip > 0; --skip) unlike &= unlike - 1;
+    direction = static_cast<std::size_t>(std::countr_zero(unlike));
+  } else {
+    for (std::uint32_t which = c.which;; ++direction) {
+      const CellId other = lattice.at(c.target + offsets_[direction]);
+      if (other == kOutsideLattice || other == target_cell) continue;
+      if (which-- == 0) break;
+    }
+  }
+  const SiteIndex source = c.target + offsets_[direction];
+  return {source,          c.target, lattice.at(source), target_cell, directions_[direction].dx,
+          directions_[direction].dy};
+}
+
 SweepStatistics BoundarySampler::sweep(CpmState& state, const Hamiltonian& hamiltonian,
                                        double temperature, RandomStream& random) {
   if (synced_version_ != state.version()) rebuild(state);
   SweepStatistics stats;
   const Lattice& lattice = state.lattice();
-  const auto k = static_cast<std::uint32_t>(offsets_.size());
-  const double pairs_per_attempt = static_cast<double>(k) * static_cast<double>(lattice.site_count());
+  const double pairs_per_attempt =
+      static_cast<double>(offsets_.size()) * static_cast<double>(lattice.site_count());
   std::uint64_t remaining = static_cast<std::uint64_t>(lattice.site_count());
-  while (remaining > 0) {
-    if (unlike_pairs_ == 0) break;
-    const double p_effective = static_cast<double>(unlike_pairs_) / pairs_per_attempt;
-    const std::uint64_t skipped = random.geometric(p_effective);
-    if (skipped >= remaining) break;
-    remaining -= skipped + 1;
-    stats.attempts += skipped + 1;
-    // Uniform over unlike pairs, by rejection from (boundary site, direction).
-    SiteIndex target, source;
-    CellId target_cell, source_cell;
-    std::uint32_t direction;
-    do {
-      target = boundary_[random.below(static_cast<std::uint32_t>(boundary_.size()))];
-      direction = random.below(k);
-      source = target + offsets_[direction];
-      source_cell = lattice.at(source);
-      target_cell = lattice.at(target);
-    } while (source_cell == kOutsideLattice || source_cell == target_cell);
-    const CopyAttempt attempt{source,
-                              target,
-                              source_cell,
-                              target_cell,
-                              directions_[direction].dx,
-                              directions_[direction].dy};
+  // ln(1 − p) with p = U/(k·N), the probability that an attempt is effective.
+  auto log_not_effective = [&] {
+    return std::log1p(-static_cast<double>(unlike_pairs_) / pairs_per_attempt);
+  };
+  double log_q = log_not_effective();
+  while (remaining > 0 && unlike_pairs_ > 0) {
+    const Candidate candidate = draw_candidate(random, log_q);
+    if (candidate.skipped >= remaining) break;
+    remaining -= candidate.skipped + 1;
+    stats.attempts += candidate.skipped + 1;
+    const CopyAttempt attempt = resolve(lattice, candidate);
     if (try_copy(state, hamiltonian, temperature, attempt, random, stats)) {
-      after_copy(state, target, target_cell, source_cell);
+      after_copy(state, attempt.target, attempt.target_cell, attempt.source_cell);
+      log_q = log_not_effective();
     }
   }
   stats.attempts += remaining;

@@ -9,13 +9,15 @@
 //
 // Two samplers give the same dynamics in distribution:
 //  * PlainSampler draws all N attempts literally (the reference).
-//  * BoundarySampler keeps the set of sites that have an unlike copy neighbour and the number
-//    U of unlike ordered (target, source) pairs. An attempt is "effective" (different cells)
-//    with probability p = U/(k·N), independently of all other attempts while the
-//    configuration is unchanged, so the number of rejected attempts before the next
-//    effective one is Geometric(p); the effective pair itself is uniform over the unlike pairs
-//    and is drawn by rejection from the boundary set. Time still counts N attempts per MCS.
-//    The equivalence is checked statistically in tests/sampler_equivalence_test.cpp.
+//  * BoundarySampler keeps, per site, the number u(x) of copy neighbours of another cell, and
+//    the sites with u > 0 in one list per value of u; U = Σ u(x) is the number of unlike
+//    ordered (target, source) pairs. An attempt is "effective" (different cells) with
+//    probability p = U/(k·N), independently of all other attempts while the configuration is
+//    unchanged, so the number of rejected attempts before the next effective one is
+//    Geometric(p). The effective pair is uniform over the U unlike pairs: one number
+//    r ∈ [0, U) picks the list (weight u·|list|), the site in it (r / u) and which of its u
+//    unlike neighbours is the source (r mod u). Time still counts N attempts per MCS. The
+//    equivalence is checked statistically in tests/sampler_equivalence_test.cpp.
 #pragma once
 
 #include <cstdint>
@@ -69,19 +71,26 @@ class BoundarySampler final : public MetropolisSampler {
 
   // Number of unlike ordered (target, source) pairs; exposed for tests.
   std::int64_t unlike_pairs() const { return unlike_pairs_; }
-  std::size_t boundary_size() const { return boundary_.size(); }
+  std::size_t boundary_size() const;
 
  private:
   void rebuild(const CpmState& state);
+  struct Candidate {
+    std::uint64_t skipped = 0;  // ineffective attempts before this one
+    SiteIndex target = 0;
+    std::uint32_t which = 0;  // which of the target's unlike neighbours is the source
+  };
+  Candidate draw_candidate(RandomStream& random, double log_not_effective) const;
+  CopyAttempt resolve(const Lattice& lattice, const Candidate& candidate) const;
   void after_copy(const CpmState& state, SiteIndex target, CellId old_cell, CellId new_cell);
   void set_unlike_count(SiteIndex site, int count);
   int count_unlike(const Lattice& lattice, SiteIndex site) const;
 
   std::vector<SiteIndex> offsets_;
   std::vector<Offset> directions_;
-  std::vector<std::uint8_t> unlike_count_;  // per padded index (real sites only)
-  std::vector<SiteIndex> position_;         // index in boundary_, or -1
-  std::vector<SiteIndex> boundary_;         // sites with unlike_count_ > 0
+  std::vector<std::uint8_t> unlike_count_;  // u per padded index (real sites only)
+  std::vector<SiteIndex> position_;         // index of the site in sites_with_[u], or -1
+  std::vector<std::vector<SiteIndex>> sites_with_;  // [u]: the sites with u unlike neighbours
   std::int64_t unlike_pairs_ = 0;
   std::uint64_t synced_version_ = ~std::uint64_t{0};
 };

@@ -35,8 +35,9 @@ Lattice::Lattice(int width, int height, Boundary boundary_x, Boundary boundary_y
 
 void Lattice::build_real_site_map() {
   real_site_.assign(cells_.size(), -1);
-  images_.assign(cells_.size(), {});
+  has_periodic_axis_ = boundary_x_ == Boundary::kPeriodic || boundary_y_ == Boundary::kPeriodic;
   const int padded_height = height_ + 2 * halo_;
+  std::vector<SiteIndex> image_count(has_periodic_axis_ ? cells_.size() : 0, 0);
   for (int py = 0; py < padded_height; ++py) {
     for (int px = 0; px < stride_; ++px) {
       const int x = real_coordinate(px - halo_, width_, boundary_x_);
@@ -45,14 +46,26 @@ void Lattice::build_real_site_map() {
       if (x < 0 || y < 0) continue;
       const SiteIndex real = index(x, y);
       real_site_[padded] = real;
-      if (padded != real) images_[real].push_back(padded);
+      if (padded != real) ++image_count[real];
+    }
+  }
+  if (!has_periodic_axis_) return;
+  image_begin_.assign(cells_.size() + 1, 0);
+  for (std::size_t i = 0; i < cells_.size(); ++i) image_begin_[i + 1] = image_begin_[i] + image_count[i];
+  image_sites_.assign(static_cast<std::size_t>(image_begin_.back()), 0);
+  std::vector<SiteIndex> fill(image_begin_.begin(), image_begin_.end() - 1);
+  for (std::size_t padded = 0; padded < cells_.size(); ++padded) {
+    const SiteIndex real = real_site_[padded];
+    if (real >= 0 && real != static_cast<SiteIndex>(padded)) {
+      image_sites_[fill[real]++] = static_cast<SiteIndex>(padded);
     }
   }
 }
 
 void Lattice::set(SiteIndex i, CellId cell) {
   cells_[i] = cell;
-  for (SiteIndex image : images_[i]) cells_[image] = cell;
+  if (!has_periodic_axis_) return;
+  for (SiteIndex k = image_begin_[i]; k < image_begin_[i + 1]; ++k) cells_[image_sites_[k]] = cell;
 }
 
 std::vector<SiteIndex> Lattice::padded_offsets(const Neighbourhood& stencil) const {

@@ -65,8 +65,11 @@ class Lattice {
   int stride_;
   std::vector<CellId> cells_;
   std::vector<SiteIndex> real_site_;
-  // For real sites whose periodic images live in the halo: their image indices.
-  std::vector<std::vector<SiteIndex>> images_;
+  // Periodic images in the halo, as compressed rows: the images of real site i are
+  // image_sites_[image_begin_[i] .. image_begin_[i + 1]) (empty without periodic axes).
+  std::vector<SiteIndex> image_begin_;
+  std::vector<SiteIndex> image_sites_;
+  bool has_periodic_axis_ = false;
 };
 
 }  // namespace cellmatrix

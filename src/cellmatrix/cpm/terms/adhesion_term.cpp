@@ -18,15 +18,17 @@ double AdhesionTerm::delta_energy(const CopyAttempt& attempt, const CpmState& st
   const KindId* kind_of = state.cells().kind_table();
   const CellId gaining = attempt.source_cell;
   const CellId losing = attempt.target_cell;
-  const KindId gaining_kind = kind_of[gaining];
-  const KindId losing_kind = kind_of[losing];
+  const double* gaining_row = &contact_energy_[kind_of[gaining] * kind_count_];
+  const double* losing_row = &contact_energy_[kind_of[losing] * kind_count_];
+  const CellId* around = lattice.data() + attempt.target;
   double delta = 0.0;
   for (SiteIndex offset : offsets_) {
-    const CellId neighbour = lattice.at(attempt.target + offset);
-    if (neighbour == kOutsideLattice) continue;
+    const CellId neighbour = around[offset];
+    if (neighbour == kOutsideLattice) continue;  // rare: only next to a wall
     const KindId neighbour_kind = kind_of[neighbour];
-    if (neighbour != gaining) delta += contact(gaining_kind, neighbour_kind);
-    if (neighbour != losing) delta -= contact(losing_kind, neighbour_kind);
+    // Branch-free: whether a neighbour belongs to either cell is unpredictable.
+    delta += gaining_row[neighbour_kind] * static_cast<double>(neighbour != gaining) -
+             losing_row[neighbour_kind] * static_cast<double>(neighbour != losing);
   }
   return delta;
 }
