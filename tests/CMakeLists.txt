@@ -1,1 +1,6 @@
-
+# Tests that span several layers (the per-layer unit tests live beside their sources).
+cellmatrix_add_test(cli_test LABEL fast SOURCES cli_test.cpp
+                    LIBS cellmatrix::cellmatrix nlohmann_json::nlohmann_json)
+add_dependencies(cli_test cellmatrix_cli)
+cellmatrix_add_test(sampler_equivalence_test LABEL slow SOURCES sampler_equivalence_test.cpp
+                    LIBS cellmatrix::cellmatrix)

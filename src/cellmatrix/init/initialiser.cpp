@@ -152,6 +152,16 @@ void apply_scatter(const ParamValues& v, CpmState& state, RandomStream& random,
 void apply_eden_disc(const ParamValues& v, CpmState& state, RandomStream& random,
                      const std::string&) {
   const KindId kind = kind_of(v, state);
+  // Optional mixture (e.g. cell sorting): each cell is of `other_kind` with probability
+  // other_fraction.
+  KindId other = kind;
+  const double other_fraction = v.real("other_fraction");
+  if (const std::string name = v.text("other_kind"); !name.empty()) {
+    other = state.cells().find_kind(name);
+    if (other == state.cells().kind_count() || other == kMediumKind) {
+      throw v.error("other_kind", "unknown cell kind '" + name + "' in '" + v.path() + ".other_kind'");
+    }
+  }
   const auto [cx, cy] = centre_of(v, state);
   const std::int64_t count = v.integer("count");
   double radius = v.real("radius");
@@ -177,7 +187,8 @@ void apply_eden_disc(const ParamValues& v, CpmState& state, RandomStream& random
   for (std::int64_t i = 0; i < count; ++i) {
     const auto j = i + random.below(static_cast<std::uint32_t>(disc.size() - i));
     std::swap(disc[i], disc[j]);
-    place_cell(state, {disc[i]}, kind);
+    const bool is_other = other_fraction > 0 && random.uniform() < other_fraction;
+    place_cell(state, {disc[i]}, is_other ? other : kind);
   }
   const std::int64_t rounds = v.integer("rounds");
   for (std::int64_t r = 0; r < rounds; ++r) eden_growth_round(state, cx, cy, radius, random);
@@ -288,7 +299,11 @@ std::vector<InitialiserFactory> build_registry() {
                  {"radius", ParamType::kReal, "sites", 0.0, std::nullopt, "0",
                   "disc radius; 0 = the disc `count` cells of target area fill", {}},
                  {"rounds", ParamType::kInteger, "1", 0.0, std::nullopt, "10",
-                  "Eden growth rounds", {}}}},
+                  "Eden growth rounds", {}},
+                 {"other_kind", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
+                  "optional second kind, for mixtures (cell sorting)", {}},
+                 {"other_fraction", ParamType::kReal, "1", 0.0, 1.0, "0",
+                  "probability that a cell is of other_kind", {}}}},
                apply_eden_disc});
   r.push_back({{"image", "cell ids from a PNG (grey or RGB value = id) or CSV file, all of `kind`",
                 {kind_spec(),
