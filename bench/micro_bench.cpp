@@ -12,8 +12,8 @@ using namespace cellmatrix;
 namespace {
 
 Simulation grown_network() {
-  Simulation s = build_simulation(
-      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/cpm/network_layout.toml"));
+  Simulation s =
+      build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/cpm/network_layout.toml"));
   s.run(200);
   return s;
 }

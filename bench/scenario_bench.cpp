@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeats; ++r) {
     const auto start = std::chrono::steady_clock::now();
     simulation.run(block);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     seconds_per_mcs.push_back(s / block);
   }
   const double per_mcs = median(seconds_per_mcs);

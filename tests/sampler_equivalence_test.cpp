@@ -61,12 +61,12 @@ Observables sample(SamplerKind kind, const Config& config, int replicates, int m
   for (int r = 1; r <= replicates; ++r) {
     CpmState state = initial;
     const Hamiltonian h = make_hamiltonian(state);
-    auto sampler =
-        make_sampler(kind, state.lattice(), Neighbourhood::of_order(config.copy_order));
+    auto sampler = make_sampler(kind, state.lattice(), Neighbourhood::of_order(config.copy_order));
     double accepted = 0;
     for (int m = 0; m < mcs; ++m) {
       RandomStream random(static_cast<std::uint64_t>(r), 1, static_cast<std::uint64_t>(m));
-      accepted += static_cast<double>(sampler->sweep(state, h, config.temperature, random).accepted);
+      accepted +=
+          static_cast<double>(sampler->sweep(state, h, config.temperature, random).accepted);
     }
     out.energy.push_back(h.total_energy(state));
     out.accepted.push_back(accepted);
@@ -99,7 +99,8 @@ double ks_distance(std::vector<double> a, std::vector<double> b) {
     const double x = std::min(a[i], b[j]);
     while (i < a.size() && a[i] <= x) ++i;
     while (j < b.size() && b[j] <= x) ++j;
-    d = std::max(d, std::abs(static_cast<double>(i) / a.size() - static_cast<double>(j) / b.size()));
+    d = std::max(d,
+                 std::abs(static_cast<double>(i) / a.size() - static_cast<double>(j) / b.size()));
   }
   return d;
 }
@@ -110,15 +111,28 @@ constexpr double kZLimit = 4.5;
 
 void expect_same_distribution(const Observables& a, const Observables& b) {
   const double ks_limit = 2.23 * std::sqrt(2.0 / kReplicates);
-  const std::vector<std::pair<const char*, std::function<const std::vector<double>&(const Observables&)>>>
-      observables = {{"energy", [](const Observables& o) -> const auto& { return o.energy; }},
-                     {"accepted", [](const Observables& o) -> const auto& { return o.accepted; }},
-                     {"area", [](const Observables& o) -> const auto& { return o.area; }},
-                     {"centroid_x", [](const Observables& o) -> const auto& { return o.centroid_x; }}};
-  for (const auto& [name, get] : observables) {
-    EXPECT_LT(std::abs(welch_z(get(a), get(b))), kZLimit) << name;
-    EXPECT_LT(ks_distance(get(a), get(b)), ks_limit) << name;
+  const std::vector<
+      std::pair<const char*, std::function<const std::vector<double>&(const Observables&)>>>
+      observables = {{"energy", [](const Observables& o) -> const auto& {return o.energy;
+}
+}  // namespace
+, {"accepted", [](const Observables& o) -> const auto& {return o.accepted;
+}  // namespace cellmatrix
+}
+, {"area", [](const Observables& o) -> const auto& {return o.area;
+}
+}
+, {
+  "centroid_x", [](const Observables& o) -> const auto& {
+    return o.centroid_x;
   }
+}
+}
+;
+for (const auto& [name, get] : observables) {
+  EXPECT_LT(std::abs(welch_z(get(a), get(b))), kZLimit) << name;
+  EXPECT_LT(ks_distance(get(a), get(b)), ks_limit) << name;
+}
 }
 
 TEST(SamplerEquivalence, MooreCopiesWithWalls) {

@@ -1,6 +1,5 @@
 // cellmatrix — command-line interface: run | validate | describe.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 
 #include "commands.hpp"
@@ -17,7 +16,8 @@ int main(int argc, char** argv) {
   run_app->add_option("scenario", run.scenario, "scenario TOML file");
   run_app->add_option("--set", run.overrides, "override a scenario key: KEY=VALUE")
       ->type_name("KEY=VALUE");
-  auto* seed_option = run_app->add_option("--seed", seed, "random seed (overrides simulation.seed)");
+  auto* seed_option =
+      run_app->add_option("--seed", seed, "random seed (overrides simulation.seed)");
   auto* mcs_option = run_app->add_option("--mcs", mcs, "MCS to run (overrides simulation.mcs)")
                          ->check(CLI::NonNegativeNumber);
   run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");

@@ -127,7 +127,8 @@ int run_command(const RunOptions& options) {
     add_observers(*simulation, *scenario, out);
     if (!options.quiet) {
       std::string phases;
-      for (const std::string& p : simulation->phase_names()) phases += (phases.empty() ? "" : " → ") + p;
+      for (const std::string& p : simulation->phase_names())
+        phases += (phases.empty() ? "" : " → ") + p;
       std::fprintf(stderr, "cellmatrix %s: %lld MCS on %d×%d, %u cells, seed %llu\nphases: %s\n",
                    CELLMATRIX_VERSION, static_cast<long long>(scenario->mcs()),
                    simulation->state().lattice().width(), simulation->state().lattice().height(),
@@ -143,8 +144,9 @@ int run_command(const RunOptions& options) {
     simulation->finish();
     const double run_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
-    write_file_atomically(out / "summary.json",
-                          summary(*simulation, *scenario, setup_seconds, run_seconds).dump(2) + "\n");
+    write_file_atomically(
+        out / "summary.json",
+        summary(*simulation, *scenario, setup_seconds, run_seconds).dump(2) + "\n");
     std::printf("outputs: %s\n", out.string().c_str());
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.located_message().c_str());

@@ -40,7 +40,9 @@ void CellTableObserver::observe(const Observation& observation) {
   writer_.flush();
 }
 
-void CellTableObserver::finish() { writer_.finalize(); }
+void CellTableObserver::finish() {
+  writer_.finalize();
+}
 
 FrameObserver::FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um)
     : directory_(std::move(directory)), style_(style), spacing_um_(spacing_um) {
@@ -51,12 +53,9 @@ void FrameObserver::observe(const Observation& observation) {
   const Lattice& lattice = observation.state.lattice();
   const std::vector<CellId> cells = lattice.snapshot();
   const CellRegistry& registry = observation.state.cells();
-  FrameInput input{lattice.width(),
-                   lattice.height(),
-                   cells,
-                   {registry.kind_table(), registry.cell_count()},
-                   spacing_um_,
-                   observation.mcs};
+  FrameInput input{lattice.width(), lattice.height(),
+                   cells,           {registry.kind_table(), registry.cell_count()},
+                   spacing_um_,     observation.mcs};
   write_png_atomically(directory_ / mcs_file_name(observation.mcs, "png"),
                        render_frame(input, style_));
 }
@@ -70,7 +69,8 @@ void LatticeVtiObserver::observe(const Observation& observation) {
   const Lattice& lattice = observation.state.lattice();
   const std::vector<CellId> cells = lattice.snapshot();
   std::vector<std::uint32_t> kinds(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i) kinds[i] = observation.state.cells().kind(cells[i]);
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    kinds[i] = observation.state.cells().kind(cells[i]);
   write_vti_atomically(directory_ / mcs_file_name(observation.mcs, "vti"), lattice.width(),
                        lattice.height(), spacing_um_,
                        {VtiField{"cell_id", std::span<const std::uint32_t>(cells)},

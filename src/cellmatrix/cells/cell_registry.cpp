@@ -32,8 +32,7 @@ CellId CellRegistry::add_cell(KindId kind) {
 }
 
 // The image of `coordinate` (mod period) nearest to the current mean sum/area.
-int CellRegistry::unwrapped(int coordinate, std::int64_t sum, std::int64_t area,
-                            int period) const {
+int CellRegistry::unwrapped(int coordinate, std::int64_t sum, std::int64_t area, int period) const {
   if (period == 0 || area == 0) return coordinate;
   const double mean = static_cast<double>(sum) / static_cast<double>(area);
   const double shift = std::round((mean - coordinate) / period);
@@ -71,7 +70,9 @@ void CellRegistry::reset_moments() {
   for (CellMoments& m : moments_) m = CellMoments{};
 }
 
-CellShape CellRegistry::shape(CellId c) const { return shape_from_moments(moments_[c]); }
+CellShape CellRegistry::shape(CellId c) const {
+  return shape_from_moments(moments_[c]);
+}
 
 CellShape shape_from_moments(const CellMoments& m) {
   CellShape s;

@@ -38,10 +38,10 @@ struct CellMoments {
 struct CellShape {
   double centroid_x = 0.0;  // site coordinates (x of site (x, y)), unwrapped
   double centroid_y = 0.0;
-  double length = 0.0;           // l = 4·sqrt(e₂/a), e₂ the largest eigenvalue of I
-  double eccentricity = 0.0;     // sqrt(1 − (e₁/e₂)²), thesis Methods §2.4.4
+  double length = 0.0;             // l = 4·sqrt(e₂/a), e₂ the largest eigenvalue of I
+  double eccentricity = 0.0;       // sqrt(1 − (e₁/e₂)²), thesis Methods §2.4.4
   double eccentricity_axes = 0.0;  // sqrt(1 − e₁/e₂) = sqrt(1 − b²/a²), figure captions
-  double orientation_deg = 0.0;  // long axis, counter-clockwise from +x, in [0, 180)
+  double orientation_deg = 0.0;    // long axis, counter-clockwise from +x, in [0, 180)
 };
 
 class CellRegistry {

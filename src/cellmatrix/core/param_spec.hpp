@@ -25,7 +25,7 @@ enum class ParamType {
 struct ParamSpec {
   std::string key;
   ParamType type = ParamType::kReal;
-  std::string unit;  // "1" for dimensionless; "sites", "µm", "Pa", "MCS", ...
+  std::string unit;           // "1" for dimensionless; "sites", "µm", "Pa", "MCS", ...
   std::optional<double> min;  // inclusive bounds, checked on every number (also array items)
   std::optional<double> max;
   std::string default_toml;  // default as a TOML value literal ("1.0", "\"moore\"", "[0, 0]");
@@ -37,7 +37,7 @@ struct ParamSpec {
 // What a `type = "..."` selects: one factory in one registry, with its parameters.
 struct ObjectSpec {
   std::string type;
-  std::string doc;       // one line: what it is, with the thesis equation
+  std::string doc;  // one line: what it is, with the thesis equation
   std::vector<ParamSpec> params;
 };
 

@@ -4,13 +4,13 @@
 // Factories use file()/line_of() to report semantic errors (e.g. an unknown kind name).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "cellmatrix/core/error.hpp"
 

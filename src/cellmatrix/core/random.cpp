@@ -114,8 +114,8 @@ std::uint64_t RandomStream::geometric_with_log(double log_not_success) {
 
 std::uint64_t RandomStream::below_wide(std::uint64_t n) {
   // Rejection from the largest multiple of n below 2⁶⁴.
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t x;
   do {
     x = next_u64();

@@ -6,11 +6,13 @@
 namespace cellmatrix {
 
 enum class StreamId : std::uint32_t {
-  kMetropolis = 1,     // copy attempts; substream = MCS
-  kInitialiser = 2,    // initial configuration; substream = initialiser index
+  kMetropolis = 1,   // copy attempts; substream = MCS
+  kInitialiser = 2,  // initial configuration; substream = initialiser index
   kStatisticalTest = 99,
 };
 
-inline constexpr std::uint32_t stream_number(StreamId id) { return static_cast<std::uint32_t>(id); }
+inline constexpr std::uint32_t stream_number(StreamId id) {
+  return static_cast<std::uint32_t>(id);
+}
 
 }  // namespace cellmatrix

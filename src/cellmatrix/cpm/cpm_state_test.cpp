@@ -60,7 +60,9 @@ TEST(CpmState, PeriodicGeometryEqualsRecount) {
     sampler.sweep(state, h, 4.0, random);
   }
   const auto counted = count_moments(state.lattice(), state.cells(), Neighbourhood::of_order(2));
-  auto wrapped = [](double v, double period) { return std::fmod(std::fmod(v, period) + period, period); };
+  auto wrapped = [](double v, double period) {
+    return std::fmod(std::fmod(v, period) + period, period);
+  };
   for (CellId c = 1; c < state.cells().cell_count(); ++c) {
     const CellMoments& m = state.cells().moments(c);
     EXPECT_EQ(m.area, counted[c].area);

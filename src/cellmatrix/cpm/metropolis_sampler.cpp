@@ -43,7 +43,8 @@ SweepStatistics& SweepStatistics::operator+=(const SweepStatistics& o) {
 }
 
 PlainSampler::PlainSampler(const Lattice& lattice, const Neighbourhood& copy_stencil)
-    : offsets_(lattice.padded_offsets(copy_stencil)), directions_(checked_directions(copy_stencil)) {}
+    : offsets_(lattice.padded_offsets(copy_stencil)),
+      directions_(checked_directions(copy_stencil)) {}
 
 SweepStatistics PlainSampler::sweep(CpmState& state, const Hamiltonian& hamiltonian,
                                     double temperature, RandomStream& random) {
@@ -187,7 +188,11 @@ CopyAttempt BoundarySampler::resolve(const Lattice& lattice, const Candidate& c)
     }
   }
   const SiteIndex source = c.target + offsets_[direction];
-  return {source,          c.target, lattice.at(source), target_cell, directions_[direction].dx,
+  return {source,
+          c.target,
+          lattice.at(source),
+          target_cell,
+          directions_[direction].dx,
           directions_[direction].dy};
 }
 

@@ -46,8 +46,8 @@ class MetropolisSampler {
   virtual ~MetropolisSampler() = default;
   virtual std::string_view name() const = 0;
   // One MCS at temperature T.
-  virtual SweepStatistics sweep(CpmState& state, const Hamiltonian& hamiltonian,
-                                double temperature, RandomStream& random) = 0;
+  virtual SweepStatistics sweep(CpmState& state, const Hamiltonian& hamiltonian, double temperature,
+                                RandomStream& random) = 0;
 };
 
 class PlainSampler final : public MetropolisSampler {
@@ -88,8 +88,8 @@ class BoundarySampler final : public MetropolisSampler {
 
   std::vector<SiteIndex> offsets_;
   std::vector<Offset> directions_;
-  std::vector<std::uint8_t> unlike_count_;  // u per padded index (real sites only)
-  std::vector<SiteIndex> position_;         // index of the site in sites_with_[u], or -1
+  std::vector<std::uint8_t> unlike_count_;          // u per padded index (real sites only)
+  std::vector<SiteIndex> position_;                 // index of the site in sites_with_[u], or -1
   std::vector<std::vector<SiteIndex>> sites_with_;  // [u]: the sites with u unlike neighbours
   std::int64_t unlike_pairs_ = 0;
   std::uint64_t synced_version_ = ~std::uint64_t{0};

@@ -50,8 +50,14 @@ ParamSpec kind_spec() {
   return {"kind", ParamType::kString, "", std::nullopt, std::nullopt, "", "cell kind name", {}};
 }
 ParamSpec center_spec() {
-  return {"center", ParamType::kRealArray, "sites", -1.0, std::nullopt, "[-1, -1]",
-          "centre [x, y]; [-1, -1] = lattice centre", {}};
+  return {"center",
+          ParamType::kRealArray,
+          "sites",
+          -1.0,
+          std::nullopt,
+          "[-1, -1]",
+          "centre [x, y]; [-1, -1] = lattice centre",
+          {}};
 }
 
 void apply_disc(const ParamValues& v, CpmState& state, RandomStream&, const std::string&) {
@@ -88,7 +94,8 @@ Region region_of(const ParamValues& v, const CpmState& state) {
     return {m, m, w - m, h - m};
   }
   if (r.size() != 4 || r[0] >= r[2] || r[1] >= r[3] || r[2] > w || r[3] > h) {
-    throw v.error("region", "'" + v.path() + ".region' must be [x0, y0, x1, y1] inside the lattice");
+    throw v.error("region",
+                  "'" + v.path() + ".region' must be [x0, y0, x1, y1] inside the lattice");
   }
   return {static_cast<int>(r[0]), static_cast<int>(r[1]), static_cast<int>(r[2]),
           static_cast<int>(r[3])};
@@ -159,7 +166,8 @@ void apply_eden_disc(const ParamValues& v, CpmState& state, RandomStream& random
   if (const std::string name = v.text("other_kind"); !name.empty()) {
     other = state.cells().find_kind(name);
     if (other == state.cells().kind_count() || other == kMediumKind) {
-      throw v.error("other_kind", "unknown cell kind '" + name + "' in '" + v.path() + ".other_kind'");
+      throw v.error("other_kind",
+                    "unknown cell kind '" + name + "' in '" + v.path() + ".other_kind'");
     }
   }
   const auto [cx, cy] = centre_of(v, state);
@@ -223,7 +231,8 @@ std::vector<CellId> read_csv_ids(const std::filesystem::path& path, int& width, 
   width = rows.empty() ? 0 : static_cast<int>(rows.front().size());
   std::vector<CellId> ids;
   // The file's first line is the top row of the lattice (as an image is read).
-  for (auto it = rows.rbegin(); it != rows.rend(); ++it) ids.insert(ids.end(), it->begin(), it->end());
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it)
+    ids.insert(ids.end(), it->begin(), it->end());
   return ids;
 }
 
@@ -264,59 +273,135 @@ void apply_image(const ParamValues& v, CpmState& state, RandomStream&,
 }
 
 std::vector<InitialiserFactory> build_registry() {
-  const ParamSpec area_spec{"area", ParamType::kInteger, "sites", 1.0, std::nullopt, "1",
-                            "cell area at placement (1 = one-pixel seed)", {}};
+  const ParamSpec area_spec{"area",
+                            ParamType::kInteger,
+                            "sites",
+                            1.0,
+                            std::nullopt,
+                            "1",
+                            "cell area at placement (1 = one-pixel seed)",
+                            {}};
   std::vector<InitialiserFactory> r;
-  r.push_back({{"disc", "one cell of `area` sites around `center` (ch. 4: 317 sites)",
+  r.push_back({{"disc",
+                "one cell of `area` sites around `center` (ch. 4: 317 sites)",
                 {kind_spec(), center_spec(), area_spec}},
                apply_disc});
-  r.push_back({{"pair", "two cells `distance` sites apart along `angle_deg` (ch. 2: 14, ch. 3: 8)",
-                {kind_spec(), center_spec(), area_spec,
-                 {"distance", ParamType::kReal, "sites", 0.0, std::nullopt, "14",
-                  "centre-to-centre distance", {}},
-                 {"angle_deg", ParamType::kReal, "degrees", -360.0, 360.0, "0",
-                  "direction of the line through both cells, from +x", {}}}},
-               apply_pair});
-  r.push_back(
-      {{"scatter", "cells scattered uniformly, by count or by density (ch. 2 network, ch. 3)",
-        {kind_spec(),
-         {"count", ParamType::kInteger, "cells", 0.0, std::nullopt, "0",
-          "exact number of cells (non-touching seeds); 0 = use density", {}},
-         {"density", ParamType::kReal, "1", 0.0, 1.0, "0",
-          "area fraction at target area: each site is seeded with probability density/A", {}},
-         {"seed_area", ParamType::kInteger, "sites", 1.0, std::nullopt, "1",
-          "sites per seed (1 = one-pixel cells)", {}},
-         {"margin", ParamType::kInteger, "sites", 0.0, std::nullopt, "1",
-          "keep seeds this far from the lattice edge (when no region is given)", {}},
-         {"region", ParamType::kRealArray, "sites", 0.0, std::nullopt, "[]",
-          "[x0, y0, x1, y1], half-open; empty = whole lattice minus margin", {}}}},
-       apply_scatter});
-  r.push_back({{"eden_disc",
-                "`count` one-site cells in a disc, then `rounds` of Eden growth (ch. 6)",
-                {kind_spec(), center_spec(),
-                 {"count", ParamType::kInteger, "cells", 1.0, std::nullopt, "", "number of cells",
-                  {}},
-                 {"radius", ParamType::kReal, "sites", 0.0, std::nullopt, "0",
-                  "disc radius; 0 = the disc `count` cells of target area fill", {}},
-                 {"rounds", ParamType::kInteger, "1", 0.0, std::nullopt, "10",
-                  "Eden growth rounds", {}},
-                 {"other_kind", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
-                  "optional second kind, for mixtures (cell sorting)", {}},
-                 {"other_fraction", ParamType::kReal, "1", 0.0, 1.0, "0",
-                  "probability that a cell is of other_kind", {}}}},
-               apply_eden_disc});
-  r.push_back({{"image", "cell ids from a PNG (grey or RGB value = id) or CSV file, all of `kind`",
+  r.push_back({{"pair",
+                "two cells `distance` sites apart along `angle_deg` (ch. 2: 14, ch. 3: 8)",
                 {kind_spec(),
-                 {"file", ParamType::kString, "", std::nullopt, std::nullopt, "",
-                  "path, relative to the scenario file", {}}}},
+                 center_spec(),
+                 area_spec,
+                 {"distance",
+                  ParamType::kReal,
+                  "sites",
+                  0.0,
+                  std::nullopt,
+                  "14",
+                  "centre-to-centre distance",
+                  {}},
+                 {"angle_deg",
+                  ParamType::kReal,
+                  "degrees",
+                  -360.0,
+                  360.0,
+                  "0",
+                  "direction of the line through both cells, from +x",
+                  {}}}},
+               apply_pair});
+  r.push_back({{"scatter",
+                "cells scattered uniformly, by count or by density (ch. 2 network, ch. 3)",
+                {kind_spec(),
+                 {"count",
+                  ParamType::kInteger,
+                  "cells",
+                  0.0,
+                  std::nullopt,
+                  "0",
+                  "exact number of cells (non-touching seeds); 0 = use density",
+                  {}},
+                 {"density",
+                  ParamType::kReal,
+                  "1",
+                  0.0,
+                  1.0,
+                  "0",
+                  "area fraction at target area: each site is seeded with probability density/A",
+                  {}},
+                 {"seed_area",
+                  ParamType::kInteger,
+                  "sites",
+                  1.0,
+                  std::nullopt,
+                  "1",
+                  "sites per seed (1 = one-pixel cells)",
+                  {}},
+                 {"margin",
+                  ParamType::kInteger,
+                  "sites",
+                  0.0,
+                  std::nullopt,
+                  "1",
+                  "keep seeds this far from the lattice edge (when no region is given)",
+                  {}},
+                 {"region",
+                  ParamType::kRealArray,
+                  "sites",
+                  0.0,
+                  std::nullopt,
+                  "[]",
+                  "[x0, y0, x1, y1], half-open; empty = whole lattice minus margin",
+                  {}}}},
+               apply_scatter});
+  r.push_back(
+      {{"eden_disc",
+        "`count` one-site cells in a disc, then `rounds` of Eden growth (ch. 6)",
+        {kind_spec(),
+         center_spec(),
+         {"count", ParamType::kInteger, "cells", 1.0, std::nullopt, "", "number of cells", {}},
+         {"radius",
+          ParamType::kReal,
+          "sites",
+          0.0,
+          std::nullopt,
+          "0",
+          "disc radius; 0 = the disc `count` cells of target area fill",
+          {}},
+         {"rounds", ParamType::kInteger, "1", 0.0, std::nullopt, "10", "Eden growth rounds", {}},
+         {"other_kind",
+          ParamType::kString,
+          "",
+          std::nullopt,
+          std::nullopt,
+          "\"\"",
+          "optional second kind, for mixtures (cell sorting)",
+          {}},
+         {"other_fraction",
+          ParamType::kReal,
+          "1",
+          0.0,
+          1.0,
+          "0",
+          "probability that a cell is of other_kind",
+          {}}}},
+       apply_eden_disc});
+  r.push_back({{"image",
+                "cell ids from a PNG (grey or RGB value = id) or CSV file, all of `kind`",
+                {kind_spec(),
+                 {"file",
+                  ParamType::kString,
+                  "",
+                  std::nullopt,
+                  std::nullopt,
+                  "",
+                  "path, relative to the scenario file",
+                  {}}}},
                apply_image});
   return r;
 }
 
 }  // namespace
 
-std::vector<SiteIndex> nearest_medium_sites(const CpmState& state, double cx, double cy,
-                                            int area) {
+std::vector<SiteIndex> nearest_medium_sites(const CpmState& state, double cx, double cy, int area) {
   const Lattice& lattice = state.lattice();
   const int reach = static_cast<int>(std::ceil(std::sqrt(area / std::numbers::pi) * 2 + 2));
   struct Candidate {
@@ -344,8 +429,7 @@ std::vector<SiteIndex> nearest_medium_sites(const CpmState& state, double cx, do
   return sites;
 }
 
-int eden_growth_round(CpmState& state, double cx, double cy, double radius,
-                      RandomStream& random) {
+int eden_growth_round(CpmState& state, double cx, double cy, double radius, RandomStream& random) {
   const Lattice& lattice = state.lattice();
   const auto von_neumann = Neighbourhood::of_order(1).offsets();
   std::vector<std::pair<SiteIndex, CellId>> growth;

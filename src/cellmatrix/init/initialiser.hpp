@@ -33,8 +33,7 @@ const InitialiserFactory* find_initialiser(const std::string& type);
 
 // Geometry helpers, exposed for tests.
 // The `area` real sites nearest to (cx, cy) that are medium, nearest first (ties by angle).
-std::vector<SiteIndex> nearest_medium_sites(const CpmState& state, double cx, double cy,
-                                            int area);
+std::vector<SiteIndex> nearest_medium_sites(const CpmState& state, double cx, double cy, int area);
 // One Eden round inside a disc: every medium site in the disc with a von Neumann cell
 // neighbour joins one of those neighbours, chosen uniformly (synchronous update).
 int eden_growth_round(CpmState& state, double cx, double cy, double radius, RandomStream& random);

@@ -51,7 +51,8 @@ void Lattice::build_real_site_map() {
   }
   if (!has_periodic_axis_) return;
   image_begin_.assign(cells_.size() + 1, 0);
-  for (std::size_t i = 0; i < cells_.size(); ++i) image_begin_[i + 1] = image_begin_[i] + image_count[i];
+  for (std::size_t i = 0; i < cells_.size(); ++i)
+    image_begin_[i + 1] = image_begin_[i] + image_count[i];
   image_sites_.assign(static_cast<std::size_t>(image_begin_.back()), 0);
   std::vector<SiteIndex> fill(image_begin_.begin(), image_begin_.end() - 1);
   for (std::size_t padded = 0; padded < cells_.size(); ++padded) {

@@ -18,30 +18,44 @@ constexpr int kLatticeHalo = 10;
 
 ParamSpec real(std::string key, std::string unit, std::optional<double> min,
                std::optional<double> max, std::string def, std::string doc) {
-  return {std::move(key), ParamType::kReal, std::move(unit), min, max, std::move(def),
-          std::move(doc), {}};
+  return {std::move(key),
+          ParamType::kReal,
+          std::move(unit),
+          min,
+          max,
+          std::move(def),
+          std::move(doc),
+          {}};
 }
 ParamSpec integer(std::string key, std::string unit, std::optional<double> min,
                   std::optional<double> max, std::string def, std::string doc) {
-  return {std::move(key), ParamType::kInteger, std::move(unit), min, max, std::move(def),
-          std::move(doc), {}};
+  return {std::move(key),
+          ParamType::kInteger,
+          std::move(unit),
+          min,
+          max,
+          std::move(def),
+          std::move(doc),
+          {}};
 }
 ParamSpec choice(std::string key, std::vector<std::string> choices, std::string def,
                  std::string doc) {
-  return {std::move(key), ParamType::kChoice, "", std::nullopt, std::nullopt,
-          "\"" + def + "\"", std::move(doc), std::move(choices)};
+  return {std::move(key), ParamType::kChoice, "", std::nullopt, std::nullopt, "\"" + def + "\"",
+          std::move(doc), std::move(choices)};
 }
 
 const std::map<std::string, ObjectSpec>& sections() {
   static const std::map<std::string, ObjectSpec> specs = {
       {"simulation",
-       {"simulation", "run length, seed and sampler",
+       {"simulation",
+        "run length, seed and sampler",
         {integer("seed", "1", 0, std::nullopt, "1", "random seed (every stream derives from it)"),
          integer("mcs", "MCS", 0, std::nullopt, "1000", "Monte Carlo steps to run"),
          choice("sampler", {"boundary", "plain"}, "boundary",
                 "Metropolis sampler: boundary (fast, same dynamics) or plain (reference)")}}},
       {"lattice",
-       {"lattice", "the 2D square lattice",
+       {"lattice",
+        "the 2D square lattice",
         {integer("width", "sites", 3, 46000, "", "sites along x"),
          integer("height", "sites", 3, 46000, "", "sites along y"),
          real("spacing", "µm", 1e-6, std::nullopt, "2.5",
@@ -49,7 +63,8 @@ const std::map<std::string, ObjectSpec>& sections() {
          choice("boundary_x", {"wall", "periodic"}, "wall", "boundary along x"),
          choice("boundary_y", {"wall", "periodic"}, "wall", "boundary along y")}}},
       {"cpm",
-       {"cpm", "Metropolis dynamics (thesis §1.2.1, eq. 2.2)",
+       {"cpm",
+        "Metropolis dynamics (thesis §1.2.1, eq. 2.2)",
         {real("temperature", "energy", 0, std::nullopt, "1",
               "cellular temperature T (ch. 2–3: 1, ch. 4: 2, ch. 6: 50)"),
          integer("copy_neighbourhood", "1", 1, 10, "2",
@@ -59,7 +74,8 @@ const std::map<std::string, ObjectSpec>& sections() {
          integer("frozen_border", "sites", 0, std::nullopt, "0",
                  "sites next to a wall that never change (original code: 1)")}}},
       {"output",
-       {"output", "what the run folder receives",
+       {"output",
+        "what the run folder receives",
         {integer("cells_every", "MCS", 0, std::nullopt, "10",
                  "cells.csv sampling interval (0 = never; MCS 0 and the last MCS always)"),
          integer("frame_every", "MCS", 0, std::nullopt, "100", "PNG frame interval (0 = none)"),
@@ -81,10 +97,13 @@ const ObjectSpec& kind_spec() {
   return spec;
 }
 
-const std::vector<std::string> kTopLevel = {"simulation", "lattice", "cpm",   "kinds",
+const std::vector<std::string> kTopLevel = {"simulation", "lattice", "cpm",    "kinds",
                                             "energy",     "init",    "output", "provenance"};
 
+// Values given with --set come from a one-line snippet: they have no meaningful line.
 int line_of(const toml::node& node) {
+  const auto& path = node.source().path;
+  if (path && *path == kOverrideFile) return 0;
   return node.source().begin.line > 0 ? static_cast<int>(node.source().begin.line) : 0;
 }
 std::string file_of(const toml::node& node, const std::string& file) {
@@ -107,11 +126,11 @@ ParamValues validate_section(const toml::table& root, const std::string& key,
                              const std::string& file) {
   if (const toml::node* node = root.get(key)) {
     if (const toml::table* table = node->as_table()) {
-      return validate_object(*table, sections().at(key), file, key);
+      return validate_object(*table, sections().at(key), file, key, {});
     }
     section_table(root, key, file);  // throws the type error
   }
-  return validate_object(toml::table{}, sections().at(key), file, key);
+  return validate_object(toml::table{}, sections().at(key), file, key, {});
 }
 
 const toml::array* array_of_tables(const toml::table& root, const std::string& key,
@@ -155,6 +174,13 @@ Scenario validate_root(const toml::table& root, const std::string& file,
     if (auto near = closest_match(name, kTopLevel)) message += " (did you mean '" + *near + "'?)";
     throw InputError(file_of(node, file), line_of(node), name, message);
   }
+  // Typos first: unknown keys and bad values anywhere in the fixed sections are reported before
+  // a missing required key, which is often only a consequence of the typo.
+  for (const char* section : {"simulation", "lattice", "cpm", "output"}) {
+    if (const toml::node* node = root.get(section); node && node->is_table()) {
+      check_keys_and_values(*node->as_table(), sections().at(section), file, section, {});
+    }
+  }
   Scenario s{file,
              directory,
              validate_section(root, "simulation", file),
@@ -170,8 +196,8 @@ Scenario validate_root(const toml::table& root, const std::string& file,
       s.kinds.push_back(validate_object(*(*kinds)[i].as_table(), kind_spec(), file, path, {}));
       const std::string name = s.kinds.back().text("name");
       if (name == "medium" || name.empty() || name.find(':') != std::string::npos) {
-        throw s.kinds.back().error("name", "kind name '" + name +
-                                               "' is reserved or invalid (no ':' allowed)");
+        throw s.kinds.back().error(
+            "name", "kind name '" + name + "' is reserved or invalid (no ':' allowed)");
       }
       for (std::size_t j = 0; j + 1 < s.kinds.size(); ++j) {
         if (s.kinds[j].text("name") == name) {
@@ -193,10 +219,12 @@ Scenario validate_root(const toml::table& root, const std::string& file,
       const std::string path = "energy." + name;
       const toml::table* term = node.as_table();
       if (term == nullptr) {
-        throw InputError(file_of(node, file), line_of(node), path, "'" + path + "' must be a table");
+        throw InputError(file_of(node, file), line_of(node), path,
+                         "'" + path + "' must be a table");
       }
       const std::string type = type_of(*term, path, name, file, term_types);
-      s.energy.push_back({name, type, validate_object(*term, find_energy_term(type)->spec, file, path)});
+      s.energy.push_back(
+          {name, type, validate_object(*term, find_energy_term(type)->spec, file, path)});
     }
   }
   std::vector<std::string> init_types;
@@ -206,8 +234,8 @@ Scenario validate_root(const toml::table& root, const std::string& file,
       const std::string path = "init." + std::to_string(i);
       const toml::table& table = *(*inits)[i].as_table();
       const std::string type = type_of(table, path, "", file, init_types);
-      s.init.push_back(
-          {std::to_string(i), type, validate_object(table, find_initialiser(type)->spec, file, path)});
+      s.init.push_back({std::to_string(i), type,
+                        validate_object(table, find_initialiser(type)->spec, file, path)});
     }
   }
   return s;
@@ -230,7 +258,9 @@ const ObjectSpec& section_spec(const std::string& section) {
   return sections().at(section);
 }
 
-std::vector<std::string> section_names() { return {"simulation", "lattice", "cpm", "kinds", "output"}; }
+std::vector<std::string> section_names() {
+  return {"simulation", "lattice", "cpm", "kinds", "output"};
+}
 
 Scenario load_scenario(const std::string& path, const ScenarioOptions& options) {
   const std::string directory = std::filesystem::path(path).parent_path().string();
@@ -305,7 +335,8 @@ Simulation build_simulation(const Scenario& s) {
 
   Hamiltonian hamiltonian;
   for (const NamedObject& e : s.energy) {
-    hamiltonian.add_term(find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells()}));
+    hamiltonian.add_term(
+        find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells()}));
   }
   const std::string connectivity = s.cpm.text("connectivity");
   if (connectivity != "none") {
@@ -326,9 +357,9 @@ Simulation build_simulation(const Scenario& s) {
   Simulation simulation(std::move(state), std::move(hamiltonian), s.seed());
   const SamplerKind sampler =
       s.simulation.text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
-  simulation.add_phase(std::make_unique<CpmSweep>(
-      make_sampler(sampler, simulation.state().lattice(), copy_stencil),
-      s.cpm.real("temperature")));
+  simulation.add_phase(
+      std::make_unique<CpmSweep>(make_sampler(sampler, simulation.state().lattice(), copy_stencil),
+                                 s.cpm.real("temperature")));
   return simulation;
 }
 

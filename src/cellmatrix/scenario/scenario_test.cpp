@@ -97,8 +97,7 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
                "unknown type 'adhesionn' in 'energy.x' (did you mean 'adhesion'?)", 5);
   expect_error("[latice]\nwidth = 10\n", "unknown section 'latice' (did you mean 'lattice'?)", 1);
   expect_error("[lattice]\nwidth = 10\n", "missing required key 'lattice.height'", 1);
-  expect_error("[lattice]\nwidth = 10\nheight = 10\n[cpm]\ntemperature = -1\n",
-               "out of range", 5);
+  expect_error("[lattice]\nwidth = 10\nheight = 10\n[cpm]\ntemperature = -1\n", "out of range", 5);
   expect_error(
       "[lattice]\nwidth = 10\nheight = 10\n[[kinds]]\nname = \"a\"\n[energy.area]\n"
       "type = \"area_absolute\"\nlambda = { b = 1 }\n",

@@ -448,9 +448,9 @@ toml::table load_toml_file(const std::string& path) {
   }
 }
 
-ParamValues validate_object(const toml::table& table, const ObjectSpec& spec,
-                            const std::string& file, const std::string& path,
-                            const std::vector<std::string>& ignored_keys) {
+void check_keys_and_values(const toml::table& table, const ObjectSpec& spec,
+                           const std::string& file, const std::string& path,
+                           const std::vector<std::string>& ignored_keys) {
   std::map<std::string_view, const ParamSpec*> params;
   std::vector<std::string> spec_keys;
   for (const ParamSpec& param : spec.params) {
@@ -480,7 +480,12 @@ ParamValues validate_object(const toml::table& table, const ObjectSpec& spec,
     }
     throw error_at(*value, file, name, message);
   }
+}
 
+ParamValues validate_object(const toml::table& table, const ObjectSpec& spec,
+                            const std::string& file, const std::string& path,
+                            const std::vector<std::string>& ignored_keys) {
+  check_keys_and_values(table, spec, file, path, ignored_keys);
   for (const ParamSpec& param : spec.params) {
     if (param.default_toml.empty() && !table.contains(param.key)) {
       const std::string name = join_key(path, param.key);

@@ -30,6 +30,13 @@ toml::table load_toml_file(const std::string& path);
 // against `spec`: unknown keys (keys in `ignored_keys` are allowed and kept as they are),
 // types, bounds and required keys; then fills in the defaults of absent optional keys.
 // Throws InputError for the first problem in file order.
+// The first half of validate_object: unknown keys, types and bounds, but not missing keys.
+// A scenario runs it over every section first, so that a typo is reported before a missing
+// key of another section.
+void check_keys_and_values(const toml::table& table, const ObjectSpec& spec,
+                           const std::string& file, const std::string& path,
+                           const std::vector<std::string>& ignored_keys = {"type"});
+
 ParamValues validate_object(const toml::table& table, const ObjectSpec& spec,
                             const std::string& file, const std::string& path,
                             const std::vector<std::string>& ignored_keys = {"type"});

@@ -47,8 +47,8 @@ struct CompressionLaw {
 
 struct CellMatrixAdhesionLaw {
   static constexpr std::string_view kName = "cell_matrix_adhesion";
-  std::vector<double> lambda;          // λ_C per kind
-  std::vector<double> half_area;       // A_h per kind, sites
+  std::vector<double> lambda;     // λ_C per kind
+  std::vector<double> half_area;  // A_h per kind, sites
   double operator()(KindId k, double a, double /*target*/) const {
     return -lambda[k] * a / (half_area[k] + a);
   }

@@ -100,8 +100,8 @@ bool ConnectivityConstraint::allows(const CopyAttempt& attempt, const CpmState& 
   return stays_connected_by_flood_fill(lattice, attempt.target, cell);
 }
 
-bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattice,
-                                                           SiteIndex site, CellId cell) const {
+bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattice, SiteIndex site,
+                                                           CellId cell) const {
   const std::vector<int> groups = relevant_groups(ring_pattern(lattice, site, cell), connectivity_);
   if (groups.size() <= 1) return true;
   if (++stamp_ == 0) {  // wrapped: clear once every 2³² calls
@@ -134,8 +134,7 @@ bool FrozenBorderConstraint::allows(const CopyAttempt& attempt, const CpmState& 
   const Lattice& lattice = state.lattice();
   const int x = lattice.x_of(attempt.target);
   const int y = lattice.y_of(attempt.target);
-  if (lattice.boundary_x() == Boundary::kWall &&
-      (x < width_ || x >= lattice.width() - width_)) {
+  if (lattice.boundary_x() == Boundary::kWall && (x < width_ || x >= lattice.width() - width_)) {
     return false;
   }
   return !(lattice.boundary_y() == Boundary::kWall &&

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "cellmatrix/cpm/testing.hpp"
-
 #include <vector>
+
+#include "cellmatrix/cpm/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -52,8 +52,8 @@ TEST(Connectivity, RingTableAgreesWithFloodFillOnAllPatterns) {
         if (pattern >> i & 1) lattice.set(centre + lattice.padded_offset(kRing[i]), 1);
       }
       const ConnectivityConstraint constraint(conn, lattice);
-      const bool truth = count_components(lattice, 1, conn, centre) <=
-                         count_components(lattice, 1, conn, -1);
+      const bool truth =
+          count_components(lattice, 1, conn, centre) <= count_components(lattice, 1, conn, -1);
       EXPECT_EQ(constraint.ring_pattern_is_safe(static_cast<std::uint8_t>(pattern)), truth)
           << "pattern " << pattern;
       EXPECT_EQ(constraint.stays_connected_by_flood_fill(lattice, centre, 1), truth)
@@ -71,8 +71,8 @@ TEST(Connectivity, BarMiddleIsVetoedEndIsAllowed) {
   for (int x = 3; x <= 7; ++x) state.copy_site(state.lattice().index(x, 5), c);
   const ConnectivityConstraint constraint(Connectivity::kMoore, state.lattice());
   auto retract = [&](int x) {
-    return CopyAttempt{state.lattice().index(x, 6), state.lattice().index(x, 5), kMediumCell, c,
-                       0, 1};
+    return CopyAttempt{
+        state.lattice().index(x, 6), state.lattice().index(x, 5), kMediumCell, c, 0, 1};
   };
   EXPECT_FALSE(constraint.allows(retract(5), state));
   EXPECT_TRUE(constraint.allows(retract(3), state));
@@ -92,8 +92,8 @@ TEST(Connectivity, LastSiteCannotBeRemoved) {
   const CellId c = state.add_cell(1);
   state.copy_site(state.lattice().index(4, 4), c);
   const ConnectivityConstraint constraint(Connectivity::kMoore, state.lattice());
-  const CopyAttempt attempt{state.lattice().index(5, 4), state.lattice().index(4, 4), kMediumCell,
-                            c, 1, 0};
+  const CopyAttempt attempt{
+      state.lattice().index(5, 4), state.lattice().index(4, 4), kMediumCell, c, 1, 0};
   EXPECT_FALSE(constraint.allows(attempt, state));
 }
 
@@ -108,8 +108,8 @@ TEST(Connectivity, DiagonalBridgeDependsOnConnectivity) {
   for (auto [x, y] : {std::pair{4, 5}, {5, 5}, {5, 4}}) {
     state.copy_site(state.lattice().index(x, y), c);
   }
-  const CopyAttempt attempt{state.lattice().index(6, 5), state.lattice().index(5, 5), kMediumCell,
-                            c, 1, 0};
+  const CopyAttempt attempt{
+      state.lattice().index(6, 5), state.lattice().index(5, 5), kMediumCell, c, 1, 0};
   EXPECT_TRUE(ConnectivityConstraint(Connectivity::kMoore, state.lattice()).allows(attempt, state));
   EXPECT_FALSE(
       ConnectivityConstraint(Connectivity::kVonNeumann, state.lattice()).allows(attempt, state));

@@ -19,10 +19,13 @@ using testing::TestLatticeOptions;
 
 // TOML bodies of [energy.<type>] tables exercising each term (kinds: kind1, kind2).
 const std::multimap<std::string, std::string> kSamples = {
-    {"adhesion", R"(J = { "kind1:medium" = 1.25, "kind2:medium" = 3.0, "kind1:kind1" = 2.5,"kind1:kind2" = 0.7, "kind2:kind2" = 4.0 })"},
-    {"adhesion", R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+    {"adhesion",
+     R"(J = { "kind1:medium" = 1.25, "kind2:medium" = 3.0, "kind1:kind1" = 2.5,"kind1:kind2" = 0.7, "kind2:kind2" = 4.0 })"},
+    {"adhesion",
+     R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
                     order = 10)"},
-    {"adhesion", R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+    {"adhesion",
+     R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
                     neighbourhood = "disc"
                     radius = 6.5)"},
     {"area_absolute", "lambda = { kind1 = 50, kind2 = 3.5 }"},
@@ -103,10 +106,12 @@ TEST(EnergyTerms, AdhesionAtEveryOrder) {
       TestLatticeOptions o;
       o.boundary_x = o.boundary_y = b;
       CpmState state = make_random_state(o, 100 + order);
-      const auto term = build("adhesion",
-                              R"(J = { "kind1:medium" = 1.5, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4.25, "kind2:kind2" = 5 }
-                                 order = )" + std::to_string(order),
-                              state);
+      const auto term = build(
+          "adhesion",
+          R"(J = { "kind1:medium" = 1.5, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4.25, "kind2:kind2" = 5 }
+                                 order = )" +
+              std::to_string(order),
+          state);
       SCOPED_TRACE("order " + std::to_string(order));
       check_term(*term, state, 7);
     }
@@ -121,13 +126,14 @@ TEST(EnergyTerms, AdhesionByHand) {
   CpmState state = make_random_state(o, 1);
   const CellId c = state.add_cell(1);
   state.copy_site(state.lattice().index(5, 5), c);
-  const auto term = build("adhesion",
-                          R"(J = { "kind1:medium" = 2, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+  const auto term = build(
+      "adhesion",
+      R"(J = { "kind1:medium" = 2, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
                              order = 1)",
-                          state);
+      state);
   EXPECT_DOUBLE_EQ(term->total_energy(state), 8.0);
-  const CopyAttempt attempt{state.lattice().index(5, 5), state.lattice().index(6, 5), c,
-                            kMediumCell, -1, 0};
+  const CopyAttempt attempt{
+      state.lattice().index(5, 5), state.lattice().index(6, 5), c, kMediumCell, -1, 0};
   EXPECT_DOUBLE_EQ(term->delta_energy(attempt, state), 4.0);
 }
 
@@ -138,8 +144,8 @@ TEST(EnergyTerms, AreaTermsByHand) {
   CpmState state = make_random_state(o, 1);
   const CellId c = state.add_cell(1);
   for (int i = 0; i < 40; ++i) state.copy_site(state.lattice().index(i % 10, i / 10), c);
-  const CopyAttempt grow{state.lattice().index(0, 3), state.lattice().index(0, 4), c,
-                         kMediumCell, 0, -1};
+  const CopyAttempt grow{
+      state.lattice().index(0, 3), state.lattice().index(0, 4), c, kMediumCell, 0, -1};
   auto delta = [&](const std::string& type, const std::string& body) {
     return build(type, body, state)->delta_energy(grow, state);
   };

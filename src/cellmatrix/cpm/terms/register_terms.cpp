@@ -25,7 +25,12 @@ std::vector<EnergyTermFactory> build_registry() {
   std::vector<EnergyTermFactory> registry;
 
   std::vector<ParamSpec> adhesion_params = {
-      {"J", ParamType::kKindPairTable, "energy per neighbour pair", std::nullopt, std::nullopt, "",
+      {"J",
+       ParamType::kKindPairTable,
+       "energy per neighbour pair",
+       std::nullopt,
+       std::nullopt,
+       "",
        "contact energy J(τ, τ′) per unordered pair of kinds, e.g. { \"cell:medium\" = 1.25 }",
        {}}};
   for (ParamSpec& p : neighbourhood_specs(2)) adhesion_params.push_back(std::move(p));
@@ -45,13 +50,20 @@ std::vector<EnergyTermFactory> build_registry() {
       "absolute area constraint λ(a−A)² (eq. 1.1, 6.7)", "λ, per unit area² (ch. 6: 50)"));
   registry.push_back(area_factory<RelativeAreaLaw>(
       "relative area constraint λ((a−A)/A)² (eq. 2.1, 3.1)", "λ (ch. 2: 500, ch. 3: 250/500)"));
-  registry.push_back(area_factory<CompressionLaw>("compression λa² (eq. 4.2)",
-                                                  "λ, per site² (ch. 4: 2e-4)"));
   registry.push_back(
-      {{"cell_matrix_adhesion", "saturating cell–matrix adhesion −λ_C·a/(A_h + a) (eq. 4.2)",
+      area_factory<CompressionLaw>("compression λa² (eq. 4.2)", "λ, per site² (ch. 4: 2e-4)"));
+  registry.push_back(
+      {{"cell_matrix_adhesion",
+        "saturating cell–matrix adhesion −λ_C·a/(A_h + a) (eq. 4.2)",
         {lambda_spec("λ_C (ch. 4: 600)"),
-         {"half_area", ParamType::kRealPerKind, "sites", 1e-9, std::nullopt, "1000",
-          "A_h, the area at which the adhesion energy is half its maximum (ch. 4: 1000)", {}}}},
+         {"half_area",
+          ParamType::kRealPerKind,
+          "sites",
+          1e-9,
+          std::nullopt,
+          "1000",
+          "A_h, the area at which the adhesion energy is half its maximum (ch. 4: 1000)",
+          {}}}},
        [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
          CellMatrixAdhesionLaw law;
          law.lambda = per_kind_values(v, "lambda", ctx.cells);
@@ -64,13 +76,30 @@ std::vector<EnergyTermFactory> build_registry() {
 }  // namespace
 
 std::vector<ParamSpec> neighbourhood_specs(int default_order) {
-  return {{"neighbourhood", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"order\"",
+  return {{"neighbourhood",
+           ParamType::kChoice,
+           "",
+           std::nullopt,
+           std::nullopt,
+           "\"order\"",
            "stencil kind: the first `order` distance shells, or a disc of `radius`",
            {"order", "disc"}},
-          {"order", ParamType::kInteger, "1", 1.0, 10.0, std::to_string(default_order),
-           "neighbourhood order (1 = von Neumann, 2 = Moore, 10 = 56 sites)", {}},
-          {"radius", ParamType::kReal, "sites", 1.0, 10.0, "10",
-           "disc radius for neighbourhood = \"disc\" (all sites with 0 < d ≤ r)", {}}};
+          {"order",
+           ParamType::kInteger,
+           "1",
+           1.0,
+           10.0,
+           std::to_string(default_order),
+           "neighbourhood order (1 = von Neumann, 2 = Moore, 10 = 56 sites)",
+           {}},
+          {"radius",
+           ParamType::kReal,
+           "sites",
+           1.0,
+           10.0,
+           "10",
+           "disc radius for neighbourhood = \"disc\" (all sites with 0 < d ≤ r)",
+           {}}};
 }
 
 Neighbourhood neighbourhood_from(const ParamValues& values) {
