@@ -6,6 +6,7 @@
 
 #include "cellmatrix/core/stream_ids.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/substrate/linear_solver.hpp"
 
 using namespace cellmatrix;
 
@@ -74,6 +75,38 @@ void BM_Mcs(benchmark::State& bench_state, SamplerKind kind) {
 }
 BENCHMARK_CAPTURE(BM_Mcs, boundary, SamplerKind::kBoundary)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Mcs, plain, SamplerKind::kPlain)->Unit(benchmark::kMillisecond);
+
+// One substrate solve of a 300×300 (or 1000×1000) fixed-border problem with random interior
+// loads, per solver (setup/factorisation excluded).
+void BM_SubstrateSolve(benchmark::State& bench_state, const char* solver_name) {
+  const int n = static_cast<int>(bench_state.range(0));
+  ElasticProblem problem;
+  problem.mesh = {n, n, 2.5e-6};
+  problem.youngs_modulus.assign(static_cast<std::size_t>(n * n), 10e3);
+  problem.fixed = fixed_border(problem.mesh);
+  std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
+  RandomStream random(1, stream_number(StreamId::kStatisticalTest), 0);
+  for (std::size_t d = 0; d < load.size(); ++d) {
+    if (!problem.fixed[d]) load[d] = 1e-6 * (random.uniform() - 0.5);
+  }
+  std::unique_ptr<LinearSolver> solver;
+  const std::string name = solver_name;
+  if (name == "direct") solver = make_direct_solver();
+  if (name == "multigrid") solver = make_multigrid_solver({1e-8, 1000});
+  if (name == "jacobi_pcg") solver = make_jacobi_pcg_solver({1e-5, 100000});
+  solver->setup(problem);
+  std::vector<double> u(load.size(), 0.0);
+  int iterations = 0;
+  for (auto _ : bench_state) {
+    std::fill(u.begin(), u.end(), 0.0);
+    iterations = solver->solve(load, u).iterations;
+  }
+  bench_state.counters["iterations"] = iterations;
+}
+BENCHMARK_CAPTURE(BM_SubstrateSolve, direct, "direct")->Arg(300)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SubstrateSolve, jacobi_pcg, "jacobi_pcg")
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -44,8 +44,20 @@ void add_observers(Simulation& simulation, const Scenario& s, const fs::path& ou
     FrameStyle style;
     style.pixels_per_site = static_cast<int>(s.output.integer("pixels_per_site"));
     style.scale_bar_um = s.output.real("scale_bar_um");
-    simulation.add_observer(std::make_unique<FrameObserver>(out / "frames", style, spacing),
-                            Trigger{every});
+    StrainOverlay overlay;
+    if (simulation.substrate() != nullptr && s.output.boolean("strain_lines")) {
+      overlay.strain = &simulation.fields().get<Principal>("strain");
+      overlay.every = static_cast<int>(s.output.integer("strain_line_every"));
+    }
+    simulation.add_observer(
+        std::make_unique<FrameObserver>(out / "frames", style, spacing, overlay), Trigger{every});
+  }
+  if (const auto every = s.output.integer("substrate_vti_every");
+      every > 0 && simulation.substrate() != nullptr) {
+    simulation.add_observer(
+        std::make_unique<SubstrateVtiObserver>(out / "substrate", spacing, simulation.fields(),
+                                               simulation.substrate()->displacement()),
+        Trigger{every});
   }
   if (const auto every = s.output.integer("vti_every"); every > 0) {
     simulation.add_observer(std::make_unique<LatticeVtiObserver>(out / "lattice", spacing),
@@ -91,6 +103,14 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
       if (p.name == "cpm_sweep") sweep_seconds = p.seconds;
     }
     j["copy_attempts_per_s"] = sweep_seconds > 0 ? t.attempts / sweep_seconds : 0.0;
+  }
+  if (const Substrate* substrate = simulation.substrate()) {
+    j["substrate"] = {{"solver", std::string(substrate->solver().name())},
+                      {"solves", substrate->solves()},
+                      {"iterations", substrate->total_iterations()},
+                      {"max_relative_residual", substrate->max_residual()},
+                      {"solve_seconds", substrate->total_solve_seconds()},
+                      {"last_relative_residual", substrate->last_report().relative_residual}};
   }
   nlohmann::json energy = nlohmann::json::object();
   double total = 0;

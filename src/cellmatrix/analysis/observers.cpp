@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -44,8 +46,9 @@ void CellTableObserver::finish() {
   writer_.finalize();
 }
 
-FrameObserver::FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um)
-    : directory_(std::move(directory)), style_(style), spacing_um_(spacing_um) {
+FrameObserver::FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
+                             StrainOverlay overlay)
+    : directory_(std::move(directory)), style_(style), spacing_um_(spacing_um), overlay_(overlay) {
   std::filesystem::create_directories(directory_);
 }
 
@@ -56,8 +59,34 @@ void FrameObserver::observe(const Observation& observation) {
   FrameInput input{lattice.width(), lattice.height(),
                    cells,           {registry.kind_table(), registry.cell_count()},
                    spacing_um_,     observation.mcs};
-  write_png_atomically(directory_ / mcs_file_name(observation.mcs, "png"),
-                       render_frame(input, style_));
+  RgbImage image = render_frame(input, style_);
+  if (overlay_.strain != nullptr) draw_strain(image, lattice);
+  write_png_atomically(directory_ / mcs_file_name(observation.mcs, "png"), image);
+}
+
+void FrameObserver::draw_strain(RgbImage& image, const Lattice& lattice) const {
+  const SiteField<Principal>& strain = *overlay_.strain;
+  const int every = std::max(1, overlay_.every);
+  double largest = 0.0;
+  for (int y = 0; y < lattice.height(); ++y)
+    for (int x = 0; x < lattice.width(); ++x)
+      largest = std::max(largest, std::abs(strain.at(x, y).first));
+  if (largest <= 0.0) return;
+  const double sites_per_strain = every / largest;
+  const int pps = style_.pixels_per_site;
+  for (int y = every / 2; y < lattice.height(); y += every) {
+    for (int x = every / 2; x < lattice.width(); x += every) {
+      const Principal& p = strain.at(x, y);
+      const double half = 0.5 * std::abs(p.first) * sites_per_strain;
+      if (half * pps < 0.5) continue;
+      const double cx = x + 0.5, cy = y + 0.5;
+      const PixelPoint a =
+          site_to_pixel(cx - half * p.cos, cy - half * p.sin, lattice.height(), pps);
+      const PixelPoint b =
+          site_to_pixel(cx + half * p.cos, cy + half * p.sin, lattice.height(), pps);
+      draw_line(image, a.x, a.y, b.x, b.y, p.first >= 0 ? Rgb{20, 20, 20} : Rgb{200, 30, 30});
+    }
+  }
 }
 
 LatticeVtiObserver::LatticeVtiObserver(std::filesystem::path directory, double spacing_um)
@@ -75,6 +104,62 @@ void LatticeVtiObserver::observe(const Observation& observation) {
                        lattice.height(), spacing_um_,
                        {VtiField{"cell_id", std::span<const std::uint32_t>(cells)},
                         VtiField{"kind", std::span<const std::uint32_t>(kinds)}},
+                       VtiEncoding::kBase64);
+}
+
+}  // namespace cellmatrix
+
+namespace cellmatrix {
+
+SubstrateVtiObserver::SubstrateVtiObserver(std::filesystem::path directory, double spacing_um,
+                                           const FieldRegistry& fields,
+                                           const std::vector<double>& displacement)
+    : directory_(std::move(directory)),
+      spacing_um_(spacing_um),
+      fields_(fields),
+      displacement_(displacement) {
+  std::filesystem::create_directories(directory_);
+}
+
+void SubstrateVtiObserver::observe(const Observation& observation) {
+  const Lattice& lattice = observation.state.lattice();
+  const int w = lattice.width(), h = lattice.height();
+  const auto n = static_cast<std::size_t>(w) * h;
+  std::vector<double> strain(3 * n), principal(2 * n), stress(3 * n), hydrostatic(n), modulus(n),
+      displacement(2 * n);
+  const auto& strain_field = fields_.get<SymTensor2>("strain_tensor");
+  const auto& principal_field = fields_.get<Principal>("strain");
+  const auto& stress_field = fields_.get<SymTensor2>("stress");
+  const auto& hydrostatic_field = fields_.get<double>("hydrostatic_stress");
+  const auto& modulus_field = fields_.get<double>("youngs_modulus");
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t k = static_cast<std::size_t>(x + y * w);
+      const SymTensor2& e = strain_field.at(x, y);
+      const SymTensor2& s = stress_field.at(x, y);
+      strain[3 * k] = e.xx, strain[3 * k + 1] = e.yy, strain[3 * k + 2] = e.xy;
+      stress[3 * k] = s.xx, stress[3 * k + 1] = s.yy, stress[3 * k + 2] = s.xy;
+      principal[2 * k] = principal_field.at(x, y).first;
+      principal[2 * k + 1] = principal_field.at(x, y).second;
+      hydrostatic[k] = hydrostatic_field.at(x, y);
+      modulus[k] = modulus_field.at(x, y);
+      // Mean of the four corner nodes (i + j·(w+1)), in µm.
+      for (int c = 0; c < 2; ++c) {
+        double sum = 0;
+        for (auto [di, dj] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+          sum += displacement_[2 * static_cast<std::size_t>((x + di) + (y + dj) * (w + 1)) + c];
+        }
+        displacement[2 * k + c] = 0.25 * sum * 1e6;
+      }
+    }
+  }
+  write_vti_atomically(directory_ / mcs_file_name(observation.mcs, "vti"), w, h, spacing_um_,
+                       {VtiField{"strain_xx_yy_xy", std::span<const double>(strain), 3},
+                        VtiField{"principal_strain", std::span<const double>(principal), 2},
+                        VtiField{"stress_pa", std::span<const double>(stress), 3},
+                        VtiField{"hydrostatic_stress_pa", std::span<const double>(hydrostatic)},
+                        VtiField{"youngs_modulus_pa", std::span<const double>(modulus)},
+                        VtiField{"displacement_um", std::span<const double>(displacement), 2}},
                        VtiEncoding::kBase64);
 }
 

@@ -10,8 +10,10 @@
 #include <string>
 
 #include "cellmatrix/analysis/observer.hpp"
+#include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/io/frame_renderer.hpp"
+#include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
 
@@ -30,17 +32,29 @@ class CellTableObserver final : public Observer {
   CsvWriter writer_;
 };
 
+// Optional substrate overlay of frames: principal-strain line pieces (thesis figures): on
+// every `every`-th site, a segment along the first principal direction with length ∝ |ε₁|
+// (the largest |ε₁| of the frame spans `every` sites), black for stretch, red for compression.
+struct StrainOverlay {
+  const SiteField<Principal>* strain = nullptr;
+  int every = 3;
+};
+
 class FrameObserver final : public Observer {
  public:
-  FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um);
+  FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
+                StrainOverlay overlay = {});
   std::string_view name() const override { return "frames"; }
   void observe(const Observation& observation) override;
   void finish() override {}
 
  private:
+  void draw_strain(RgbImage& image, const Lattice& lattice) const;
+
   std::filesystem::path directory_;
   FrameStyle style_;
   double spacing_um_;
+  StrainOverlay overlay_;
 };
 
 class LatticeVtiObserver final : public Observer {
@@ -53,6 +67,24 @@ class LatticeVtiObserver final : public Observer {
  private:
   std::filesystem::path directory_;
   double spacing_um_;
+};
+
+// substrate/mcs_NNNNNN.vti: per site (= element) strain tensor, principal strains, stress
+// tensor, hydrostatic stress, Young's modulus, and the displacement averaged over the
+// element's four corner nodes (µm).
+class SubstrateVtiObserver final : public Observer {
+ public:
+  SubstrateVtiObserver(std::filesystem::path directory, double spacing_um,
+                       const FieldRegistry& fields, const std::vector<double>& displacement);
+  std::string_view name() const override { return "substrate_vti"; }
+  void observe(const Observation& observation) override;
+  void finish() override {}
+
+ private:
+  std::filesystem::path directory_;
+  double spacing_um_;
+  const FieldRegistry& fields_;
+  const std::vector<double>& displacement_;
 };
 
 // "mcs_000120.png" style names (6 digits, more when needed).

@@ -1,2 +1,3 @@
-add_library(cellmatrix_coupling STATIC simulation.cpp)
-target_link_libraries(cellmatrix_coupling PUBLIC cellmatrix_cpm cellmatrix_analysis)
+add_library(cellmatrix_coupling STATIC simulation.cpp mechanics_phases.cpp)
+target_link_libraries(cellmatrix_coupling PUBLIC cellmatrix_cpm cellmatrix_analysis
+                                                 cellmatrix_substrate cellmatrix_traction)

@@ -20,8 +20,12 @@ void CpmSweep::apply(SimulationContext& context) {
   totals_ += sampler_->sweep(context.state, context.hamiltonian, temperature_, random);
 }
 
-Simulation::Simulation(CpmState state, Hamiltonian hamiltonian, std::uint64_t seed)
-    : state_(std::move(state)), hamiltonian_(std::move(hamiltonian)), seed_(seed) {}
+Simulation::Simulation(CpmState state, std::unique_ptr<FieldRegistry> fields,
+                       Hamiltonian hamiltonian, std::uint64_t seed)
+    : state_(std::move(state)),
+      fields_(std::move(fields)),
+      hamiltonian_(std::make_unique<Hamiltonian>(std::move(hamiltonian))),
+      seed_(seed) {}
 
 void Simulation::add_phase(std::unique_ptr<Operation> phase) {
   timings_.push_back({std::string(phase->name()), 0.0});
@@ -46,7 +50,7 @@ const CpmSweep* Simulation::cpm_sweep() const {
 }
 
 void Simulation::step() {
-  SimulationContext context{state_, hamiltonian_, seed_, mcs_};
+  SimulationContext context{state_, *hamiltonian_, *fields_, seed_, mcs_};
   for (std::size_t i = 0; i < phases_.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
     phases_[i]->apply(context);
@@ -58,7 +62,7 @@ void Simulation::step() {
 void Simulation::observe(std::int64_t last_mcs) {
   if (last_observed_ == mcs_) return;
   const auto start = std::chrono::steady_clock::now();
-  const Observation observation{state_, hamiltonian_, mcs_};
+  const Observation observation{state_, *hamiltonian_, mcs_};
   bool any = false;
   for (auto& [observer, trigger] : observers_) {
     if (trigger.fires(mcs_, last_mcs)) {

@@ -15,6 +15,8 @@
 
 #include "cellmatrix/analysis/observer.hpp"
 #include "cellmatrix/cpm/metropolis_sampler.hpp"
+#include "cellmatrix/lattice/site_field.hpp"
+#include "cellmatrix/substrate/substrate.hpp"
 
 namespace cellmatrix {
 
@@ -22,6 +24,7 @@ namespace cellmatrix {
 struct SimulationContext {
   CpmState& state;
   const Hamiltonian& hamiltonian;
+  FieldRegistry& fields;
   std::uint64_t seed;
   std::int64_t mcs;  // 0-based index of the MCS being computed
 };
@@ -55,7 +58,9 @@ struct PhaseTiming {
 
 class Simulation {
  public:
-  Simulation(CpmState state, Hamiltonian hamiltonian, std::uint64_t seed);
+  // `fields` holds the named lattice fields the phases write and the terms read.
+  Simulation(CpmState state, std::unique_ptr<FieldRegistry> fields, Hamiltonian hamiltonian,
+             std::uint64_t seed);
 
   void add_phase(std::unique_ptr<Operation> phase);
   void add_observer(std::unique_ptr<Observer> observer, Trigger trigger);
@@ -68,19 +73,28 @@ class Simulation {
 
   const CpmState& state() const { return state_; }
   CpmState& state() { return state_; }
-  const Hamiltonian& hamiltonian() const { return hamiltonian_; }
+  const Hamiltonian& hamiltonian() const { return *hamiltonian_; }
+  FieldRegistry& fields() const { return *fields_; }
   std::int64_t mcs() const { return mcs_; }
   std::uint64_t seed() const { return seed_; }
   std::vector<std::string> phase_names() const;
   const std::vector<PhaseTiming>& phase_timings() const { return timings_; }
   double observer_seconds() const { return observer_seconds_; }
   const CpmSweep* cpm_sweep() const;
+  // The substrate, when the scenario has one (phases refer to it; the simulation owns it).
+  Substrate* substrate() const { return substrate_.get(); }
+  Substrate& set_substrate(std::unique_ptr<Substrate> substrate) {
+    substrate_ = std::move(substrate);
+    return *substrate_;
+  }
 
  private:
   void observe(std::int64_t last_mcs);
 
   CpmState state_;
-  Hamiltonian hamiltonian_;
+  std::unique_ptr<FieldRegistry> fields_;
+  std::unique_ptr<Substrate> substrate_;
+  std::unique_ptr<Hamiltonian> hamiltonian_;  // heap: phases may keep its address
   std::uint64_t seed_;
   std::int64_t mcs_ = 0;
   std::vector<std::unique_ptr<Operation>> phases_;

@@ -5,10 +5,13 @@
 #include <utility>
 
 #include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/init/initialiser.hpp"
+#include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/scenario/validate.hpp"
+#include "cellmatrix/traction/register_traction.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -82,7 +85,18 @@ const std::map<std::string, ObjectSpec>& sections() {
          integer("vti_every", "MCS", 0, std::nullopt, "0", "VTK lattice interval (0 = none)"),
          integer("pixels_per_site", "pixels", 1, 32, "3", "frame magnification"),
          real("scale_bar_um", "µm", 0, std::nullopt, "0",
-              "scale bar length in frames (0 = a round length about 1/5 of the width)")}}},
+              "scale bar length in frames (0 = a round length about 1/5 of the width)"),
+         {"strain_lines",
+          ParamType::kBoolean,
+          "",
+          std::nullopt,
+          std::nullopt,
+          "true",
+          "draw principal-strain line pieces in frames (with a substrate)",
+          {}},
+         integer("strain_line_every", "sites", 1, 100, "3", "spacing of the strain line pieces"),
+         integer("substrate_vti_every", "MCS", 0, std::nullopt, "0",
+                 "VTK substrate fields interval: strain, stress, E, displacement (0 = none)")}}},
   };
   return specs;
 }
@@ -97,8 +111,9 @@ const ObjectSpec& kind_spec() {
   return spec;
 }
 
-const std::vector<std::string> kTopLevel = {"simulation", "lattice", "cpm",    "kinds",
-                                            "energy",     "init",    "output", "provenance"};
+const std::vector<std::string> kTopLevel = {"simulation", "lattice",   "cpm",    "kinds",
+                                            "energy",     "init",      "output", "substrate",
+                                            "traction",   "provenance"};
 
 // Values given with --set come from a one-line snippet: they have no meaningful line.
 int line_of(const toml::node& node) {
@@ -189,7 +204,9 @@ Scenario validate_root(const toml::table& root, const std::string& file,
              validate_section(root, "output", file),
              {},
              {},
-             {}};
+             {},
+             std::nullopt,
+             std::nullopt};
   if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
     for (std::size_t i = 0; i < kinds->size(); ++i) {
       const std::string path = "kinds." + std::to_string(i);
@@ -225,6 +242,29 @@ Scenario validate_root(const toml::table& root, const std::string& file,
       const std::string type = type_of(*term, path, name, file, term_types);
       s.energy.push_back(
           {name, type, validate_object(*term, find_energy_term(type)->spec, file, path)});
+    }
+  }
+  if (const toml::node* node = root.get("substrate")) {
+    if (!node->is_table()) {
+      throw InputError(file_of(*node, file), line_of(*node), "substrate",
+                       "'substrate' must be a table");
+    }
+    s.substrate = validate_object(*node->as_table(), substrate_spec(), file, "substrate", {});
+  }
+  if (const toml::node* node = root.get("traction")) {
+    if (!node->is_table()) {
+      throw InputError(file_of(*node, file), line_of(*node), "traction",
+                       "'traction' must be a table");
+    }
+    std::vector<std::string> traction_types;
+    for (const auto& f : traction_registry()) traction_types.push_back(f.spec.type);
+    const std::string type = type_of(*node->as_table(), "traction", "", file, traction_types);
+    s.traction = NamedObject{
+        "traction", type,
+        validate_object(*node->as_table(), find_traction(type)->spec, file, "traction")};
+    if (!s.substrate) {
+      throw InputError(file_of(*node, file), line_of(*node), "traction",
+                       "[traction] needs a [substrate] to pull on");
     }
   }
   std::vector<std::string> init_types;
@@ -301,6 +341,12 @@ toml::table Scenario::resolved() const {
     init_tables.push_back(std::move(t));
   }
   if (!init_tables.empty()) root.insert("init", std::move(init_tables));
+  if (substrate) root.insert("substrate", substrate->table());
+  if (traction) {
+    toml::table t = traction->values.table();
+    t.insert_or_assign("type", traction->type);
+    root.insert("traction", std::move(t));
+  }
   root.insert("output", output.table());
   return root;
 }
@@ -333,10 +379,21 @@ Simulation build_simulation(const Scenario& s) {
   }
   CpmState state(std::move(lattice), std::move(cells), perimeter);
 
+  auto fields = std::make_unique<FieldRegistry>();
+  // The substrate comes first: it creates the fields (strain, stress) that terms read.
+  std::unique_ptr<Substrate> substrate;
+  if (s.substrate) {
+    if (periodic_x || periodic_y) {
+      throw s.lattice.error(periodic_x ? "boundary_x" : "boundary_y",
+                            "a substrate needs walls: the FEM mesh is not periodic");
+    }
+    substrate = build_substrate(*s.substrate, state.lattice(), s.lattice.real("spacing"),
+                                s.directory, *fields);
+  }
   Hamiltonian hamiltonian;
   for (const NamedObject& e : s.energy) {
     hamiltonian.add_term(
-        find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells()}));
+        find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
   }
   const std::string connectivity = s.cpm.text("connectivity");
   if (connectivity != "none") {
@@ -354,7 +411,23 @@ Simulation build_simulation(const Scenario& s) {
     find_initialiser(s.init[i].type)->apply(s.init[i].values, state, random, s.directory);
   }
 
-  Simulation simulation(std::move(state), std::move(hamiltonian), s.seed());
+  Simulation simulation(std::move(state), std::move(fields), std::move(hamiltonian), s.seed());
+  if (substrate) {
+    Substrate& pulled = simulation.set_substrate(std::move(substrate));
+    if (s.traction) {
+      // Per MCS (§2.4.3): traction from the current cells → solve → strains → CPM sweep.
+      const TractionContext context{simulation.state().lattice(), s.lattice.real("spacing") * 1e-6,
+                                    &simulation.hamiltonian()};
+      simulation.add_phase(std::make_unique<TractionPhase>(
+          find_traction(s.traction->type)->make(s.traction->values, context), pulled));
+      simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
+      simulation.add_phase(std::make_unique<StrainPhase>(pulled));
+    } else {
+      // Without traction the load (a stretch, or none) never changes: solve once.
+      pulled.solve();
+      pulled.update_fields();
+    }
+  }
   const SamplerKind sampler =
       s.simulation.text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
   simulation.add_phase(

@@ -8,6 +8,8 @@
 //   [[kinds]]         name, target_area — one table per cell kind (the medium is implicit)
 //   [energy.NAME]     one table per energy term; `type` (default NAME) picks the term
 //   [[init]]          initialisers, applied in order; `type` picks one
+//   [substrate]       the FEM substrate (scenario/substrate_section.hpp)
+//   [traction]        cell traction on the substrate; `type` picks a model
 //   [output]          cells_every, frame_every, vti_every, pixels_per_site, scale_bar_um
 //   [provenance]      written by cellmatrix into run folders; ignored on input
 #pragma once
@@ -41,6 +43,8 @@ struct Scenario {
   std::vector<ParamValues> kinds;
   std::vector<NamedObject> energy;
   std::vector<NamedObject> init;
+  std::optional<ParamValues> substrate;  // [substrate], if the scenario has one
+  std::optional<NamedObject> traction;   // [traction], if the scenario has one
 
   std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation.integer("seed")); }
   std::int64_t mcs() const { return simulation.integer("mcs"); }

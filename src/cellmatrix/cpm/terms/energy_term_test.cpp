@@ -2,11 +2,16 @@
 // walls and periodic boundaries and many random copy attempts, delta_energy() equals
 // total_energy(after) − total_energy(before), and evaluating changes nothing. A new term
 // only needs a sample configuration in kSamples below (the test fails until it has one).
+// Directional terms (kDirectionalTerms) have no H; they get the weaker check_directional_term.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <set>
 
+#include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/testing.hpp"
 #include "cellmatrix/scenario/validate.hpp"
@@ -32,15 +37,61 @@ const std::multimap<std::string, std::string> kSamples = {
     {"area_relative", "lambda = 500"},
     {"compression", "lambda = { kind1 = 2e-4, kind2 = 1e-2 }"},
     {"cell_matrix_adhesion", "lambda = 600\nhalf_area = { kind1 = 1000, kind2 = 20 }"},
+    {"durotaxis", "lambda = 10\nyoungs_modulus = 12000"},
+    {"durotaxis",
+     R"(lambda = { kind1 = 24, kind2 = 5 }
+        modulus_field = "modulus"
+        stiffening = "stretch_and_compression"
+        response = "gaussian"
+        site_rule = "target_extension_source_retraction"
+        retraction_factor = 2
+        cell_cell = "both")"},
 };
 
+// Terms whose ΔH depends on the copy direction, not only on the configurations before and
+// after ("additional energy changes associated with the copy direction", thesis §3.4.1): no
+// H(after) − H(before) can equal it, so their total_energy() is 0 and they are EXCLUDED from
+// DeltaEqualsDifferenceOfTotals. check_directional_term checks what still holds (no H,
+// evaluation changes nothing, ΔH finite and not always 0); their ΔH values are checked by hand
+// in their own tests (durotaxis_term_test.cpp).
+const std::set<std::string> kDirectionalTerms = {"durotaxis"};
+
+// The fields a sample may read, for the state's lattice: "strain" (principal strains in
+// [−0.2, 0.2], random directions) and "modulus" (E₀ in 1–30 kPa). Halo entries are NaN, so a
+// term that reads a field at a periodic halo index instead of its real site fails the checks.
+std::unique_ptr<FieldRegistry> sample_fields(const CpmState& state, std::uint64_t seed) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto fields = std::make_unique<FieldRegistry>();
+  const LatticeGeometry geometry(state.lattice());
+  auto& strain = fields->add<Principal>("strain", geometry, Principal{nan, nan, nan, nan});
+  auto& modulus = fields->add<double>("modulus", geometry, nan);
+  RandomStream random(seed, 98, 0);
+  for (int y = 0; y < geometry.height; ++y) {
+    for (int x = 0; x < geometry.width; ++x) {
+      const double a = 0.4 * random.uniform() - 0.2;
+      const double b = 0.4 * random.uniform() - 0.2;
+      const double angle = 3.14159265358979 * random.uniform();
+      strain.at(x, y) = Principal{std::max(a, b), std::min(a, b), std::cos(angle), std::sin(angle)};
+      modulus.at(x, y) = 1e3 + 29e3 * random.uniform();
+    }
+  }
+  return fields;
+}
+
+// `fields` must outlive the term (terms keep references to the fields they read).
 std::unique_ptr<EnergyTerm> build(const std::string& type, const std::string& body,
-                                  const CpmState& state) {
+                                  const CpmState& state, FieldRegistry& fields) {
   const EnergyTermFactory* factory = find_energy_term(type);
   if (factory == nullptr) throw std::logic_error("no term " + type);
   const ParamValues values =
       validate_object(toml::parse(body), factory->spec, "sample", "energy." + type);
-  return factory->make(values, TermContext{state.lattice(), state.cells()});
+  return factory->make(values, TermContext{state.lattice(), state.cells(), fields});
+}
+
+std::unique_ptr<EnergyTerm> build(const std::string& type, const std::string& body,
+                                  const CpmState& state) {
+  static FieldRegistry no_fields;
+  return build(type, body, state, no_fields);
 }
 
 void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
@@ -78,6 +129,43 @@ void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
   EXPECT_GT(checked, 100);
 }
 
+// For kDirectionalTerms: no H (total_energy ≡ 0), evaluation changes nothing, ΔH finite and
+// not always 0, on the same random walk of copies as check_term.
+void check_directional_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
+  RandomStream random(seed, 99, 0);
+  const Lattice& lattice = state.lattice();
+  const auto copy_offsets = Neighbourhood::of_order(2).offsets();
+  int checked = 0;
+  int nonzero = 0;
+  for (int i = 0; i < 4000 && checked < 600; ++i) {
+    const SiteIndex target =
+        lattice.index_of_nth(random.below(static_cast<std::uint32_t>(lattice.site_count())));
+    const Offset d = copy_offsets[random.below(static_cast<std::uint32_t>(copy_offsets.size()))];
+    const SiteIndex source = target + lattice.padded_offset(d);
+    const CellId source_cell = lattice.at(source);
+    const CellId target_cell = lattice.at(target);
+    if (source_cell == kOutsideLattice || source_cell == target_cell) continue;
+    const CopyAttempt attempt{source, target, source_cell, target_cell, d.dx, d.dy};
+
+    const auto before_lattice = lattice.snapshot();
+    const auto before_version = state.version();
+    ASSERT_EQ(term.total_energy(state), 0.0) << term.name() << " is directional: no H";
+    const double delta = term.delta_energy(attempt, state);
+    ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
+    ASSERT_EQ(state.version(), before_version);
+    ASSERT_TRUE(std::isfinite(delta))
+        << term.name() << " attempt " << i << " target (" << lattice.x_of(target) << ","
+        << lattice.y_of(target) << ") source offset (" << d.dx << "," << d.dy << ")";
+    ASSERT_EQ(term.delta_energy(attempt, state), delta) << "evaluation is not repeatable";
+    nonzero += delta != 0.0 ? 1 : 0;
+    ++checked;
+    state.copy_site(target, source_cell);
+    if (random.below(2) == 0) state.copy_site(target, target_cell);
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(nonzero, checked / 4);
+}
+
 TEST(EnergyTerms, EveryRegisteredTermHasASample) {
   for (const EnergyTermFactory& f : energy_term_registry()) {
     EXPECT_TRUE(kSamples.count(f.spec.type)) << "add a sample for " << f.spec.type;
@@ -93,9 +181,14 @@ TEST(EnergyTerms, DeltaEqualsDifferenceOfTotals) {
       o.boundary_y = Boundary::kWall;
       o.width = 26;
       CpmState state = make_random_state(o, seed++);
-      const auto term = build(type, body, state);
+      const auto fields = sample_fields(state, seed);
+      const auto term = build(type, body, state, *fields);
       SCOPED_TRACE(type + (b == Boundary::kWall ? " walls" : " periodic-x"));
-      check_term(*term, state, seed);
+      if (kDirectionalTerms.count(type)) {
+        check_directional_term(*term, state, seed);  // excluded: see kDirectionalTerms
+      } else {
+        check_term(*term, state, seed);
+      }
     }
   }
 }

@@ -2,6 +2,7 @@
 
 #include "cellmatrix/cpm/terms/adhesion_term.hpp"
 #include "cellmatrix/cpm/terms/area_terms.hpp"
+#include "cellmatrix/cpm/terms/durotaxis_term.hpp"
 #include "cellmatrix/cpm/terms/kind_params.hpp"
 
 namespace cellmatrix {
@@ -70,6 +71,7 @@ std::vector<EnergyTermFactory> build_registry() {
          law.half_area = per_kind_values(v, "half_area", ctx.cells);
          return std::make_unique<CellAreaTerm<CellMatrixAdhesionLaw>>(std::move(law));
        }});
+  registry.push_back(durotaxis_term_factory());
   return registry;
 }
 

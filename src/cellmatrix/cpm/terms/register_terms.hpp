@@ -9,13 +9,16 @@
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
 #include "cellmatrix/cpm/energy_term.hpp"
+#include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
 
-// What a factory may read while building a term.
+// What a factory may read while building a term. Terms that read a field (e.g. the strain
+// written by the substrate) keep a reference to it: fields have stable addresses.
 struct TermContext {
   const Lattice& lattice;
   const CellRegistry& cells;
+  FieldRegistry& fields;
 };
 
 struct EnergyTermFactory {

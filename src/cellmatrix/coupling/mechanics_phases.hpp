@@ -1,0 +1,52 @@
+// The mechanical phases of the per-MCS loop (thesis §2.4.3, fig. 3.6):
+//   traction  cell shapes → nodal forces (a TractionModel)
+//   solve     K u = f on the substrate
+//   strain    strains and stresses → the lattice fields the CPM terms read
+// followed by the CPM sweep. The order is data in the scenario's phase list and is printed at
+// the start of a run.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "cellmatrix/coupling/simulation.hpp"
+#include "cellmatrix/substrate/substrate.hpp"
+#include "cellmatrix/traction/traction_model.hpp"
+
+namespace cellmatrix {
+
+class TractionPhase final : public Operation {
+ public:
+  TractionPhase(std::unique_ptr<TractionModel> model, Substrate& substrate);
+  std::string_view name() const override { return "traction"; }
+  void apply(SimulationContext& context) override;
+  const TractionModel& model() const { return *model_; }
+  const std::vector<Vec2>& nodal_force() const { return force_; }
+
+ private:
+  std::unique_ptr<TractionModel> model_;
+  Substrate& substrate_;
+  std::vector<Vec2> force_;
+};
+
+class SubstrateSolvePhase final : public Operation {
+ public:
+  explicit SubstrateSolvePhase(Substrate& substrate) : substrate_(substrate) {}
+  std::string_view name() const override { return "solve"; }
+  void apply(SimulationContext&) override { substrate_.solve(); }
+
+ private:
+  Substrate& substrate_;
+};
+
+class StrainPhase final : public Operation {
+ public:
+  explicit StrainPhase(Substrate& substrate) : substrate_(substrate) {}
+  std::string_view name() const override { return "strain"; }
+  void apply(SimulationContext&) override { substrate_.update_fields(); }
+
+ private:
+  Substrate& substrate_;
+};
+
+}  // namespace cellmatrix

@@ -1,0 +1,141 @@
+#include "cellmatrix/scenario/substrate_section.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cellmatrix/substrate/boundary_conditions.hpp"
+
+namespace cellmatrix {
+namespace {
+
+ParamSpec spec(std::string key, ParamType type, std::string unit, std::optional<double> min,
+               std::optional<double> max, std::string def, std::string doc,
+               std::vector<std::string> choices = {}) {
+  return {std::move(key), type,           std::move(unit),   min, max,
+          std::move(def), std::move(doc), std::move(choices)};
+}
+
+std::vector<double> read_modulus_csv(const ParamValues& v, const std::string& dir, int width,
+                                     int height) {
+  std::filesystem::path path = v.text("modulus_file");
+  if (path.is_relative()) path = std::filesystem::path(dir) / path;
+  std::ifstream in(path);
+  if (!in) throw v.error("modulus_file", "cannot open '" + path.string() + "'");
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream fields(line);
+    std::string field;
+    while (std::getline(fields, field, ',')) {
+      try {
+        row.push_back(std::stod(field));
+      } catch (const std::exception&) {
+        throw InputError(path.string(), static_cast<int>(rows.size()) + 1, "",
+                         "not a Young's modulus: '" + field + "'");
+      }
+      if (!(row.back() > 0)) {
+        throw InputError(path.string(), static_cast<int>(rows.size()) + 1, "",
+                         "Young's modulus must be > 0 Pa");
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  if (static_cast<int>(rows.size()) != height) {
+    throw v.error("modulus_file", "'" + path.string() + "' has " + std::to_string(rows.size()) +
+                                      " rows, the lattice " + std::to_string(height));
+  }
+  std::vector<double> e(static_cast<std::size_t>(width) * height);
+  for (int j = 0; j < height; ++j) {
+    const auto& row = rows[static_cast<std::size_t>(height - 1 - j)];  // first line = top
+    if (static_cast<int>(row.size()) != width) {
+      throw InputError(path.string(), height - j, "",
+                       "row has " + std::to_string(row.size()) + " values, the lattice " +
+                           std::to_string(width));
+    }
+    for (int i = 0; i < width; ++i) e[static_cast<std::size_t>(i + j * width)] = row[i];
+  }
+  return e;
+}
+
+}  // namespace
+
+const ObjectSpec& substrate_spec() {
+  static const ObjectSpec s{
+      "substrate",
+      "linear elastic plane-stress substrate, one bilinear element per site (eq. 2.3–2.6)",
+      {spec("youngs_modulus", ParamType::kReal, "Pa", 1e-3, std::nullopt, "10000",
+            "Young's modulus E (ch. 2: 0.5–32 kPa); E₀ of a gradient"),
+       spec("poisson_ratio", ParamType::kReal, "1", 0.0, 0.4999, "0.45", "Poisson's ratio ν"),
+       spec("modulus", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"uniform\"",
+            "E per element: uniform, a linear gradient along x (§4.4.5), or from a file",
+            {"uniform", "gradient", "file"}),
+       spec("gradient_slope", ParamType::kReal, "Pa/µm", std::nullopt, std::nullopt, "20",
+            "slope of E(x) = max(1 Pa, E₀ + slope·(x − x₀)) (ch. 4: 20 Pa/µm)"),
+       spec("gradient_origin", ParamType::kReal, "µm", std::nullopt, std::nullopt, "250",
+            "x₀ where E = E₀ (ch. 4: pixel 100 = 250 µm)"),
+       spec("modulus_file", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
+            "CSV of E in Pa per site, first line = top row (modulus = \"file\")"),
+       spec("boundary", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"fixed\"",
+            "fixed border (u = 0) or uniaxial stretch with free sides (ch. 3)",
+            {"fixed", "stretch"}),
+       spec("stretch_stress", ParamType::kReal, "Pa", 0.0, std::nullopt, "0",
+            "uniaxial boundary stress σ of the stretch"),
+       spec("stretch_angle_deg", ParamType::kReal, "degrees", 0.0, 180.0, "0",
+            "stretch direction θ ∈ [0, 180): stress along (−sin θ, cos θ); 0° = along y"),
+       spec("solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"direct\"",
+            "direct (CHOLMOD, default), multigrid (MG-preconditioned CG), jacobi_pcg (original)",
+            {"direct", "multigrid", "jacobi_pcg"}),
+       spec("tolerance", ParamType::kReal, "1", 1e-16, 1.0, "1e-8",
+            "multigrid: relative residual; jacobi_pcg: ψ of rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (original 1e-5)"),
+       spec("max_iterations", ParamType::kInteger, "1", 1.0, std::nullopt, "10000",
+            "iteration limit of the iterative solvers")}};
+  return s;
+}
+
+std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& lattice,
+                                           double spacing_um, const std::string& scenario_dir,
+                                           FieldRegistry& fields) {
+  ElasticProblem problem;
+  problem.mesh = {lattice.width(), lattice.height(), spacing_um * 1e-6};
+  problem.poisson_ratio = v.real("poisson_ratio");
+  const double e0 = v.real("youngs_modulus");
+  const std::string modulus = v.text("modulus");
+  if (modulus == "file") {
+    problem.youngs_modulus = read_modulus_csv(v, scenario_dir, lattice.width(), lattice.height());
+  } else {
+    problem.youngs_modulus.assign(static_cast<std::size_t>(lattice.width()) * lattice.height(), e0);
+    if (modulus == "gradient") {
+      const double slope = v.real("gradient_slope"), origin = v.real("gradient_origin");
+      for (int j = 0; j < lattice.height(); ++j) {
+        for (int i = 0; i < lattice.width(); ++i) {
+          const double x_um = i * spacing_um;
+          problem.youngs_modulus[static_cast<std::size_t>(i + j * lattice.width())] =
+              std::max(1.0, e0 + slope * (x_um - origin));
+        }
+      }
+    }
+  }
+  std::vector<double> boundary_load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
+  if (v.text("boundary") == "stretch") {
+    problem.fixed = pinned_rigid_modes(problem.mesh);
+    add_uniaxial_stretch_loads(problem.mesh, v.real("stretch_stress"), v.real("stretch_angle_deg"),
+                               boundary_load);
+  } else {
+    problem.fixed = fixed_border(problem.mesh);
+  }
+  const std::string solver_name = v.text("solver");
+  const IterativeSolverParams iterative{v.real("tolerance"),
+                                        static_cast<int>(v.integer("max_iterations"))};
+  std::unique_ptr<LinearSolver> solver = solver_name == "direct" ? make_direct_solver()
+                                         : solver_name == "multigrid"
+                                             ? make_multigrid_solver(iterative)
+                                             : make_jacobi_pcg_solver(iterative);
+  SubstrateFields substrate_fields = add_substrate_fields(fields, LatticeGeometry(lattice));
+  return std::make_unique<Substrate>(std::move(problem), std::move(solver), substrate_fields,
+                                     std::move(boundary_load));
+}
+
+}  // namespace cellmatrix

@@ -1,0 +1,38 @@
+// The [substrate] and [traction] sections of a scenario (thesis §2.4.2–2.4.3, §3.4, §4.4.5).
+//
+//   [substrate]
+//   youngs_modulus = 10000      # Pa (E₀ of a gradient)
+//   poisson_ratio = 0.45
+//   modulus = "uniform"         # uniform | gradient | file
+//   gradient_slope = 20         # Pa/µm:  E(x) = max(1 Pa, E₀ + slope·(x − x₀))
+//   gradient_origin = 250       # µm (x₀), x = element index · spacing
+//   modulus_file = ""           # CSV of E in Pa per site (first line = top row)
+//   boundary = "fixed"          # fixed (u = 0 on the border) | stretch (uniaxial, ch. 3)
+//   stretch_stress = 0          # Pa
+//   stretch_angle_deg = 0       # θ: stress along (−sin θ, cos θ); 0° pulls along y
+//   solver = "direct"           # direct | multigrid | jacobi_pcg
+//   tolerance = 1e-8            # multigrid: relative residual; jacobi_pcg: ψ (1e-5 original)
+//   max_iterations = 10000
+//
+//   [traction]                  # optional; without it the substrate carries only its
+//   type = "fma"                # boundary load and is solved once before the run
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cellmatrix/core/param_spec.hpp"
+#include "cellmatrix/core/param_values.hpp"
+#include "cellmatrix/substrate/substrate.hpp"
+
+namespace cellmatrix {
+
+const ObjectSpec& substrate_spec();
+
+// Builds the substrate for the lattice (fields are added to `fields`).
+std::unique_ptr<Substrate> build_substrate(const ParamValues& values, const Lattice& lattice,
+                                           double spacing_um, const std::string& scenario_dir,
+                                           FieldRegistry& fields);
+
+}  // namespace cellmatrix

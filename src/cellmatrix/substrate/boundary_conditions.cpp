@@ -1,0 +1,40 @@
+#include "cellmatrix/substrate/boundary_conditions.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace cellmatrix {
+
+void add_uniaxial_stretch_loads(const StructuredMesh& mesh, double stress_pa, double angle_deg,
+                                std::vector<double>& load) {
+  const double angle = angle_deg * std::numbers::pi / 180.0;
+  const Vec2 d{-std::sin(angle), std::cos(angle)};
+  const double h = mesh.spacing_m;
+  // Traction on a side with outward normal n: σ·d·(d·n); per edge of length h, half per node.
+  auto add_edge = [&](int node_a, int node_b, Vec2 normal) {
+    const double dn = d.x * normal.x + d.y * normal.y;
+    const Vec2 force = (0.5 * stress_pa * h * dn) * d;
+    for (int node : {node_a, node_b}) {
+      load[2 * node] += force.x;
+      load[2 * node + 1] += force.y;
+    }
+  };
+  for (int i = 0; i < mesh.nx; ++i) {
+    add_edge(mesh.node(i, 0), mesh.node(i + 1, 0), {0, -1});
+    add_edge(mesh.node(i, mesh.ny), mesh.node(i + 1, mesh.ny), {0, 1});
+  }
+  for (int j = 0; j < mesh.ny; ++j) {
+    add_edge(mesh.node(0, j), mesh.node(0, j + 1), {-1, 0});
+    add_edge(mesh.node(mesh.nx, j), mesh.node(mesh.nx, j + 1), {1, 0});
+  }
+}
+
+std::vector<std::uint8_t> pinned_rigid_modes(const StructuredMesh& mesh) {
+  std::vector<std::uint8_t> fixed(static_cast<std::size_t>(mesh.dof_count()), 0);
+  const int ci = mesh.nx / 2, cj = mesh.ny / 2;
+  fixed[2 * mesh.node(ci, cj)] = fixed[2 * mesh.node(ci, cj) + 1] = 1;
+  fixed[2 * mesh.node(ci + 1, cj) + 1] = 1;
+  return fixed;
+}
+
+}  // namespace cellmatrix

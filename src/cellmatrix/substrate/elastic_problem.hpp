@@ -1,0 +1,80 @@
+// The substrate's linear elasticity problem on a structured mesh aligned with the lattice
+// (thesis §2.4.2, §3.4.2, eq. 2.3–2.6).
+//
+// One bilinear four-node square element per lattice site: element (i, j) ↔ site (i, j), with
+// corner nodes (i, j), (i+1, j), (i+1, j+1), (i, j+1) counter-clockwise; node (i, j) has index
+// i + j·(nx+1) and DOFs 2·node (x) and 2·node + 1 (y). Plane stress, isotropic, linear:
+//
+//   D = E/(1 − ν²) [[1, ν, 0], [ν, 1, 0], [0, 0, (1 − ν)/2]]            (eq. 2.6)
+//   K_e = ∫ Bᵀ D B dΩ  (2×2 Gauss, exact for the square element)         (eq. 2.4)
+//
+// Per unit thickness, as the original code (model-spec §3): K_e of a square element does not
+// depend on its size, loads are forces per unit thickness (N/m), displacements in m when E is
+// in Pa. Young's modulus may differ per element; fixed DOFs have u = 0.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cellmatrix/core/tensor.hpp"
+
+namespace cellmatrix {
+
+struct StructuredMesh {
+  int nx = 0;                 // elements along x (= lattice width)
+  int ny = 0;                 // elements along y
+  double spacing_m = 2.5e-6;  // element edge Δx in metres
+  int nodes_x() const { return nx + 1; }
+  int node_count() const { return (nx + 1) * (ny + 1); }
+  int node(int i, int j) const { return i + j * (nx + 1); }
+  int dof_count() const { return 2 * node_count(); }
+  int element_count() const { return nx * ny; }
+  // Global DOFs of element (i, j) in local order u0x, u0y, u1x, u1y, u2x, u2y, u3x, u3y.
+  std::array<int, 8> element_dofs(int i, int j) const {
+    const int n0 = node(i, j), n1 = node(i + 1, j), n2 = node(i + 1, j + 1), n3 = node(i, j + 1);
+    return {2 * n0, 2 * n0 + 1, 2 * n1, 2 * n1 + 1, 2 * n2, 2 * n2 + 1, 2 * n3, 2 * n3 + 1};
+  }
+};
+
+struct ElasticProblem {
+  StructuredMesh mesh;
+  std::vector<double> youngs_modulus;  // Pa, per element i + j·nx
+  double poisson_ratio = 0.45;
+  std::vector<std::uint8_t> fixed;  // per DOF: 1 = displacement fixed at 0
+};
+
+using ElementMatrix = std::array<double, 64>;  // row-major 8 × 8
+
+// K_e for E = 1 Pa (scale by the element's E), per unit thickness.
+ElementMatrix unit_element_stiffness(double poisson_ratio);
+
+// y = K u over all DOFs (matrix-free, element by element); rows and columns of fixed DOFs act
+// as the identity, so that K restricted to the free DOFs is what is solved.
+void apply_stiffness(const ElasticProblem& problem, const ElementMatrix& unit_stiffness,
+                     std::span<const double> u, std::span<double> y);
+
+// Diagonal of K (fixed DOFs: 1).
+std::vector<double> stiffness_diagonal(const ElasticProblem& problem,
+                                       const ElementMatrix& unit_stiffness);
+
+// Compressed sparse rows of K over all DOFs, fixed rows/columns replaced by the identity.
+struct CsrMatrix {
+  int rows = 0;
+  std::vector<int> row_start;  // rows + 1
+  std::vector<int> column;
+  std::vector<double> value;
+};
+CsrMatrix assemble_stiffness(const ElasticProblem& problem);
+
+// Strain at the centre of element (i, j) from its corner displacements (eq. 3.3–3.5),
+// tensor shear (ε_xy = γ_xy/2).
+SymTensor2 element_strain(const StructuredMesh& mesh, std::span<const double> u, int i, int j);
+// Plane-stress stress σ = D ε (Pa) for Young's modulus E.
+SymTensor2 plane_stress(const SymTensor2& strain, double youngs_modulus, double poisson_ratio);
+
+// Every border node fixed (the thesis's boundary condition).
+std::vector<std::uint8_t> fixed_border(const StructuredMesh& mesh);
+
+}  // namespace cellmatrix

@@ -1,0 +1,223 @@
+#include "cellmatrix/substrate/elastic_problem.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "cellmatrix/substrate/boundary_conditions.hpp"
+#include "cellmatrix/substrate/linear_solver.hpp"
+
+namespace cellmatrix {
+namespace {
+
+ElasticProblem uniform_problem(int nx, int ny, double e = 10e3, double nu = 0.45) {
+  ElasticProblem p;
+  p.mesh = {nx, ny, 2.5e-6};
+  p.youngs_modulus.assign(static_cast<std::size_t>(nx * ny), e);
+  p.poisson_ratio = nu;
+  p.fixed = fixed_border(p.mesh);
+  return p;
+}
+
+std::vector<double> random_interior_loads(const ElasticProblem& p, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> force(-1e-6, 1e-6);  // N/m
+  std::vector<double> f(static_cast<std::size_t>(p.mesh.dof_count()), 0.0);
+  for (std::size_t d = 0; d < f.size(); ++d) {
+    if (!p.fixed[d]) f[d] = force(rng);
+  }
+  return f;
+}
+
+std::vector<double> solve(LinearSolver& solver, const ElasticProblem& p,
+                          const std::vector<double>& f) {
+  solver.setup(p);
+  std::vector<double> u(f.size(), 0.0);
+  solver.solve(f, u);
+  return u;
+}
+
+TEST(ElementStiffness, SymmetricWithRigidModesInTheNullSpace) {
+  const ElementMatrix k = unit_element_stiffness(0.3);
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < 8; ++c) EXPECT_NEAR(k[r * 8 + c], k[c * 8 + r], 1e-14);
+  // Translations x, y and the rotation (u = (−y, x)) at the unit square's corners.
+  const double corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (int mode = 0; mode < 3; ++mode) {
+    double u[8];
+    for (int a = 0; a < 4; ++a) {
+      u[2 * a] = mode == 0 ? 1 : mode == 1 ? 0 : -corners[a][1];
+      u[2 * a + 1] = mode == 0 ? 0 : mode == 1 ? 1 : corners[a][0];
+    }
+    for (int r = 0; r < 8; ++r) {
+      double s = 0;
+      for (int c = 0; c < 8; ++c) s += k[r * 8 + c] * u[c];
+      EXPECT_NEAR(s, 0.0, 1e-14) << "mode " << mode;
+    }
+  }
+  // Known entry of the plane-stress Q4 matrix: K₁₁ = E/(1−ν²)·(1/2 − ν/6) per unit thickness.
+  EXPECT_NEAR(k[0], (0.5 - 0.3 / 6) / (1 - 0.09), 1e-14);
+}
+
+// Patch test: a linear displacement field is reproduced exactly and every element has the
+// constant strain. With u = u_lin + w, w = 0 on the border, K w = −K u_lin must give w = 0.
+TEST(Substrate, PatchTestReproducesLinearField) {
+  ElasticProblem p = uniform_problem(17, 13);
+  const double a = 1e-3, b = 2e-3, c = -5e-4, d = 3e-3;  // strain-like gradients
+  std::vector<double> u_lin(static_cast<std::size_t>(p.mesh.dof_count()));
+  for (int j = 0; j <= p.mesh.ny; ++j) {
+    for (int i = 0; i <= p.mesh.nx; ++i) {
+      const double x = i * p.mesh.spacing_m, y = j * p.mesh.spacing_m;
+      u_lin[2 * p.mesh.node(i, j)] = a * x + b * y;
+      u_lin[2 * p.mesh.node(i, j) + 1] = c * x + d * y;
+    }
+  }
+  ElasticProblem free_problem = p;
+  std::fill(free_problem.fixed.begin(), free_problem.fixed.end(), 0);
+  std::vector<double> k_u(u_lin.size());
+  apply_stiffness(free_problem, unit_element_stiffness(p.poisson_ratio), u_lin, k_u);
+  std::vector<double> f(u_lin.size());
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = p.fixed[i] ? 0.0 : -k_u[i];
+  auto solver = make_direct_solver();
+  const auto w = solve(*solver, p, f);
+  for (double v : w) EXPECT_NEAR(v, 0.0, 1e-18);
+  for (int j = 0; j < p.mesh.ny; ++j) {
+    for (int i = 0; i < p.mesh.nx; ++i) {
+      const SymTensor2 e = element_strain(p.mesh, u_lin, i, j);
+      EXPECT_NEAR(e.xx, a, 1e-12);
+      EXPECT_NEAR(e.yy, d, 1e-12);
+      EXPECT_NEAR(e.xy, 0.5 * (b + c), 1e-12);
+    }
+  }
+}
+
+// The reactions at the fixed border balance the applied loads.
+TEST(Substrate, ReactionsBalanceLoads) {
+  ElasticProblem p = uniform_problem(20, 16);
+  const auto f = random_interior_loads(p, 1);
+  auto solver = make_direct_solver();
+  const auto u = solve(*solver, p, f);
+  ElasticProblem unconstrained = p;
+  std::fill(unconstrained.fixed.begin(), unconstrained.fixed.end(), 0);
+  std::vector<double> k_u(u.size());
+  apply_stiffness(unconstrained, unit_element_stiffness(p.poisson_ratio), u, k_u);
+  double load[2] = {0, 0}, reaction[2] = {0, 0};
+  for (std::size_t d = 0; d < u.size(); ++d) {
+    (p.fixed[d] ? reaction : load)[d % 2] += p.fixed[d] ? k_u[d] : f[d];
+  }
+  // At a fixed DOF, (K u)_d is the support reaction R_d; equilibrium: ΣR + Σf = 0.
+  for (int axis = 0; axis < 2; ++axis) {
+    EXPECT_NE(load[axis], 0.0);
+    EXPECT_NEAR(reaction[axis] + load[axis], 0.0, 1e-9 * std::abs(load[axis])) << "axis " << axis;
+  }
+}
+
+// A load mirror-symmetric about the vertical mid-line gives a mirror-symmetric field.
+TEST(Substrate, MirrorSymmetricLoadGivesMirrorSymmetricField) {
+  ElasticProblem p = uniform_problem(20, 15);
+  std::vector<double> f(static_cast<std::size_t>(p.mesh.dof_count()), 0.0);
+  const int j = 7;
+  // Two nodes pulled towards each other, symmetric about x = 10.
+  f[2 * p.mesh.node(6, j)] = 1e-6;
+  f[2 * p.mesh.node(14, j)] = -1e-6;
+  f[2 * p.mesh.node(8, j + 2) + 1] = 3e-7;
+  f[2 * p.mesh.node(12, j + 2) + 1] = 3e-7;
+  auto solver = make_direct_solver();
+  const auto u = solve(*solver, p, f);
+  double scale = 0;
+  for (double v : u) scale = std::max(scale, std::abs(v));
+  for (int jj = 0; jj <= p.mesh.ny; ++jj) {
+    for (int i = 0; i <= p.mesh.nx; ++i) {
+      const int mirror = p.mesh.node(p.mesh.nx - i, jj), node = p.mesh.node(i, jj);
+      EXPECT_NEAR(u[2 * node], -u[2 * mirror], 1e-12 * scale);
+      EXPECT_NEAR(u[2 * node + 1], u[2 * mirror + 1], 1e-12 * scale);
+    }
+  }
+}
+
+// Uniaxial stretch of a free plate: the uniform stress σ along d gives ε along d = σ/E and
+// −νσ/E across, in every element (exact for bilinear elements), at any angle.
+TEST(Substrate, UniaxialStretchGivesAnalyticStrain) {
+  for (double angle : {0.0, 90.0, 30.0}) {
+    ElasticProblem p = uniform_problem(24, 18, 12e3);
+    p.fixed = pinned_rigid_modes(p.mesh);
+    std::vector<double> f(static_cast<std::size_t>(p.mesh.dof_count()), 0.0);
+    const double sigma = 1000.0;
+    add_uniaxial_stretch_loads(p.mesh, sigma, angle, f);
+    auto solver = make_direct_solver();
+    const auto u = solve(*solver, p, f);
+    const double along = sigma / 12e3, across = -0.45 * sigma / 12e3;
+    for (int j = 0; j < p.mesh.ny; ++j) {
+      for (int i = 0; i < p.mesh.nx; ++i) {
+        const Principal e = principal_of(element_strain(p.mesh, u, i, j));
+        ASSERT_NEAR(e.first, along, 1e-9) << angle;
+        ASSERT_NEAR(e.second, across, 1e-9) << angle;
+        // The stretch direction d = (−sin θ, cos θ) is the first principal direction.
+        const double t = angle * 3.14159265358979323846 / 180;
+        ASSERT_NEAR(std::abs(e.cos * -std::sin(t) + e.sin * std::cos(t)), 1.0, 1e-6);
+      }
+    }
+  }
+}
+
+// A point-like load pattern refined 2× and 4× (same physical forces and positions): the strain
+// sampled at fixed physical points converges (successive differences shrink).
+TEST(Substrate, RefinementConverges) {
+  std::vector<double> samples[3];
+  for (int level = 0; level < 3; ++level) {
+    const int r = 1 << level;
+    ElasticProblem p = uniform_problem(24 * r, 24 * r);
+    p.mesh.spacing_m = 2.5e-6 / r;
+    std::vector<double> f(static_cast<std::size_t>(p.mesh.dof_count()), 0.0);
+    // A contracting pair of forces at physical x = 8, 16 (coarse sites) on the mid line.
+    f[2 * p.mesh.node(8 * r, 12 * r)] = 1e-6;
+    f[2 * p.mesh.node(16 * r, 12 * r)] = -1e-6;
+    auto solver = make_direct_solver();
+    const auto u = solve(*solver, p, f);
+    // Displacement at physical sample points (coarse node positions away from the loads).
+    for (auto [i, j] : {std::pair{12, 12}, {12, 16}, {4, 12}, {20, 6}}) {
+      samples[level].push_back(u[2 * p.mesh.node(i * r, j * r)]);
+      samples[level].push_back(u[2 * p.mesh.node(i * r, j * r) + 1]);
+    }
+  }
+  double d01 = 0, d12 = 0, scale = 0;
+  for (std::size_t k = 0; k < samples[0].size(); ++k) {
+    d01 = std::max(d01, std::abs(samples[1][k] - samples[0][k]));
+    d12 = std::max(d12, std::abs(samples[2][k] - samples[1][k]));
+    scale = std::max(scale, std::abs(samples[2][k]));
+  }
+  EXPECT_LT(d12, 0.6 * d01);
+  EXPECT_LT(d12, 0.1 * scale);
+}
+
+TEST(Solvers, JacobiPcgMatchesDirectAtTightTolerance) {
+  ElasticProblem p = uniform_problem(30, 22);
+  for (int i = 0; i < 30 * 22; i += 7) p.youngs_modulus[i] = 50e3;  // heterogeneous
+  const auto f = random_interior_loads(p, 2);
+  auto direct = make_direct_solver();
+  auto pcg = make_jacobi_pcg_solver({1e-24, 100000});
+  const auto a = solve(*direct, p, f);
+  const auto b = solve(*pcg, p, f);
+  double scale = 0, diff = 0;
+  for (std::size_t d = 0; d < a.size(); ++d) {
+    scale = std::max(scale, std::abs(a[d]));
+    diff = std::max(diff, std::abs(a[d] - b[d]));
+  }
+  EXPECT_LT(diff, 1e-8 * scale);
+  EXPECT_LT(relative_residual(p, f, a), 1e-12);
+}
+
+TEST(Solvers, JacobiPcgWarmStartFromSolutionStopsAtOnce) {
+  ElasticProblem p = uniform_problem(20, 20);
+  const auto f = random_interior_loads(p, 3);
+  auto direct = make_direct_solver();
+  auto u = solve(*direct, p, f);
+  auto pcg = make_jacobi_pcg_solver({1e-5, 1000});
+  pcg->setup(p);
+  EXPECT_EQ(pcg->solve(f, u).iterations, 0);
+}
+
+}  // namespace
+}  // namespace cellmatrix

@@ -1,0 +1,66 @@
+#include "cellmatrix/substrate/substrate.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace cellmatrix {
+
+SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeometry& geometry) {
+  return {&registry.add<Principal>("strain", geometry),
+          &registry.add<SymTensor2>("strain_tensor", geometry),
+          &registry.add<SymTensor2>("stress", geometry),
+          &registry.add<double>("hydrostatic_stress", geometry, 0.0),
+          &registry.add<double>("youngs_modulus", geometry, 0.0)};
+}
+
+Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solver,
+                     SubstrateFields fields, std::vector<double> boundary_load)
+    : problem_(std::move(problem)),
+      solver_(std::move(solver)),
+      fields_(fields),
+      boundary_load_(std::move(boundary_load)) {
+  const auto dofs = static_cast<std::size_t>(problem_.mesh.dof_count());
+  if (fields_.strain->geometry().width != problem_.mesh.nx ||
+      fields_.strain->geometry().height != problem_.mesh.ny) {
+    throw std::invalid_argument("substrate mesh does not match the lattice");
+  }
+  if (boundary_load_.empty()) boundary_load_.assign(dofs, 0.0);
+  cell_load_.assign(dofs, 0.0);
+  total_load_.assign(dofs, 0.0);
+  displacement_.assign(dofs, 0.0);
+  solver_->setup(problem_);
+  for (int j = 0; j < problem_.mesh.ny; ++j) {
+    for (int i = 0; i < problem_.mesh.nx; ++i) {
+      fields_.youngs_modulus->at(i, j) = problem_.youngs_modulus[i + j * problem_.mesh.nx];
+    }
+  }
+}
+
+const SolveReport& Substrate::solve() {
+  for (std::size_t d = 0; d < total_load_.size(); ++d) {
+    total_load_[d] = boundary_load_[d] + cell_load_[d];
+  }
+  last_report_ = solver_->solve(total_load_, displacement_);
+  total_iterations_ += last_report_.iterations;
+  total_seconds_ += last_report_.seconds;
+  max_residual_ = std::max(max_residual_, last_report_.relative_residual);
+  ++solves_;
+  return last_report_;
+}
+
+void Substrate::update_fields() {
+  const StructuredMesh& mesh = problem_.mesh;
+  for (int j = 0; j < mesh.ny; ++j) {
+    for (int i = 0; i < mesh.nx; ++i) {
+      const SymTensor2 strain = element_strain(mesh, displacement_, i, j);
+      const double e = problem_.youngs_modulus[i + j * mesh.nx];
+      const SymTensor2 stress = plane_stress(strain, e, problem_.poisson_ratio);
+      fields_.strain_tensor->at(i, j) = strain;
+      fields_.strain->at(i, j) = principal_of(strain);
+      fields_.stress->at(i, j) = stress;
+      fields_.hydrostatic_stress->at(i, j) = std::max(0.0, 0.5 * (stress.xx + stress.yy));
+    }
+  }
+}
+
+}  // namespace cellmatrix

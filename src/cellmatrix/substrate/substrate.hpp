@@ -1,0 +1,71 @@
+// The compliant substrate (thesis §2.4.2, §3.4.2, §4.4.4): loads in, displacements, strains
+// and stresses out, as named lattice fields. It knows nothing about cells.
+//
+// Per MCS: set_loads() (nodal forces, N per metre of thickness), solve() (K is assembled and
+// factorised once, the substrate is taken undeformed each MCS; iterative solvers warm-start
+// from the previous solution), then update_fields() writes, for every site/element:
+//   strain            Principal     principal strains ε₁ ≥ ε₂ and directions (eq. 3.3–3.5)
+//   strain_tensor     SymTensor2    (ε_xx, ε_yy, ε_xy)
+//   stress            SymTensor2    σ = D ε with the element's own E (Pa)
+//   hydrostatic_stress double       max(0, (σ_xx + σ_yy)/2) (eq. 4.12), Pa
+//   youngs_modulus    double        E of the element, Pa (constant)
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cellmatrix/lattice/site_field.hpp"
+#include "cellmatrix/substrate/linear_solver.hpp"
+
+namespace cellmatrix {
+
+struct SubstrateFields {
+  SiteField<Principal>* strain;
+  SiteField<SymTensor2>* strain_tensor;
+  SiteField<SymTensor2>* stress;
+  SiteField<double>* hydrostatic_stress;
+  SiteField<double>* youngs_modulus;
+};
+
+// Creates the substrate's fields in `registry` (names above).
+SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeometry& geometry);
+
+class Substrate {
+ public:
+  // `problem` must match the lattice (mesh nx × ny = lattice width × height).
+  Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solver, SubstrateFields fields,
+            std::vector<double> boundary_load);
+
+  // Nodal loads from cells (two entries per node); the boundary load (stretch) is added.
+  std::vector<double>& cell_load() { return cell_load_; }
+  const SolveReport& solve();
+  void update_fields();
+
+  const ElasticProblem& problem() const { return problem_; }
+  const std::vector<double>& displacement() const { return displacement_; }
+  const std::vector<double>& total_load() const { return total_load_; }
+  const LinearSolver& solver() const { return *solver_; }
+  const SolveReport& last_report() const { return last_report_; }
+  // Accumulated over all solves: iterations, seconds; the largest residual seen.
+  int total_iterations() const { return total_iterations_; }
+  double total_solve_seconds() const { return total_seconds_; }
+  double max_residual() const { return max_residual_; }
+  int solves() const { return solves_; }
+
+ private:
+  ElasticProblem problem_;
+  std::unique_ptr<LinearSolver> solver_;
+  SubstrateFields fields_;
+  std::vector<double> boundary_load_;
+  std::vector<double> cell_load_;
+  std::vector<double> total_load_;
+  std::vector<double> displacement_;
+  SolveReport last_report_;
+  int total_iterations_ = 0;
+  double total_seconds_ = 0.0;
+  double max_residual_ = 0.0;
+  int solves_ = 0;
+};
+
+}  // namespace cellmatrix

@@ -1,0 +1,63 @@
+// Internal helpers shared by the traction models: which cells own an interior node, and the
+// node lists of every cell (see traction_model.hpp for the membership rule).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cellmatrix/core/tensor.hpp"
+#include "cellmatrix/lattice/lattice.hpp"
+
+namespace cellmatrix::traction_detail {
+
+// The distinct cells (medium excluded) among the four sites around one node.
+struct NodeCells {
+  std::array<CellId, 4> id{};
+  int count = 0;
+};
+
+// Sites (i−1, j−1), (i, j−1) come from row `below` (site row j−1), (i−1, j), (i, j) from row
+// `above` (site row j); both are row pointers at x = 0 into the padded lattice storage.
+inline NodeCells cells_around(const CellId* below, const CellId* above, int i) {
+  const CellId c[4] = {below[i - 1], below[i], above[i - 1], above[i]};
+  NodeCells out;
+  for (int k = 0; k < 4; ++k) {
+    if (c[k] == kMediumCell || c[k] == kOutsideLattice) continue;
+    bool seen = false;
+    for (int m = 0; m < out.count; ++m) seen = seen || out.id[m] == c[k];
+    if (!seen) out.id[out.count++] = c[k];
+  }
+  return out;
+}
+
+inline const CellId* site_row(const Lattice& lattice, int y) {
+  return lattice.data() + lattice.index(0, y);
+}
+
+// Throws std::invalid_argument unless nodal_force has (nx+1)(ny+1) entries; zeroes it.
+void prepare_output(const Lattice& lattice, std::span<Vec2> nodal_force);
+
+struct NodeCoord {
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+};
+
+// Nodes of every cell, compressed by cell id: the nodes of cell c are
+// nodes[begin[c] .. begin[c + 1]), in increasing node index. begin has cell_count + 1 entries.
+struct CellNodeLists {
+  std::vector<std::int32_t> begin;
+  std::vector<NodeCoord> nodes;
+};
+void gather_cell_nodes(const Lattice& lattice, CellId cell_count, CellNodeLists& out);
+
+// Per cell: number of nodes and the sums of their integer coordinates (node units).
+struct NodeSums {
+  std::vector<std::int64_t> count;
+  std::vector<std::int64_t> sum_i;
+  std::vector<std::int64_t> sum_j;
+};
+void sum_cell_nodes(const Lattice& lattice, CellId cell_count, NodeSums& out);
+
+}  // namespace cellmatrix::traction_detail
