@@ -1,14 +1,20 @@
-// Whole-run benchmark of the chapter 2 network layout without substrate (issue 2, §7):
-// 300×300 sites, ≈450 cells of target area 50, Moore copy neighbourhood, order-2 adhesion,
-// relative area constraint, T = 1 — scenarios/cpm/network_layout.toml.
+// Whole-scenario benchmarks, single-threaded; each prints `bench: NAME VALUE UNIT` lines.
 //
-// The cells first grow from one-pixel seeds (warm-up, not timed); then `repeats` blocks of
-// `block` MCS are timed on one thread and the median is reported. Prints one line per headline
-// figure: `bench: NAME VALUE UNIT`.
+//  * cpm_network300: the chapter 2 network layout without substrate (issue 2, §7):
+//    scenarios/cpm/network_layout.toml — 300×300, ≈450 cells of 50 sites, Moore copies,
+//    order-2 adhesion, relative area constraint, T = 1. Copy attempts per second.
+//  * coupled_network300: one coupled MCS of scenarios/ch2/network.toml at 10 kPa (traction →
+//    solve → strain → CPM), direct solver; and coupled_network1000: the same density on
+//    1000×1000 (multigrid solver). Milliseconds per MCS, split by phase.
+//
+// The cells first grow from one-pixel seeds (warm-up, not timed); then blocks of MCS are timed
+// and the median block is reported.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "cellmatrix/scenario/scenario.hpp"
@@ -17,35 +23,77 @@ using namespace cellmatrix;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+struct BlockTiming {
+  double seconds_per_mcs;
+  std::map<std::string, double> phase_seconds_per_mcs;
+};
+
+// Times `repeats` blocks of `block` MCS after `warmup` MCS; returns the median block.
+BlockTiming time_blocks(Simulation& simulation, int warmup, int block, int repeats) {
+  simulation.run(warmup);
+  std::vector<BlockTiming> blocks;
+  for (int r = 0; r < repeats; ++r) {
+    std::map<std::string, double> before;
+    for (const PhaseTiming& p : simulation.phase_timings()) before[p.name] = p.seconds;
+    const auto start = std::chrono::steady_clock::now();
+    simulation.run(block);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    BlockTiming t{s / block, {}};
+    for (const PhaseTiming& p : simulation.phase_timings()) {
+      t.phase_seconds_per_mcs[p.name] = (p.seconds - before[p.name]) / block;
+    }
+    blocks.push_back(t);
+  }
+  std::sort(blocks.begin(), blocks.end(), [](const BlockTiming& a, const BlockTiming& b) {
+    return a.seconds_per_mcs < b.seconds_per_mcs;
+  });
+  return blocks[blocks.size() / 2];
+}
+
+void cpm_network300() {
+  Simulation simulation =
+      build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/cpm/network_layout.toml"));
+  const double sites = static_cast<double>(simulation.state().lattice().site_count());
+  const BlockTiming t = time_blocks(simulation, 200, 200, 7);
+  std::fprintf(stderr, "cpm_network300: %u cells, median of 7 × 200 MCS after 200\n",
+               simulation.state().cells().cell_count() - 1);
+  std::printf("bench: cpm_network300_mcs_per_s %.4g 1/s\n", 1.0 / t.seconds_per_mcs);
+  std::printf("bench: cpm_network300_attempts_per_s %.4g 1/s\n", sites / t.seconds_per_mcs);
+}
+
+void coupled(const char* name, int size, const char* solver, int warmup, int block,
+             int repeats) {
+  ScenarioOptions options;
+  options.overrides = {"lattice.width=" + std::to_string(size),
+                       "lattice.height=" + std::to_string(size),
+                       std::string("substrate.solver=") + solver};
+  const auto setup_start = std::chrono::steady_clock::now();
+  Simulation simulation = build_simulation(
+      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
+  const double setup =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+  const BlockTiming t = time_blocks(simulation, warmup, block, repeats);
+  std::fprintf(stderr, "%s: %u cells, %s solver, setup %.2f s, median of %d × %d MCS after %d:",
+               name, simulation.state().cells().cell_count() - 1, solver, setup, repeats, block,
+               warmup);
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::fprintf(stderr, " %s %.2f ms", phase.c_str(), 1e3 * seconds);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("bench: %s_ms_per_mcs %.4g ms\n", name, 1e3 * t.seconds_per_mcs);
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::printf("bench: %s_%s_ms %.4g ms\n", name, phase.c_str(), 1e3 * seconds);
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int warmup = argc > 1 ? std::atoi(argv[1]) : 200;
-  const int block = argc > 2 ? std::atoi(argv[2]) : 200;
-  const int repeats = argc > 3 ? std::atoi(argv[3]) : 7;
-  const Scenario scenario =
-      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/cpm/network_layout.toml");
-  Simulation simulation = build_simulation(scenario);
-  simulation.run(warmup);
-  const double sites = static_cast<double>(simulation.state().lattice().site_count());
-  std::vector<double> seconds_per_mcs;
-  for (int r = 0; r < repeats; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    simulation.run(block);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    seconds_per_mcs.push_back(s / block);
-  }
-  const double per_mcs = median(seconds_per_mcs);
-  std::fprintf(stderr, "network300: %u cells, %d warm-up MCS, median of %d × %d MCS\n",
-               simulation.state().cells().cell_count() - 1, warmup, repeats, block);
-  std::printf("bench: cpm_network300_mcs_per_s %.4g 1/s\n", 1.0 / per_mcs);
-  std::printf("bench: cpm_network300_attempts_per_s %.4g 1/s\n", sites / per_mcs);
+  // Optional argument: run only the benchmarks whose name contains it.
+  const std::string only = argc > 1 ? argv[1] : "";
+  auto wanted = [&](const char* name) { return only.empty() || std::strstr(name, only.c_str()); };
+  if (wanted("cpm_network300")) cpm_network300();
+  if (wanted("coupled_network300")) coupled("coupled_network300", 300, "direct", 100, 20, 5);
+  if (wanted("coupled_network1000")) coupled("coupled_network1000", 1000, "multigrid", 20, 5, 3);
   return 0;
 }

@@ -4,6 +4,8 @@
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/substrate_section.hpp"
+#include "cellmatrix/traction/register_traction.hpp"
 #include "commands.hpp"
 
 namespace cellmatrix::cli {
@@ -44,6 +46,16 @@ int describe_command(const std::string& type) {
     if (type.empty() || type == section) {
       print_object("[" + section + "]" + (section == "kinds" ? " (array: [[kinds]])" : ""),
                    section_spec(section));
+      found = true;
+    }
+  }
+  if (type.empty() || type == "substrate") {
+    print_object("[substrate]", substrate_spec());
+    found = true;
+  }
+  for (const TractionFactory& f : traction_registry()) {
+    if (type.empty() || type == f.spec.type || type == "traction") {
+      print_object("[traction] type = \"" + f.spec.type + "\"", f.spec);
       found = true;
     }
   }

@@ -54,6 +54,7 @@ void add_observers(Simulation& simulation, const Scenario& s, const fs::path& ou
   }
   if (const auto every = s.output.integer("substrate_vti_every");
       every > 0 && simulation.substrate() != nullptr) {
+    simulation.substrate()->set_stress_needed(true);
     simulation.add_observer(
         std::make_unique<SubstrateVtiObserver>(out / "substrate", spacing, simulation.fields(),
                                                simulation.substrate()->displacement()),
@@ -107,6 +108,7 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
   if (const Substrate* substrate = simulation.substrate()) {
     j["substrate"] = {{"solver", std::string(substrate->solver().name())},
                       {"solves", substrate->solves()},
+                      {"setup_seconds", substrate->setup_seconds()},
                       {"iterations", substrate->total_iterations()},
                       {"max_relative_residual", substrate->max_residual()},
                       {"solve_seconds", substrate->total_solve_seconds()},

@@ -1,6 +1,7 @@
 // Small value types for 2D mechanics: vectors, symmetric tensors and their principal values.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace cellmatrix {
@@ -44,9 +45,19 @@ inline Principal principal_of(const SymTensor2& t) {
   p.first = mean + radius;
   p.second = mean - radius;
   if (radius > 0.0) {
-    const double angle = 0.5 * std::atan2(t.xy, half_difference);
-    p.cos = std::cos(angle);
-    p.sin = std::sin(angle);
+    // Eigenvector of the first eigenvalue without trigonometry: (λ₁ − yy, xy) or
+    // (xy, λ₁ − xx), whichever is longer (the other may vanish), normalised.
+    const double ax = p.first - t.yy, ay = t.xy;
+    const double bx = t.xy, by = p.first - t.xx;
+    const double a2 = ax * ax + ay * ay, b2 = bx * bx + by * by;
+    const double vx = a2 >= b2 ? ax : bx, vy = a2 >= b2 ? ay : by;
+    const double inverse_length = 1.0 / std::sqrt(std::max(a2, b2));
+    p.cos = vx * inverse_length;
+    p.sin = vy * inverse_length;
+    if (p.cos < 0.0 || (p.cos == 0.0 && p.sin < 0.0)) {  // canonical sign: angle in (−90°, 90°]
+      p.cos = -p.cos;
+      p.sin = -p.sin;
+    }
   }
   return p;
 }

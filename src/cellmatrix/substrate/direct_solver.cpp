@@ -1,5 +1,8 @@
-// Sparse Cholesky with CHOLMOD (SuiteSparse): analyse and factorise once, then two triangular
-// solves per call. Supernodal; CHOLMOD picks the better of AMD and METIS orderings.
+// Sparse Cholesky with CHOLMOD (SuiteSparse): METIS nested-dissection ordering, factorised
+// once, then two triangular solves per call. Simplicial LDLᵀ: measured at 300 × 300 on this
+// machine, its solves take 37 ms against 40 ms for the supernodal factor and 53 ms for a
+// supernodal factor converted to simplicial form; the supernodal factorisation is faster
+// (≈3.9 s vs ≈7 s at 400 × 400), but it happens once per run while the solve runs every MCS.
 #include <cholmod.h>
 
 #include <chrono>
@@ -15,7 +18,7 @@ class DirectSolver final : public LinearSolver {
  public:
   DirectSolver() {
     cholmod_start(&common_);
-    common_.supernodal = CHOLMOD_SUPERNODAL;
+    common_.supernodal = CHOLMOD_SIMPLICIAL;
     common_.print = 0;
     // Nested dissection (METIS) gives the least fill on 2D grids.
     common_.nmethods = 1;
@@ -66,6 +69,7 @@ class DirectSolver final : public LinearSolver {
                     common_.status == CHOLMOD_OK;
     cholmod_free_sparse(&a, &common_);
     if (!ok) throw std::runtime_error("CHOLMOD: factorisation failed (K not positive definite?)");
+
     rhs_ = cholmod_zeros(k.rows, 1, CHOLMOD_REAL, &common_);
   }
 

@@ -221,3 +221,28 @@ TEST(Solvers, JacobiPcgWarmStartFromSolutionStopsAtOnce) {
 
 }  // namespace
 }  // namespace cellmatrix
+
+namespace cellmatrix {
+namespace {
+
+// Principal values and directions against the rotation formula, at many angles.
+TEST(Principal, MatchesRotatedDiagonalTensor) {
+  for (double degrees = -89; degrees <= 90; degrees += 7) {
+    const double a = degrees * 3.14159265358979323846 / 180, c = std::cos(a), s = std::sin(a);
+    const double e1 = 0.03, e2 = -0.01;
+    const SymTensor2 t{e1 * c * c + e2 * s * s, e1 * s * s + e2 * c * c, (e1 - e2) * c * s};
+    const Principal p = principal_of(t);
+    EXPECT_NEAR(p.first, e1, 1e-15);
+    EXPECT_NEAR(p.second, e2, 1e-15);
+    EXPECT_NEAR(std::abs(p.cos * c + p.sin * s), 1.0, 1e-12) << degrees;
+    EXPECT_NEAR(p.cos * p.cos + p.sin * p.sin, 1.0, 1e-14);
+  }
+  const Principal iso = principal_of({0.02, 0.02, 0.0});
+  EXPECT_EQ(iso.first, iso.second);
+  const Principal y_major = principal_of({0.0, 0.05, 0.0});  // sorted: the larger is along y
+  EXPECT_NEAR(y_major.first, 0.05, 1e-15);
+  EXPECT_NEAR(std::abs(y_major.sin), 1.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace cellmatrix

@@ -14,14 +14,16 @@
 // averaging rule and make the two-grid correction an A-orthogonal projection.
 //
 // Fixed DOFs. In the multigrid the operator of a level has the rows and columns of its fixed
-// DOFs removed (zero) and every vector keeps 0 there. A coarse DOF is fixed when some fixed
-// fine DOF (same component) has it as its nearest coarse node (a fine node between two coarse
-// nodes counts the lower one): a fixed border stays the fixed border, and a body held by a few
-// pinned DOFs stays pinned on every level. Prolongation P is bilinear interpolation with the
-// rows of fixed fine DOFs and the columns of fixed coarse DOFs zeroed; restriction is exactly
-// Pᵀ.
+// DOFs removed (zero) and every vector keeps 0 there. A coarse DOF is fixed where the fine DOF
+// at the same node is fixed (a fixed border stays the fixed border). Prolongation P is
+// bilinear interpolation with the rows of fixed fine DOFs and the columns of fixed coarse DOFs
+// zeroed; restriction is exactly Pᵀ. A free coarse DOF interpolates at least onto the free
+// fine DOF at its node, so every coarse operator stays positive definite, also for a body
+// held only by a few pinned DOFs that fall between coarse nodes (their effect then reaches the
+// coarse grids through P). For such bodies (≤ 64 fixed DOFs) the preconditioner adds a
+// balancing correction with the three rigid-body modes (RigidModeDeflation below).
 //
-// Smoother: Chebyshev polynomial of degree 2 in D⁻¹A (D = diag A) on [λ/4, λ], λ = 1.1 × a
+// Smoother: Chebyshev polynomial of degree 2 in D⁻¹A (D = diag A) on [λ/8, λ], λ = 1.1 × a
 // Rayleigh-quotient estimate of λ_max(D⁻¹A) after 20 power iterations at setup; the same
 // polynomial before and after the coarse correction (2 + 2 steps), so the V-cycle is a
 // symmetric positive definite preconditioner. Coarsest level: banded Cholesky factor
@@ -44,7 +46,8 @@ namespace {
 
 constexpr int kCoarsestMaxDofs = 2000;
 constexpr int kStencil = 36;  // 9 blocks of 2×2 (row-major), block (dx, dy) at 4·((dy+1)·3 + dx+1)
-constexpr double kSmoothingRange = 4.0;
+constexpr int kSmoothingSteps = 2;
+constexpr double kSmoothingRange = 8.0;
 constexpr double kEigenSafety = 1.1;
 constexpr int kPowerIterations = 20;
 
@@ -79,6 +82,16 @@ struct Coarsening1D {
   }
 };
 
+// Element quantities of one element row (level 0), per element i at index i + 1 (0 and nx+1:
+// ghosts at 0): half stresses A = σxx/2, B = σyy/2, T = τxy/2 of the one-point (centre)
+// part of K_e, and the hourglass forces Hx, Hy.
+struct ElementRow {
+  std::vector<double> a, b, t, hx, hy;
+  void resize(int nx) {
+    for (auto* v : {&a, &b, &t, &hx, &hy}) v->assign(static_cast<std::size_t>(nx) + 2, 0.0);
+  }
+};
+
 struct Level {
   int nx = 0, ny = 0;  // elements
   int px = 0;          // padded nodes per row (nx + 3)
@@ -86,16 +99,23 @@ struct Level {
   bool elementwise = false;         // level 0 of a multilevel hierarchy
   std::vector<double> moduli;       // elementwise: per padded element (i+1) + (j+1)·(nx+2)
   ElementMatrix unit{};             // elementwise: K_e for E = 1
+  double poisson = 0.0;             // elementwise
   std::vector<double> stencil;      // otherwise: kStencil per node i + j·(nx+1)
   std::vector<std::uint8_t> fixed;  // per DOF
   std::vector<double> free_mask;    // per padded DOF: 1 free, 0 fixed or ghost
   std::vector<double> inv_diag;     // per padded DOF: 1/A_dd, 0 fixed or ghost
   std::vector<double> b, x, d;      // right-hand side, iterate, Chebyshev direction (padded)
   double theta = 1.0, delta = 0.5;  // Chebyshev interval [θ − δ, θ + δ]
+  // Scratch: one node row of A u; element rows (elementwise).
+  std::vector<double> row;
+  ElementRow element_rows[3];  // [2]: all zero (ghost rows)
 
   int real_nodes() const { return (nx + 1) * (ny + 1); }
   int dof_count() const { return 2 * real_nodes(); }
+  int row_dofs() const { return 2 * (nx + 1); }
   int padded(int i, int j) const { return (i + 1) + (j + 1) * px; }  // padded node index
+  // First DOF of node row j in a padded vector.
+  std::size_t row_start(int j) const { return 2 * static_cast<std::size_t>(padded(0, j)); }
 };
 
 Level make_level(int nx, int ny) {
@@ -110,81 +130,113 @@ Level make_level(int nx, int ny) {
   level.b.assign(level.padded_dofs, 0.0);
   level.x.assign(level.padded_dofs, 0.0);
   level.d.assign(level.padded_dofs, 0.0);
+  level.row.assign(static_cast<std::size_t>(level.row_dofs()), 0.0);
   return level;
 }
 
-// ---- Operators: y = A u at one node (i, j), padded index p; u is 0 at fixed and ghost DOFs.
+// ---- Operators. row(j, u, out): out = A u at the nodes of row j (2·(nx+1) values), called
+// for j = 0, 1, …, ny in order; u is 0 at fixed and ghost DOFs.
 
 struct StencilOperator {
-  const double* stencil;
-  int nodes_x, px;
-  void row(int i, int j, int p, const double* u, double& yx, double& yy) const {
-    const double* s = stencil + static_cast<std::size_t>(i + j * nodes_x) * kStencil;
-    double ax = 0.0, ay = 0.0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const double* v = u + 2 * (p + dy * px - 1);
-      const double* blocks = s + block_offset(-1, dy);
-      for (int t = 0; t < 3; ++t) {
-        ax += blocks[4 * t] * v[2 * t] + blocks[4 * t + 1] * v[2 * t + 1];
-        ay += blocks[4 * t + 2] * v[2 * t] + blocks[4 * t + 3] * v[2 * t + 1];
+  const Level& level;
+  void row(int j, const double* u, double* out) const {
+    const int px = level.px;
+    const double* s = &level.stencil[static_cast<std::size_t>(j) * (level.nx + 1) * kStencil];
+    const double* v0 = u + 2 * (level.padded(0, j) - px - 1);  // node (−1, j−1)
+    for (int i = 0; i <= level.nx; ++i, s += kStencil, v0 += 2) {
+      double ax = 0.0, ay = 0.0;
+      for (int dy = 0; dy < 3; ++dy) {
+        const double* v = v0 + 2 * dy * px;
+        const double* blocks = s + 12 * dy;
+        for (int t = 0; t < 3; ++t) {
+          ax += blocks[4 * t] * v[2 * t] + blocks[4 * t + 1] * v[2 * t + 1];
+          ay += blocks[4 * t + 2] * v[2 * t] + blocks[4 * t + 3] * v[2 * t + 1];
+        }
       }
+      out[2 * i] = ax;
+      out[2 * i + 1] = ay;
     }
-    yx = ax;
-    yy = ay;
   }
 };
 
-// K from the element matrices E_e·K_unit of the four elements around the node. The rows of
+// Plane-stress bilinear square element, split (exactly) into its one-point part Bᵀ(0) D B(0)
+// and the hourglass part c·(3 − ν)/24 · γγᵀ per component, γ = (1, −1, 1, −1), c = 1/(1 − ν²):
+// about 50 flops per node instead of 64 multiply-adds for E_e·K_unit blocks. The rows of
 // fixed DOFs are not zeroed here (callers mask them).
-struct ElementOperator {
-  const double* moduli;
-  const double* k;  // unit element matrix, row-major 8×8
-  int ex, px;
-  // (tx, ty) += K_unit rows of local corner a times u at local corner b.
-  static void add(const double* k, int a, int b, const double* v, double& tx, double& ty) {
-    const double* r0 = k + 16 * a + 2 * b;
-    tx += r0[0] * v[0] + r0[1] * v[1];
-    ty += r0[8] * v[0] + r0[9] * v[1];
+class ElementOperator {
+ public:
+  explicit ElementOperator(Level& level) : level_(level) {
+    const double nu = level.poisson, c = 1.0 / (1.0 - nu * nu);
+    nu_ = nu;
+    ca_ = 0.25 * c;
+    ct_ = 0.125 * c * (1.0 - nu);
+    ch_ = c * (3.0 - nu) / 24.0;
   }
-  void row(int i, int j, int p, const double* u, double& yx, double& yy) const {
-    const int e = (i + 1) + (j + 1) * ex;  // padded element (i, j): north-east of the node
-    const double* s = u + 2 * (p - px);    // node (i, j−1)
-    const double* m = u + 2 * p;           // node (i, j)
-    const double* n = u + 2 * (p + px);    // node (i, j+1)
-    // Corners 0..3 of an element: lower left, lower right, upper right, upper left.
-    double sx = 0, sy = 0;  // south-west element, node = corner 2
-    add(k, 2, 0, s - 2, sx, sy);
-    add(k, 2, 1, s, sx, sy);
-    add(k, 2, 2, m, sx, sy);
-    add(k, 2, 3, m - 2, sx, sy);
-    double tx = 0, ty = 0;  // south-east element, node = corner 3
-    add(k, 3, 0, s, tx, ty);
-    add(k, 3, 1, s + 2, tx, ty);
-    add(k, 3, 2, m + 2, tx, ty);
-    add(k, 3, 3, m, tx, ty);
-    double nx = 0, ny = 0;  // north-east element, node = corner 0
-    add(k, 0, 0, m, nx, ny);
-    add(k, 0, 1, m + 2, nx, ny);
-    add(k, 0, 2, n + 2, nx, ny);
-    add(k, 0, 3, n, nx, ny);
-    double wx = 0, wy = 0;  // north-west element, node = corner 1
-    add(k, 1, 0, m - 2, wx, wy);
-    add(k, 1, 1, m, wx, wy);
-    add(k, 1, 2, n, wx, wy);
-    add(k, 1, 3, n - 2, wx, wy);
-    const double esw = moduli[e - ex - 1], ese = moduli[e - ex], ene = moduli[e],
-                 enw = moduli[e - 1];
-    yx = esw * sx + ese * tx + ene * nx + enw * wx;
-    yy = esw * sy + ese * ty + ene * ny + enw * wy;
+
+  void row(int j, const double* u, double* out) {
+    if (j == 0) {
+      prev_ = &level_.element_rows[2];
+      cur_ = &level_.element_rows[0];
+    } else {
+      prev_ = cur_;
+      cur_ = cur_ == &level_.element_rows[0] ? &level_.element_rows[1] : &level_.element_rows[0];
+    }
+    if (j < level_.ny) {
+      element_row(j, u, *cur_);
+    } else {
+      cur_ = &level_.element_rows[2];
+    }
+    // Node i: south-west element i−1 and south-east element i of the row below (corners 2,
+    // 3), north-west i−1 and north-east i of this row (corners 1, 0).
+    const double *sa = prev_->a.data(), *sb = prev_->b.data(), *st = prev_->t.data();
+    const double *shx = prev_->hx.data(), *shy = prev_->hy.data();
+    const double *na = cur_->a.data(), *nb = cur_->b.data(), *nt = cur_->t.data();
+    const double *nhx = cur_->hx.data(), *nhy = cur_->hy.data();
+    for (int i = 0; i <= level_.nx; ++i) {
+      const int w = i, e = i + 1;  // element indices of the west and east neighbours
+      out[2 * i] = (sa[w] - sa[e] - na[e] + na[w]) + (st[w] + st[e] - nt[e] - nt[w]) +
+                   (shx[w] - shx[e] + nhx[e] - nhx[w]);
+      out[2 * i + 1] = (sb[w] + sb[e] - nb[e] - nb[w]) + (st[w] - st[e] - nt[e] + nt[w]) +
+                       (shy[w] - shy[e] + nhy[e] - nhy[w]);
+    }
   }
+
+ private:
+  void element_row(int j, const double* u, ElementRow& out) const {
+    const double* lo = u + level_.row_start(j);
+    const double* up = u + level_.row_start(j + 1);
+    const double* modulus = &level_.moduli[1 + static_cast<std::size_t>(j + 1) * (level_.nx + 2)];
+    double *a = out.a.data() + 1, *b = out.b.data() + 1, *t = out.t.data() + 1;
+    double *hx = out.hx.data() + 1, *hy = out.hy.data() + 1;
+    for (int i = 0; i < level_.nx; ++i) {
+      // Corners 0..3: lower left, lower right, upper right, upper left.
+      const double u0x = lo[2 * i], u0y = lo[2 * i + 1], u1x = lo[2 * i + 2], u1y = lo[2 * i + 3];
+      const double u3x = up[2 * i], u3y = up[2 * i + 1], u2x = up[2 * i + 2], u2y = up[2 * i + 3];
+      const double ax = u2x - u0x, bx = u1x - u3x, ay = u2y - u0y, by = u3y - u1y;
+      const double exx = ax + bx, eyy = ay + by, gxy = (ax - bx) + (ay - by);  // 2ε, 2γ
+      const double e = modulus[i];
+      a[i] = e * ca_ * (exx + nu_ * eyy);
+      b[i] = e * ca_ * (nu_ * exx + eyy);
+      t[i] = e * ct_ * gxy;
+      hx[i] = e * ch_ * ((u0x + u2x) - (u1x + u3x));
+      hy[i] = e * ch_ * ((u0y + u2y) - (u1y + u3y));
+    }
+  }
+
+  Level& level_;
+  double nu_, ca_, ct_, ch_;
+  ElementRow* prev_ = nullptr;
+  ElementRow* cur_ = nullptr;
 };
 
 template <class F>
-void with_operator(const Level& level, F&& f) {
+void with_operator(Level& level, F&& f) {
   if (level.elementwise) {
-    f(ElementOperator{level.moduli.data(), level.unit.data(), level.nx + 2, level.px});
+    ElementOperator op(level);
+    f(op);
   } else {
-    f(StencilOperator{level.stencil.data(), level.nx + 1, level.px});
+    StencilOperator op{level};
+    f(op);
   }
 }
 
@@ -241,17 +293,14 @@ void finish_level(Level& level) {
 // ---- Kernels over the real nodes of a level.
 
 // y ← A u, 0 at fixed DOFs.
-void apply(const Level& level, const double* u, double* y) {
-  with_operator(level, [&](const auto& op) {
+void apply(Level& level, const double* u, double* y) {
+  with_operator(level, [&](auto& op) {
     const double* mask = level.free_mask.data();
+    double* row = level.row.data();
     for (int j = 0; j <= level.ny; ++j) {
-      int p = level.padded(0, j);
-      for (int i = 0; i <= level.nx; ++i, ++p) {
-        double ax, ay;
-        op.row(i, j, p, u, ax, ay);
-        y[2 * p] = mask[2 * p] * ax;
-        y[2 * p + 1] = mask[2 * p + 1] * ay;
-      }
+      op.row(j, u, row);
+      const std::size_t q = level.row_start(j);
+      for (int k = 0; k < level.row_dofs(); ++k) y[q + k] = mask[q + k] * row[k];
     }
   });
 }
@@ -259,29 +308,28 @@ void apply(const Level& level, const double* u, double* y) {
 // One Chebyshev step: d ← α·d + β·D⁻¹(b − A x), then x ← x + d. x is updated one node row
 // behind, once no later row needs its old values.
 void chebyshev_step(Level& level, const double* b, double* x, double alpha, double beta) {
-  with_operator(level, [&](const auto& op) {
+  with_operator(level, [&](auto& op) {
     const double* inv = level.inv_diag.data();
     double* d = level.d.data();
-    const int row_dofs = 2 * (level.nx + 1);
-    auto update_row = [&](int j) {
-      const int q = 2 * level.padded(0, j);
-      for (int k = q; k < q + row_dofs; ++k) x[k] += d[k];
-    };
+    double* row = level.row.data();
+    const int n = level.row_dofs();
     for (int j = 0; j <= level.ny; ++j) {
-      int p = level.padded(0, j);
-      for (int i = 0; i <= level.nx; ++i, ++p) {
-        double ax, ay;
-        op.row(i, j, p, x, ax, ay);
-        d[2 * p] = alpha * d[2 * p] + beta * inv[2 * p] * (b[2 * p] - ax);
-        d[2 * p + 1] = alpha * d[2 * p + 1] + beta * inv[2 * p + 1] * (b[2 * p + 1] - ay);
+      op.row(j, x, row);
+      const std::size_t q = level.row_start(j);
+      for (int k = 0; k < n; ++k) {
+        d[q + k] = alpha * d[q + k] + beta * inv[q + k] * (b[q + k] - row[k]);
       }
-      if (j > 0) update_row(j - 1);
+      if (j > 0) {
+        const std::size_t q1 = level.row_start(j - 1);
+        for (int k = 0; k < n; ++k) x[q1 + k] += d[q1 + k];
+      }
     }
-    update_row(level.ny);
+    const std::size_t q = level.row_start(level.ny);
+    for (int k = 0; k < n; ++k) x[q + k] += d[q + k];
   });
 }
 
-// Degree-2 Chebyshev smoothing of A x = b; x = 0 on entry when `zero_start`.
+// Chebyshev smoothing of A x = b (kSmoothingSteps steps); x = 0 on entry when `zero_start`.
 void smooth(Level& level, const double* b, double* x, bool zero_start) {
   const double sigma = level.theta / level.delta;
   if (zero_start) {
@@ -292,39 +340,55 @@ void smooth(Level& level, const double* b, double* x, bool zero_start) {
   } else {
     chebyshev_step(level, b, x, 0.0, 1.0 / level.theta);
   }
-  const double rho0 = 1.0 / sigma;
-  const double rho1 = 1.0 / (2.0 * sigma - rho0);
-  chebyshev_step(level, b, x, rho1 * rho0, 2.0 * rho1 / level.delta);
+  double rho = 1.0 / sigma;
+  for (int step = 1; step < kSmoothingSteps; ++step) {
+    const double next = 1.0 / (2.0 * sigma - rho);
+    chebyshev_step(level, b, x, next * rho, 2.0 * next / level.delta);
+    rho = next;
+  }
 }
 
-// coarse.b ← Pᵀ (b − A x) of the fine level.
-void restrict_residual(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy,
-                       const double* b, const double* x, Level& coarse) {
+// Interpolation between a level and the next coarser one, with its scratch row.
+struct Transfer {
+  Coarsening1D x, y;
+  std::vector<double> coarse_row;  // 2·(coarse nx + 1)
+  Transfer(int nx, int ny)
+      : x(nx), y(ny), coarse_row(2 * static_cast<std::size_t>(x.coarse_elements + 1)) {}
+};
+
+// coarse.b ← Pᵀ (b − A x) of the fine level: per fine row, the residual is restricted along x
+// into the scratch row, which is added to the one or two coarse rows it interpolates from.
+void restrict_residual(Level& fine, Transfer& transfer, const double* b, const double* x,
+                       Level& coarse) {
   std::fill(coarse.b.begin(), coarse.b.end(), 0.0);
   double* bc = coarse.b.data();
-  with_operator(fine, [&](const auto& op) {
+  double* rc = transfer.coarse_row.data();
+  const int nc = static_cast<int>(transfer.coarse_row.size());
+  const Coarsening1D& cx = transfer.x;
+  const Coarsening1D& cy = transfer.y;
+  with_operator(fine, [&](auto& op) {
     const double* mask = fine.free_mask.data();
+    double* row = fine.row.data();
     for (int j = 0; j <= fine.ny; ++j) {
-      int p = fine.padded(0, j);
-      const int jl = cy.lo[j], jh = cy.hi[j];
-      const double wjl = cy.wlo[j], wjh = cy.whi[j];
-      for (int i = 0; i <= fine.nx; ++i, ++p) {
-        double ax, ay;
-        op.row(i, j, p, x, ax, ay);
-        const double rx = mask[2 * p] * (b[2 * p] - ax);
-        const double ry = mask[2 * p + 1] * (b[2 * p + 1] - ay);
-        const int il = cx.lo[i], ih = cx.hi[i];
-        const double wil = cx.wlo[i], wih = cx.whi[i];
-        const int q00 = 2 * coarse.padded(il, jl), q10 = 2 * coarse.padded(ih, jl);
-        const int q01 = 2 * coarse.padded(il, jh), q11 = 2 * coarse.padded(ih, jh);
-        bc[q00] += wil * wjl * rx;
-        bc[q00 + 1] += wil * wjl * ry;
-        bc[q10] += wih * wjl * rx;
-        bc[q10 + 1] += wih * wjl * ry;
-        bc[q01] += wil * wjh * rx;
-        bc[q01 + 1] += wil * wjh * ry;
-        bc[q11] += wih * wjh * rx;
-        bc[q11 + 1] += wih * wjh * ry;
+      op.row(j, x, row);
+      const std::size_t q = fine.row_start(j);
+      std::fill(rc, rc + nc, 0.0);
+      for (int i = 0; i <= fine.nx; ++i) {
+        const double rx = mask[q + 2 * i] * (b[q + 2 * i] - row[2 * i]);
+        const double ry = mask[q + 2 * i + 1] * (b[q + 2 * i + 1] - row[2 * i + 1]);
+        const int lo = 2 * cx.lo[i], hi = 2 * cx.hi[i];
+        rc[lo] += cx.wlo[i] * rx;
+        rc[lo + 1] += cx.wlo[i] * ry;
+        rc[hi] += cx.whi[i] * rx;
+        rc[hi + 1] += cx.whi[i] * ry;
+      }
+      double* lo = bc + coarse.row_start(cy.lo[j]);
+      const double wlo = cy.wlo[j];
+      for (int k = 0; k < nc; ++k) lo[k] += wlo * rc[k];
+      if (cy.whi[j] != 0.0) {
+        double* hi = bc + coarse.row_start(cy.hi[j]);
+        const double whi = cy.whi[j];
+        for (int k = 0; k < nc; ++k) hi[k] += whi * rc[k];
       }
     }
   });
@@ -332,38 +396,74 @@ void restrict_residual(const Level& fine, const Coarsening1D& cx, const Coarseni
   for (std::size_t k = 0; k < coarse.padded_dofs; ++k) bc[k] *= cmask[k];
 }
 
-// x ← x + P coarse.x on the fine level.
-void prolongate_add(const Level& coarse, const Coarsening1D& cx, const Coarsening1D& cy,
-                    const Level& fine, double* x) {
+// x ← x + P coarse.x on the fine level: per fine row, interpolate along y into the scratch
+// row, then along x.
+void prolongate_add(const Level& coarse, Transfer& transfer, const Level& fine, double* x) {
   const double* xc = coarse.x.data();
   const double* mask = fine.free_mask.data();
+  double* rc = transfer.coarse_row.data();
+  const int nc = static_cast<int>(transfer.coarse_row.size());
+  const Coarsening1D& cx = transfer.x;
+  const Coarsening1D& cy = transfer.y;
   for (int j = 0; j <= fine.ny; ++j) {
-    int p = fine.padded(0, j);
-    const int jl = cy.lo[j], jh = cy.hi[j];
-    const double wjl = cy.wlo[j], wjh = cy.whi[j];
-    for (int i = 0; i <= fine.nx; ++i, ++p) {
-      const int il = cx.lo[i], ih = cx.hi[i];
-      const double wil = cx.wlo[i], wih = cx.whi[i];
-      const int q00 = 2 * coarse.padded(il, jl), q10 = 2 * coarse.padded(ih, jl);
-      const int q01 = 2 * coarse.padded(il, jh), q11 = 2 * coarse.padded(ih, jh);
-      for (int c = 0; c < 2; ++c) {
-        const double v = wjl * (wil * xc[q00 + c] + wih * xc[q10 + c]) +
-                         wjh * (wil * xc[q01 + c] + wih * xc[q11 + c]);
-        x[2 * p + c] += mask[2 * p + c] * v;
-      }
+    const double* lo = xc + coarse.row_start(cy.lo[j]);
+    const double* hi = xc + coarse.row_start(cy.hi[j]);
+    const double wlo = cy.wlo[j], whi = cy.whi[j];
+    for (int k = 0; k < nc; ++k) rc[k] = wlo * lo[k] + whi * hi[k];
+    const std::size_t q = fine.row_start(j);
+    for (int i = 0; i <= fine.nx; ++i) {
+      const int l = 2 * cx.lo[i], h = 2 * cx.hi[i];
+      const double wl = cx.wlo[i], wh = cx.whi[i];
+      x[q + 2 * i] += mask[q + 2 * i] * (wl * rc[l] + wh * rc[h]);
+      x[q + 2 * i + 1] += mask[q + 2 * i + 1] * (wl * rc[l + 1] + wh * rc[h + 1]);
     }
   }
 }
 
 // ---- Setup.
 
-// Galerkin coarse level: fixed DOFs by the nearest-node rule, A_c = Pᵀ A P.
+// The split element operator must reproduce unit_element_stiffness: apply it to the unit
+// vectors of a single free element.
+void check_element_operator(double poisson, const ElementMatrix& unit) {
+  Level level = make_level(1, 1);
+  level.elementwise = true;
+  level.unit = unit;
+  level.poisson = poisson;
+  level.moduli.assign(9, 0.0);
+  level.moduli[4] = 1.0;
+  for (ElementRow& row : level.element_rows) row.resize(1);
+  std::fill(level.free_mask.begin(), level.free_mask.end(), 0.0);
+  const int corner_node[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  double scale = 0.0;
+  for (double k : unit) scale = std::max(scale, std::abs(k));
+  for (int a = 0; a < 4; ++a) {
+    for (int r = 0; r < 2; ++r) {
+      level.free_mask[2 * level.padded(corner_node[a][0], corner_node[a][1]) + r] = 1.0;
+    }
+  }
+  std::vector<double> u(level.padded_dofs, 0.0), y(level.padded_dofs, 0.0);
+  for (int col = 0; col < 8; ++col) {
+    const int pc = 2 * level.padded(corner_node[col / 2][0], corner_node[col / 2][1]) + col % 2;
+    u[pc] = 1.0;
+    apply(level, u.data(), y.data());
+    u[pc] = 0.0;
+    for (int row = 0; row < 8; ++row) {
+      const int pr = 2 * level.padded(corner_node[row / 2][0], corner_node[row / 2][1]) + row % 2;
+      if (std::abs(y[pr] - unit[row * 8 + col]) > 1e-12 * scale) {
+        throw std::logic_error("multigrid: element operator does not match unit_element_stiffness");
+      }
+    }
+  }
+}
+
+// Galerkin coarse level: a coarse DOF is fixed where the fine DOF at its node is; A_c = Pᵀ A P.
 Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy) {
   Level coarse = make_level(cx.coarse_elements, cy.coarse_elements);
   coarse.stencil.assign(static_cast<std::size_t>(coarse.real_nodes()) * kStencil, 0.0);
   const int fnx = fine.nx + 1, cnx = coarse.nx + 1;
   for (int j = 0; j <= fine.ny; ++j) {
     for (int i = 0; i <= fine.nx; ++i) {
+      if (cx.whi[i] != 0.0 || cy.whi[j] != 0.0) continue;  // not at a coarse node
       const int n = i + j * fnx, nc = cx.lo[i] + cy.lo[j] * cnx;
       for (int r = 0; r < 2; ++r) {
         if (fine.fixed[2 * n + r]) coarse.fixed[2 * nc + r] = 1;
@@ -563,6 +663,156 @@ class BandedCholesky {
   std::vector<double> work_;
 };
 
+// Balancing correction with the rigid-body modes (BNN form, as in Tang et al. 2009: z = PᵀVPr
+// + Qr with Q = Z E⁻¹ Zᵀ, E = ZᵀKZ, P = I − KQ, V the V-cycle), for bodies held only by a few
+// pinned DOFs (the uniaxial stretch). There the translations and the rotation, pinned at
+// single nodes, are near-null modes whose energy the coarse grids overestimate by a factor
+// ~log(size); Z (the rigid modes, zero at fixed DOFs) removes them. KZ is non-zero only next
+// to the fixed DOFs, Zᵀr and Zγ need no storage: two passes over a vector per iteration.
+class RigidModeDeflation {
+ public:
+  static constexpr int kMaxFixedDofs = 64;
+
+  bool active() const { return active_; }
+
+  // Uses fine.x and fine.b as scratch.
+  void setup(Level& fine) {
+    active_ = false;
+    index_.clear();
+    kz_.clear();
+    saved_.clear();
+    const auto fixed_count = std::count(fine.fixed.begin(), fine.fixed.end(), 1);
+    if (fixed_count == 0 || fixed_count > kMaxFixedDofs) return;
+    centre_x_ = 0.5 * fine.nx;
+    centre_y_ = 0.5 * fine.ny;
+    scale_ = 2.0 / std::max(fine.nx, fine.ny);
+    std::vector<double> kz[3];
+    double largest[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      std::fill(fine.x.begin(), fine.x.end(), 0.0);
+      const double unit[3] = {k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0};
+      add_modes(fine, unit, fine.x.data());
+      kz[k].assign(fine.padded_dofs, 0.0);
+      apply(fine, fine.x.data(), kz[k].data());
+      for (double v : kz[k]) largest[k] = std::max(largest[k], std::abs(v));
+    }
+    std::fill(fine.x.begin(), fine.x.end(), 0.0);
+    for (std::size_t d = 0; d < fine.padded_dofs; ++d) {
+      bool keep = false;
+      for (int k = 0; k < 3; ++k) keep = keep || std::abs(kz[k][d]) > 1e-10 * largest[k];
+      if (!keep) continue;  // rounding of K times a rigid motion
+      index_.push_back(static_cast<int>(d));
+      for (int k = 0; k < 3; ++k) kz_.push_back(kz[k][d]);
+    }
+    saved_.assign(index_.size(), 0.0);
+    // E = Zᵀ(KZ), symmetrised, and its inverse (Cholesky; inactive unless SPD).
+    double e[3][3];
+    for (int k = 0; k < 3; ++k) {
+      std::fill(fine.b.begin(), fine.b.end(), 0.0);
+      for (std::size_t s = 0; s < index_.size(); ++s) fine.b[index_[s]] = kz_[3 * s + k];
+      double g[3];
+      rigid_dot(fine, fine.b.data(), g);
+      for (int l = 0; l < 3; ++l) e[l][k] = g[l];
+    }
+    std::fill(fine.b.begin(), fine.b.end(), 0.0);
+    double l[3][3] = {};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        double sum = 0.5 * (e[i][j] + e[j][i]);
+        for (int k = 0; k < j; ++k) sum -= l[i][k] * l[j][k];
+        if (i == j) {
+          if (!(sum > 1e-12 * std::max({e[0][0], e[1][1], e[2][2]}))) return;
+          l[i][i] = std::sqrt(sum);
+        } else {
+          l[i][j] = sum / l[j][j];
+        }
+      }
+    }
+    for (int col = 0; col < 3; ++col) {  // E⁻¹ column by column
+      double y[3];
+      for (int i = 0; i < 3; ++i) {
+        double sum = i == col ? 1.0 : 0.0;
+        for (int k = 0; k < i; ++k) sum -= l[i][k] * y[k];
+        y[i] = sum / l[i][i];
+      }
+      for (int i = 2; i >= 0; --i) {
+        double sum = y[i];
+        for (int k = i + 1; k < 3; ++k) sum -= l[k][i] * y[k];
+        y[i] = sum / l[i][i];
+      }
+      for (int i = 0; i < 3; ++i) e_inverse_[i][col] = y[i];
+    }
+    active_ = true;
+  }
+
+  // z ← PᵀVPr + Qr; r is left as it was.
+  template <class VCycle>
+  void precondition(Level& fine, double* r, double* z, VCycle&& vcycle) {
+    double g[3], c[3];
+    rigid_dot(fine, r, g);
+    multiply_inverse(g, c);
+    for (std::size_t s = 0; s < index_.size(); ++s) {  // r ← P r (only next to fixed DOFs)
+      saved_[s] = r[index_[s]];
+      r[index_[s]] -= kz_[3 * s] * c[0] + kz_[3 * s + 1] * c[1] + kz_[3 * s + 2] * c[2];
+    }
+    vcycle(r, z);
+    for (std::size_t s = 0; s < index_.size(); ++s) r[index_[s]] = saved_[s];
+    double h[3] = {0, 0, 0};  // (KZ)ᵀ z
+    for (std::size_t s = 0; s < index_.size(); ++s) {
+      for (int k = 0; k < 3; ++k) h[k] += kz_[3 * s + k] * z[index_[s]];
+    }
+    double eh[3];
+    multiply_inverse(h, eh);
+    const double gamma[3] = {c[0] - eh[0], c[1] - eh[1], c[2] - eh[2]};
+    add_modes(fine, gamma, z);
+  }
+
+ private:
+  void multiply_inverse(const double in[3], double out[3]) const {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = e_inverse_[i][0] * in[0] + e_inverse_[i][1] * in[1] + e_inverse_[i][2] * in[2];
+    }
+  }
+  // g ← Zᵀ v (v is 0 at fixed DOFs). Modes: x and y translation, rotation (−ȳ, x̄) about the
+  // centre in units of half the longer side.
+  void rigid_dot(const Level& fine, const double* v, double g[3]) const {
+    g[0] = g[1] = g[2] = 0.0;
+    for (int j = 0; j <= fine.ny; ++j) {
+      const double* row = v + fine.row_start(j);
+      const double y = scale_ * (j - centre_y_);
+      double sx = 0.0, sy = 0.0, sxy = 0.0;
+      for (int i = 0; i <= fine.nx; ++i) {
+        sx += row[2 * i];
+        sy += row[2 * i + 1];
+        sxy += scale_ * (i - centre_x_) * row[2 * i + 1];
+      }
+      g[0] += sx;
+      g[1] += sy;
+      g[2] += sxy - y * sx;
+    }
+  }
+  // z ← z + Z γ at the free DOFs.
+  void add_modes(const Level& fine, const double gamma[3], double* z) const {
+    for (int j = 0; j <= fine.ny; ++j) {
+      const std::size_t q = fine.row_start(j);
+      const double* mask = fine.free_mask.data() + q;
+      double* row = z + q;
+      const double ux = gamma[0] - gamma[2] * scale_ * (j - centre_y_);
+      for (int i = 0; i <= fine.nx; ++i) {
+        row[2 * i] += mask[2 * i] * ux;
+        row[2 * i + 1] += mask[2 * i + 1] * (gamma[1] + gamma[2] * scale_ * (i - centre_x_));
+      }
+    }
+  }
+
+  bool active_ = false;
+  double centre_x_ = 0, centre_y_ = 0, scale_ = 1;
+  std::vector<int> index_;     // padded DOFs where KZ ≠ 0
+  std::vector<double> kz_;     // 3 per index
+  std::vector<double> saved_;  // r at index_ during the V-cycle
+  double e_inverse_[3][3] = {};
+};
+
 class MultigridSolver final : public LinearSolver {
  public:
   explicit MultigridSolver(const IterativeSolverParams& params) : params_(params) {}
@@ -582,6 +832,8 @@ class MultigridSolver final : public LinearSolver {
       fine.fixed = problem.fixed;
       fine.elementwise = true;
       fine.unit = unit_element_stiffness(problem.poisson_ratio);
+      fine.poisson = problem.poisson_ratio;
+      for (ElementRow& row : fine.element_rows) row.resize(mesh.nx);
       fine.moduli.assign(static_cast<std::size_t>(mesh.nx + 2) * (mesh.ny + 2), 0.0);
       for (int j = 0; j < mesh.ny; ++j) {
         for (int i = 0; i < mesh.nx; ++i) {
@@ -589,16 +841,18 @@ class MultigridSolver final : public LinearSolver {
         }
       }
       finish_level(fine);
+      check_element_operator(fine.poisson, fine.unit);
       levels_.push_back(std::move(fine));
     }
     while (levels_.back().dof_count() > kCoarsestMaxDofs &&
            (levels_.back().nx > 1 || levels_.back().ny > 1)) {
-      transfers_.push_back({Coarsening1D(levels_.back().nx), Coarsening1D(levels_.back().ny)});
+      transfers_.emplace_back(levels_.back().nx, levels_.back().ny);
       Level coarse = coarsen(levels_.back(), transfers_.back().x, transfers_.back().y);
       levels_.push_back(std::move(coarse));
     }
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) estimate_smoothing_interval(levels_[l]);
     coarsest_.factor(levels_.back());
+    deflation_.setup(levels_.front());
     const std::size_t n = levels_.front().padded_dofs;
     r_.assign(n, 0.0);
     z_.assign(n, 0.0);
@@ -647,13 +901,9 @@ class MultigridSolver final : public LinearSolver {
   }
 
  private:
-  struct Transfer {
-    Coarsening1D x, y;
-  };
-
   // r ← b − A x on level 0 (0 at fixed DOFs); returns ‖r‖₂.
   double true_residual() {
-    const Level& fine = levels_.front();
+    Level& fine = levels_.front();
     apply(fine, fine.x.data(), r_.data());
     double norm2 = 0.0;
     for (std::size_t k = 0; k < fine.padded_dofs; ++k) {
@@ -677,7 +927,12 @@ class MultigridSolver final : public LinearSolver {
     bool restart = true;  // p ← z (first iteration, or after replacing r by the true residual)
     double rz = 0.0;
     while (residual > tolerance && report.iterations < params_.max_iterations) {
-      vcycle(0, r, z);
+      if (deflation_.active()) {
+        deflation_.precondition(fine, r, z,
+                                [&](const double* rr, double* zz) { vcycle(0, rr, zz); });
+      } else {
+        vcycle(0, r, z);
+      }
       const double rz_next = dot(n, r, z);
       const double beta = restart ? 0.0 : rz_next / rz;
       rz = rz_next;
@@ -713,11 +968,11 @@ class MultigridSolver final : public LinearSolver {
       return;
     }
     Level& coarse = levels_[l + 1];
-    const Transfer& transfer = transfers_[l];
+    Transfer& transfer = transfers_[l];
     smooth(level, b, x, true);
-    restrict_residual(level, transfer.x, transfer.y, b, x, coarse);
+    restrict_residual(level, transfer, b, x, coarse);
     vcycle(l + 1, coarse.b.data(), coarse.x.data());
-    prolongate_add(coarse, transfer.x, transfer.y, level, x);
+    prolongate_add(coarse, transfer, level, x);
     smooth(level, b, x, false);
   }
 
@@ -725,6 +980,7 @@ class MultigridSolver final : public LinearSolver {
   std::vector<Level> levels_;
   std::vector<Transfer> transfers_;
   BandedCholesky coarsest_;
+  RigidModeDeflation deflation_;
   std::vector<double> r_, z_, p_, q_;
 };
 

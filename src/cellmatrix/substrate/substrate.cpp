@@ -1,6 +1,7 @@
 #include "cellmatrix/substrate/substrate.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 namespace cellmatrix {
@@ -28,7 +29,6 @@ Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solve
   cell_load_.assign(dofs, 0.0);
   total_load_.assign(dofs, 0.0);
   displacement_.assign(dofs, 0.0);
-  solver_->setup(problem_);
   for (int j = 0; j < problem_.mesh.ny; ++j) {
     for (int i = 0; i < problem_.mesh.nx; ++i) {
       fields_.youngs_modulus->at(i, j) = problem_.youngs_modulus[i + j * problem_.mesh.nx];
@@ -37,6 +37,14 @@ Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solve
 }
 
 const SolveReport& Substrate::solve() {
+  // The solver is set up (assembled, factorised) at the first solve, so that validating a
+  // scenario never pays for a factorisation.
+  if (!solver_ready_) {
+    const auto start = std::chrono::steady_clock::now();
+    solver_->setup(problem_);
+    setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    solver_ready_ = true;
+  }
   for (std::size_t d = 0; d < total_load_.size(); ++d) {
     total_load_[d] = boundary_load_[d] + cell_load_[d];
   }
@@ -50,15 +58,18 @@ const SolveReport& Substrate::solve() {
 
 void Substrate::update_fields() {
   const StructuredMesh& mesh = problem_.mesh;
+  const LatticeGeometry& geometry = fields_.strain->geometry();
   for (int j = 0; j < mesh.ny; ++j) {
-    for (int i = 0; i < mesh.nx; ++i) {
+    SiteIndex site = geometry.index(0, j);
+    for (int i = 0; i < mesh.nx; ++i, ++site) {
       const SymTensor2 strain = element_strain(mesh, displacement_, i, j);
+      (*fields_.strain_tensor)[site] = strain;
+      (*fields_.strain)[site] = principal_of(strain);
+      if (!stress_needed_) continue;
       const double e = problem_.youngs_modulus[i + j * mesh.nx];
       const SymTensor2 stress = plane_stress(strain, e, problem_.poisson_ratio);
-      fields_.strain_tensor->at(i, j) = strain;
-      fields_.strain->at(i, j) = principal_of(strain);
-      fields_.stress->at(i, j) = stress;
-      fields_.hydrostatic_stress->at(i, j) = std::max(0.0, 0.5 * (stress.xx + stress.yy));
+      (*fields_.stress)[site] = stress;
+      (*fields_.hydrostatic_stress)[site] = std::max(0.0, 0.5 * (stress.xx + stress.yy));
     }
   }
 }

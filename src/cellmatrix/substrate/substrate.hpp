@@ -40,7 +40,14 @@ class Substrate {
   // Nodal loads from cells (two entries per node); the boundary load (stretch) is added.
   std::vector<double>& cell_load() { return cell_load_; }
   const SolveReport& solve();
+  // Writes the strain fields, and the stress fields when something reads them (see
+  // set_stress_needed): stresses cost as much as the strains and only some models use them.
   void update_fields();
+  // Turning it on after a solve refreshes the fields at once.
+  void set_stress_needed(bool needed) {
+    stress_needed_ = needed;
+    if (needed && solves_ > 0) update_fields();
+  }
 
   const ElasticProblem& problem() const { return problem_; }
   const std::vector<double>& displacement() const { return displacement_; }
@@ -52,6 +59,7 @@ class Substrate {
   double total_solve_seconds() const { return total_seconds_; }
   double max_residual() const { return max_residual_; }
   int solves() const { return solves_; }
+  double setup_seconds() const { return setup_seconds_; }  // assembly + factorisation
 
  private:
   ElasticProblem problem_;
@@ -66,6 +74,9 @@ class Substrate {
   double total_seconds_ = 0.0;
   double max_residual_ = 0.0;
   int solves_ = 0;
+  bool stress_needed_ = false;
+  bool solver_ready_ = false;
+  double setup_seconds_ = 0.0;
 };
 
 }  // namespace cellmatrix

@@ -23,6 +23,14 @@ struct NodeCells {
 inline NodeCells cells_around(const CellId* below, const CellId* above, int i) {
   const CellId c[4] = {below[i - 1], below[i], above[i - 1], above[i]};
   NodeCells out;
+  // Fast paths: all medium (most nodes) and all one cell (cell interiors). Interior nodes
+  // never see kOutsideLattice.
+  if ((c[0] | c[1] | c[2] | c[3]) == kMediumCell) return out;
+  if (c[0] == c[1] && c[0] == c[2] && c[0] == c[3] && c[0] != kOutsideLattice) {
+    out.id[0] = c[0];
+    out.count = 1;
+    return out;
+  }
   for (int k = 0; k < 4; ++k) {
     if (c[k] == kMediumCell || c[k] == kOutsideLattice) continue;
     bool seen = false;

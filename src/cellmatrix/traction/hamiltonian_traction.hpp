@@ -39,10 +39,11 @@
 // Units: f is in CPM energy units per lattice spacing; the load is force_scale·f in N per
 // metre of thickness (force_scale = energy unit in J / (Δx·t)). Forces act on membrane nodes
 // only (appendix A) and on interior nodes only (traction_model.hpp). For cells away from the
-// walls the forces balance (Σ f = 0 up to rounding) for the area terms (along every lattice
-// line the membrane terms telescope) and, as traction_test.cpp checks, for adhesion. At a wall
-// the membrane has no partner site and border nodes drop their share; terms that read an
-// external field (durotaxis, chemotaxis) can leave a genuine net force.
+// walls the forces balance exactly (Σ f = 0 up to rounding) for the area terms: along every
+// lattice line the membrane terms telescope. Adhesion balances on smooth shapes but leaves a
+// small net force (≈ 1e-4 of Σ|f| on ragged test patterns); at a wall the membrane has no
+// partner site and border nodes drop their share; terms that read an external field
+// (durotaxis, chemotaxis) can leave a genuine net force. Nothing is rebalanced.
 #pragma once
 
 #include <functional>

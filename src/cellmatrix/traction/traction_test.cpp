@@ -216,6 +216,16 @@ std::vector<CpmState> sample_states() {
   states.push_back(from_picture(kBlob));
   states.push_back(disc(4.3));
   states.push_back(from_picture({"AAAB.", "AABBB", "CAABB", "CCC.B"}));
+  RandomStream random(11, 5, 0);
+  for (int pattern = 0; pattern < 3; ++pattern) {  // ragged, holes, disconnected pieces
+    std::vector<std::string> rows;
+    for (int y = 0; y < 12; ++y) {
+      std::string row;
+      for (int x = 0; x < 14; ++x) row += random.below(10) < 7 ? 'A' : '.';
+      rows.push_back(row);
+    }
+    states.push_back(from_picture(rows, 1));
+  }
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     testing::TestLatticeOptions o;
     o.width = 30;
@@ -630,16 +640,21 @@ TEST(HamiltonianTraction, EqualsALiteralReadingOfAppendixA) {
   }
 }
 
-TEST(HamiltonianTraction, AreaAndAdhesionGiveBalancedInwardForcesOnTheMembrane) {
-  // (Cells away from the walls: at a wall the membrane has no partner site and the border
-  // nodes drop their share, so the random states that touch walls are not balanced.)
+TEST(HamiltonianTraction, AreaTermsGiveBalancedInwardForcesOnTheMembrane) {
+  // Cells away from the walls (at a wall the membrane has no partner site and the border
+  // nodes drop their share, so the random states that touch walls are not balanced).
   const std::vector<CpmState> states = sample_states();
-  for (std::size_t k = 0; k < 5; ++k) {
+  for (std::size_t k = 0; k < 8; ++k) {  // the pictures and random patterns
     const CpmState& state = states[k];
-    const auto h = make_hamiltonian(state, true);
-    const std::vector<Vec2> f = forces_of(HamiltonianTraction({}, h->h), state);
-    const Vec2 sum = total(f);
-    EXPECT_LE(std::abs(sum.x) + std::abs(sum.y), 1e-12 * total_magnitude(f));
+    const auto area_only = make_hamiltonian(state, false);
+    const std::vector<Vec2> f = forces_of(HamiltonianTraction({}, area_only->h), state);
+    EXPECT_LE(std::abs(total(f).x) + std::abs(total(f).y), 1e-12 * total_magnitude(f)) << k;
+    // Adhesion balances on the smooth pictures, but ragged patterns (k ≥ 5) keep a small net
+    // force: the thesis's construction is not exactly balanced for neighbourhood terms.
+    const auto with_adhesion = make_hamiltonian(state, true);
+    const std::vector<Vec2> g = forces_of(HamiltonianTraction({}, with_adhesion->h), state);
+    const double net = std::abs(total(g).x) + std::abs(total(g).y);
+    EXPECT_LE(net, (k < 5 ? 1e-12 : 1e-3) * total_magnitude(g)) << k;
   }
   // One disc, contractile (λ·a² + λ(a − A)² with a > A): membrane nodes pulled to the centre,
   // interior nodes free.

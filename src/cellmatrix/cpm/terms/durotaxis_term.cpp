@@ -197,9 +197,10 @@ EnergyTermFactory durotaxis_term_factory() {
       string_spec("strain_field", "strain",
                   "SiteField<Principal> of principal strains and directions per site"),
       real_spec("youngs_modulus", "Pa", 0.0, "0",
-                "E₀, substrate Young's modulus (ch. 3: 12000); required unless modulus_field"),
-      string_spec("modulus_field", "",
-                  "SiteField<double> of per-site E₀ in Pa (\"\" = use youngs_modulus)"),
+                "E₀ perceived by the cells; 0 = the substrate's own E per site (modulus_field)"),
+      string_spec("modulus_field", "youngs_modulus",
+                  "SiteField<double> of per-site E₀ in Pa, used when youngs_modulus = 0 (the "
+                  "substrate writes \"youngs_modulus\")"),
       choice_spec("stiffening", "stretch",
                   "perceived stiffening by stretch only (eq. 2.9) or also by compression (§3.5)",
                   {"stretch", "stretch_and_compression"}),
@@ -258,18 +259,16 @@ EnergyTermFactory durotaxis_term_factory() {
 
             const SiteField<Principal>& strain =
                 field_named<Principal>(v, "strain_field", ctx, "principal strains");
+            // An explicit E₀ wins; otherwise the per-site modulus of the substrate (so that
+            // substrate.youngs_modulus is the one key to vary, gradients included).
             const SiteField<double>* modulus = nullptr;
-            if (!v.text("modulus_field").empty()) {
-              if (p.youngs_modulus > 0.0) {
+            if (!(p.youngs_modulus > 0.0)) {
+              if (v.text("modulus_field").empty()) {
                 throw v.error("youngs_modulus", "'" + full_key(v, "youngs_modulus") +
-                                                    "': give either youngs_modulus or "
-                                                    "modulus_field, not both");
+                                                    "' (Pa) is required when modulus_field is "
+                                                    "empty");
               }
               modulus = &field_named<double>(v, "modulus_field", ctx, "Young's moduli in Pa");
-            } else if (!(p.youngs_modulus > 0.0)) {
-              throw v.error("youngs_modulus", "'" + full_key(v, "youngs_modulus") +
-                                                  "' (Pa) is required unless modulus_field "
-                                                  "names a field of per-site moduli");
             }
             return std::make_unique<DurotaxisTerm>(std::move(p), strain, modulus);
           }};

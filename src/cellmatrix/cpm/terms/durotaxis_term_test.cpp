@@ -168,7 +168,8 @@ TEST(Durotaxis, IsotropicStrainHasNoDirection) {
   const auto term = s.term(kBasic);
   const double axis = term->delta_energy(s.copy(6, 4, 1, 0, s.a, kMediumCell), s.state);
   EXPECT_NEAR(axis, -10.0 * sigmoid(kE0 * 1.3), 1e-12);
-  for (const Offset d : Neighbourhood::of_order(3).offsets()) {
+  const Neighbourhood order3 = Neighbourhood::of_order(3);
+  for (const Offset d : order3.offsets()) {
     EXPECT_NEAR(term->delta_energy(s.copy(6, 4, d.dx, d.dy, s.a, kMediumCell), s.state), axis,
                 1e-12);
   }
@@ -323,8 +324,11 @@ TEST(Durotaxis, FactoryErrors) {
   };
   EXPECT_EQ(error_key(kBasic + "\nstrain_field = \"nothing\""), "energy.durotaxis.strain_field");
   EXPECT_EQ(error_key(kBasic + "\nstrain_field = \"modulus\""), "energy.durotaxis.strain_field");
-  EXPECT_EQ(error_key("lambda = 10"), "energy.durotaxis.youngs_modulus");
-  EXPECT_EQ(error_key(kBasic + "\nmodulus_field = \"modulus\""), "energy.durotaxis.youngs_modulus");
+  // Without an explicit E₀ the substrate's "youngs_modulus" field is required (absent here).
+  EXPECT_EQ(error_key("lambda = 10"), "energy.durotaxis.modulus_field");
+  EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"\""), "energy.durotaxis.youngs_modulus");
+  // An explicit E₀ wins over a field.
+  EXPECT_EQ(error_key(kBasic + "\nmodulus_field = \"modulus\""), "(no error)");
   EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"nothing\""),
             "energy.durotaxis.modulus_field");
   EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"strain\""), "energy.durotaxis.modulus_field");
