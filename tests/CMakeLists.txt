@@ -4,3 +4,5 @@ cellmatrix_add_test(cli_test LABEL fast SOURCES cli_test.cpp
 add_dependencies(cli_test cellmatrix_cli)
 cellmatrix_add_test(sampler_equivalence_test LABEL slow SOURCES sampler_equivalence_test.cpp
                     LIBS cellmatrix::cellmatrix)
+cellmatrix_add_test(stretch_orientation_test LABEL slow SOURCES stretch_orientation_test.cpp
+                    LIBS cellmatrix::cellmatrix)

@@ -6,32 +6,34 @@
 // elements leaves one coarse element of width 1 at the end (ceil(n/2) coarse elements; the
 // border stays the border). Coarsening stops once a level has ≤ 2000 DOFs.
 //
-// Operators. Level 0 applies K matrix-free from the per-element moduli and the unit element
-// matrix (no stored matrix: 8 bytes per element). Coarse levels are Galerkin products
-// A_c = Pᵀ A P stored as a 9-node stencil per node (nine 2×2 blocks: the 18 couplings of each
-// DOF row); they stay 9-node stencils because every fine node interpolates from adjacent
-// coarse nodes. Galerkin coarse operators follow moduli jumps and gradients without any
-// averaging rule and make the two-grid correction an A-orthogonal projection.
+// Operators. Level 0 applies K matrix-free from the per-element moduli (8 bytes per element,
+// no stored matrix), with the element matrix split exactly into its one-point part and its
+// hourglass part (ElementOperator). Coarse levels are Galerkin products A_c = Pᵀ A P stored as
+// a 9-node stencil per node (nine 2×2 blocks: the 18 couplings of each DOF row); they stay
+// 9-node stencils because every fine node interpolates from adjacent coarse nodes. Galerkin
+// coarse operators follow moduli jumps and gradients without any averaging rule and make the
+// two-grid correction an A-orthogonal projection.
 //
 // Fixed DOFs. In the multigrid the operator of a level has the rows and columns of its fixed
 // DOFs removed (zero) and every vector keeps 0 there. A coarse DOF is fixed where the fine DOF
 // at the same node is fixed (a fixed border stays the fixed border). Prolongation P is
 // bilinear interpolation with the rows of fixed fine DOFs and the columns of fixed coarse DOFs
 // zeroed; restriction is exactly Pᵀ. A free coarse DOF interpolates at least onto the free
-// fine DOF at its node, so every coarse operator stays positive definite, also for a body
-// held only by a few pinned DOFs that fall between coarse nodes (their effect then reaches the
+// fine DOF at its node, so every coarse operator stays positive definite, also for a body held
+// only by a few pinned DOFs that fall between coarse nodes (their effect then reaches the
 // coarse grids through P). For such bodies (≤ 64 fixed DOFs) the preconditioner adds a
 // balancing correction with the three rigid-body modes (RigidModeDeflation below).
 //
 // Smoother: Chebyshev polynomial of degree 2 in D⁻¹A (D = diag A) on [λ/8, λ], λ = 1.1 × a
 // Rayleigh-quotient estimate of λ_max(D⁻¹A) after 20 power iterations at setup; the same
 // polynomial before and after the coarse correction (2 + 2 steps), so the V-cycle is a
-// symmetric positive definite preconditioner. Coarsest level: banded Cholesky factor
-// (DOFs numbered along the shorter side first), computed at setup.
+// symmetric positive definite preconditioner. Coarsest level: banded Cholesky factor (DOFs
+// numbered along the shorter side first), computed at setup.
 //
-// Vectors are padded with a ring of ghost nodes held at 0 (and level 0's moduli with a ring of
-// ghost elements of modulus 0), so the loops over nodes need no branches. solve() allocates
-// nothing; everything runs on one thread.
+// Layout. Vectors hold an x plane and a y plane of nodes padded with a ring of ghost nodes
+// kept at 0 (level 0's moduli likewise with ghost elements of modulus 0), and coarse stencils
+// one plane per coefficient, so that the loops along a node row have unit stride, need no
+// branches and vectorise. solve() allocates nothing; everything runs on one thread.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,22 +47,25 @@ namespace cellmatrix {
 namespace {
 
 constexpr int kCoarsestMaxDofs = 2000;
-constexpr int kStencil = 36;  // 9 blocks of 2×2 (row-major), block (dx, dy) at 4·((dy+1)·3 + dx+1)
 constexpr int kSmoothingSteps = 2;
 constexpr double kSmoothingRange = 8.0;
 constexpr double kEigenSafety = 1.1;
 constexpr int kPowerIterations = 20;
 
-constexpr int block_offset(int dx, int dy) {
-  return 4 * ((dy + 1) * 3 + (dx + 1));
+// Stencil coefficients: 9 neighbour blocks (dx, dy) of 2×2 (row r, column c) = 36 planes.
+constexpr int kStencil = 36;
+constexpr int coefficient(int dx, int dy, int r, int c) {
+  return 4 * ((dy + 1) * 3 + (dx + 1)) + 2 * r + c;
 }
 
 // 1D coarsening of n elements (nodes 0..n): fine node i interpolates from coarse nodes lo[i]
 // and hi[i] with weights wlo[i] and whi[i] (hi = lo and whi = 0 where i is a coarse node).
+// Coarse node I sits at fine node at[I] and gathers from at[I] − 1 and at[I] + 1 with weights
+// left[I] and right[I].
 struct Coarsening1D {
   int coarse_elements = 0;
-  std::vector<int> lo, hi;
-  std::vector<double> wlo, whi;
+  std::vector<int> lo, hi, at;
+  std::vector<double> wlo, whi, left, right;
 
   explicit Coarsening1D(int n) : coarse_elements((n + 1) / 2) {
     const std::size_t nodes = static_cast<std::size_t>(n) + 1;
@@ -79,12 +84,24 @@ struct Coarsening1D {
         wlo[i] = whi[i] = 0.5;
       }
     }
+    const std::size_t coarse_nodes = static_cast<std::size_t>(coarse_elements) + 1;
+    at.resize(coarse_nodes);
+    left.assign(coarse_nodes, 0.0);
+    right.assign(coarse_nodes, 0.0);
+    auto weight = [&](int i, int coarse) {
+      if (i < 0 || i > n) return 0.0;
+      return (lo[i] == coarse ? wlo[i] : 0.0) + (hi[i] == coarse && hi[i] != lo[i] ? whi[i] : 0.0);
+    };
+    for (int c = 0; c <= coarse_elements; ++c) {
+      at[c] = std::min(2 * c, n);
+      left[c] = weight(at[c] - 1, c);
+      right[c] = weight(at[c] + 1, c);
+    }
   }
 };
 
-// Element quantities of one element row (level 0), per element i at index i + 1 (0 and nx+1:
-// ghosts at 0): half stresses A = σxx/2, B = σyy/2, T = τxy/2 of the one-point (centre)
-// part of K_e, and the hourglass forces Hx, Hy.
+// Element quantities of one element row of level 0, element i at index i + 1 (indices 0 and
+// nx + 1: ghosts at 0). See ElementOperator.
 struct ElementRow {
   std::vector<double> a, b, t, hx, hy;
   void resize(int nx) {
@@ -93,29 +110,41 @@ struct ElementRow {
 };
 
 struct Level {
-  int nx = 0, ny = 0;  // elements
-  int px = 0;          // padded nodes per row (nx + 3)
-  std::size_t padded_dofs = 0;
+  int nx = 0, ny = 0;               // elements
+  int px = 0;                       // padded nodes per row (nx + 3)
+  std::size_t plane = 0;            // padded nodes: px · (ny + 3)
+  std::size_t padded_dofs = 0;      // 2 · plane: x plane, then y plane
   bool elementwise = false;         // level 0 of a multilevel hierarchy
   std::vector<double> moduli;       // elementwise: per padded element (i+1) + (j+1)·(nx+2)
   ElementMatrix unit{};             // elementwise: K_e for E = 1
   double poisson = 0.0;             // elementwise
-  std::vector<double> stencil;      // otherwise: kStencil per node i + j·(nx+1)
-  std::vector<std::uint8_t> fixed;  // per DOF
-  std::vector<double> free_mask;    // per padded DOF: 1 free, 0 fixed or ghost
-  std::vector<double> inv_diag;     // per padded DOF: 1/A_dd, 0 fixed or ghost
+  std::vector<double> stencil;      // otherwise: plane coefficient(…) of node i + j·(nx+1)
+  std::vector<std::uint8_t> fixed;  // per DOF 2·(i + j·(nx+1)) + component
+  std::vector<double> free_mask;    // padded: 1 free, 0 fixed or ghost
+  std::vector<double> inv_diag;     // padded: 1/A_dd, 0 fixed or ghost
   std::vector<double> b, x, d;      // right-hand side, iterate, Chebyshev direction (padded)
   double theta = 1.0, delta = 0.5;  // Chebyshev interval [θ − δ, θ + δ]
-  // Scratch: one node row of A u; element rows (elementwise).
-  std::vector<double> row;
-  ElementRow element_rows[3];  // [2]: all zero (ghost rows)
+  // Scratch: A u along one node row; element rows (elementwise; [2] stays 0).
+  std::vector<double> row_x, row_y;
+  ElementRow element_rows[3];
 
   int real_nodes() const { return (nx + 1) * (ny + 1); }
   int dof_count() const { return 2 * real_nodes(); }
-  int row_dofs() const { return 2 * (nx + 1); }
-  int padded(int i, int j) const { return (i + 1) + (j + 1) * px; }  // padded node index
-  // First DOF of node row j in a padded vector.
-  std::size_t row_start(int j) const { return 2 * static_cast<std::size_t>(padded(0, j)); }
+  int node(int i, int j) const { return i + j * (nx + 1); }
+  int padded(int i, int j) const { return (i + 1) + (j + 1) * px; }
+  std::size_t index(int i, int j, int component) const {
+    return component * plane + static_cast<std::size_t>(padded(i, j));
+  }
+  bool is_fixed(int i, int j, int component) const {
+    return fixed[2 * static_cast<std::size_t>(node(i, j)) + component] != 0;
+  }
+  double* coefficients(int dx, int dy, int r, int c, int j) {  // along node row j
+    return &stencil[static_cast<std::size_t>(coefficient(dx, dy, r, c)) * real_nodes() +
+                    static_cast<std::size_t>(node(0, j))];
+  }
+  const double* coefficients(int dx, int dy, int r, int c, int j) const {
+    return const_cast<Level*>(this)->coefficients(dx, dy, r, c, j);
+  }
 };
 
 Level make_level(int nx, int ny) {
@@ -123,46 +152,56 @@ Level make_level(int nx, int ny) {
   level.nx = nx;
   level.ny = ny;
   level.px = nx + 3;
-  level.padded_dofs = 2 * static_cast<std::size_t>(nx + 3) * static_cast<std::size_t>(ny + 3);
+  level.plane = static_cast<std::size_t>(nx + 3) * static_cast<std::size_t>(ny + 3);
+  level.padded_dofs = 2 * level.plane;
   level.fixed.assign(static_cast<std::size_t>(level.dof_count()), 0);
   level.free_mask.assign(level.padded_dofs, 0.0);
   level.inv_diag.assign(level.padded_dofs, 0.0);
   level.b.assign(level.padded_dofs, 0.0);
   level.x.assign(level.padded_dofs, 0.0);
   level.d.assign(level.padded_dofs, 0.0);
-  level.row.assign(static_cast<std::size_t>(level.row_dofs()), 0.0);
+  level.row_x.assign(static_cast<std::size_t>(nx) + 1, 0.0);
+  level.row_y.assign(static_cast<std::size_t>(nx) + 1, 0.0);
   return level;
 }
 
-// ---- Operators. row(j, u, out): out = A u at the nodes of row j (2·(nx+1) values), called
-// for j = 0, 1, …, ny in order; u is 0 at fixed and ghost DOFs.
+// ---- Operators. row(j, u, out_x, out_y): A u at the nodes of row j, called for j = 0, 1, …,
+// ny in this order; u is 0 at fixed and ghost DOFs.
 
 struct StencilOperator {
   const Level& level;
-  void row(int j, const double* u, double* out) const {
-    const int px = level.px;
-    const double* s = &level.stencil[static_cast<std::size_t>(j) * (level.nx + 1) * kStencil];
-    const double* v0 = u + 2 * (level.padded(0, j) - px - 1);  // node (−1, j−1)
-    for (int i = 0; i <= level.nx; ++i, s += kStencil, v0 += 2) {
-      double ax = 0.0, ay = 0.0;
-      for (int dy = 0; dy < 3; ++dy) {
-        const double* v = v0 + 2 * dy * px;
-        const double* blocks = s + 12 * dy;
-        for (int t = 0; t < 3; ++t) {
-          ax += blocks[4 * t] * v[2 * t] + blocks[4 * t + 1] * v[2 * t + 1];
-          ay += blocks[4 * t + 2] * v[2 * t] + blocks[4 * t + 3] * v[2 * t + 1];
+  void row(int j, const double* u, double* out_x, double* out_y) const {
+    const int n = level.nx + 1;
+    std::fill(out_x, out_x + n, 0.0);
+    std::fill(out_y, out_y + n, 0.0);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const double* ux = u + level.padded(dx, j + dy);
+        const double* uy = ux + level.plane;
+        const double* sxx = level.coefficients(dx, dy, 0, 0, j);
+        const double* sxy = level.coefficients(dx, dy, 0, 1, j);
+        const double* syx = level.coefficients(dx, dy, 1, 0, j);
+        const double* syy = level.coefficients(dx, dy, 1, 1, j);
+        for (int i = 0; i < n; ++i) {
+          out_x[i] += sxx[i] * ux[i] + sxy[i] * uy[i];
+          out_y[i] += syx[i] * ux[i] + syy[i] * uy[i];
         }
       }
-      out[2 * i] = ax;
-      out[2 * i + 1] = ay;
     }
   }
 };
 
-// Plane-stress bilinear square element, split (exactly) into its one-point part Bᵀ(0) D B(0)
-// and the hourglass part c·(3 − ν)/24 · γγᵀ per component, γ = (1, −1, 1, −1), c = 1/(1 − ν²):
-// about 50 flops per node instead of 64 multiply-adds for E_e·K_unit blocks. The rows of
-// fixed DOFs are not zeroed here (callers mask them).
+// Plane-stress bilinear square element (h = 1, E = 1, c = 1/(1 − ν²)), split exactly into the
+// one-point part B(0)ᵀ D B(0) and the hourglass part c·(3 − ν)/24 · γγᵀ per component with
+// γ = (1, −1, 1, −1) over the corners: per element the half stresses A = σxx/2, B = σyy/2,
+// T = τxy/2 at the centre and the hourglass forces Hx, Hy give the corner forces
+//   corner 0 (lower left):  (−A − T + Hx, −B − T + Hy)    1 (lower right): (A − T − Hx, −B + T −
+//   Hy) corner 2 (upper right): ( A + T + Hx,  B + T + Hy)    3 (upper left):  (−A + T − Hx, B − T
+//   − Hy)
+// About 50 flops per node instead of 64 multiply-adds with E_e·K_unit blocks. Element rows
+// are computed once, each node row gathers from the one below and its own. The rows of fixed
+// DOFs are not zeroed here (callers mask them). check_element_operator() verifies the split
+// against unit_element_stiffness at setup.
 class ElementOperator {
  public:
   explicit ElementOperator(Level& level) : level_(level) {
@@ -173,45 +212,38 @@ class ElementOperator {
     ch_ = c * (3.0 - nu) / 24.0;
   }
 
-  void row(int j, const double* u, double* out) {
-    if (j == 0) {
-      prev_ = &level_.element_rows[2];
-      cur_ = &level_.element_rows[0];
-    } else {
-      prev_ = cur_;
-      cur_ = cur_ == &level_.element_rows[0] ? &level_.element_rows[1] : &level_.element_rows[0];
-    }
-    if (j < level_.ny) {
-      element_row(j, u, *cur_);
-    } else {
-      cur_ = &level_.element_rows[2];
-    }
-    // Node i: south-west element i−1 and south-east element i of the row below (corners 2,
-    // 3), north-west i−1 and north-east i of this row (corners 1, 0).
-    const double *sa = prev_->a.data(), *sb = prev_->b.data(), *st = prev_->t.data();
-    const double *shx = prev_->hx.data(), *shy = prev_->hy.data();
-    const double *na = cur_->a.data(), *nb = cur_->b.data(), *nt = cur_->t.data();
-    const double *nhx = cur_->hx.data(), *nhy = cur_->hy.data();
+  void row(int j, const double* u, double* out_x, double* out_y) {
+    ElementRow* rows = level_.element_rows;
+    below_ = j == 0 ? &rows[2] : above_;
+    above_ = j == level_.ny ? &rows[2] : (below_ == &rows[0] ? &rows[1] : &rows[0]);
+    if (j < level_.ny) element_row(j, u, *above_);
+    // Node i: south-west element i − 1 and south-east element i below (their corners 2, 3),
+    // north-west i − 1 and north-east i above (corners 1, 0); element k sits at index k + 1.
+    const double *sa = below_->a.data(), *sb = below_->b.data(), *st = below_->t.data();
+    const double *shx = below_->hx.data(), *shy = below_->hy.data();
+    const double *na = above_->a.data(), *nb = above_->b.data(), *nt = above_->t.data();
+    const double *nhx = above_->hx.data(), *nhy = above_->hy.data();
     for (int i = 0; i <= level_.nx; ++i) {
-      const int w = i, e = i + 1;  // element indices of the west and east neighbours
-      out[2 * i] = (sa[w] - sa[e] - na[e] + na[w]) + (st[w] + st[e] - nt[e] - nt[w]) +
-                   (shx[w] - shx[e] + nhx[e] - nhx[w]);
-      out[2 * i + 1] = (sb[w] + sb[e] - nb[e] - nb[w]) + (st[w] - st[e] - nt[e] + nt[w]) +
-                       (shy[w] - shy[e] + nhy[e] - nhy[w]);
+      const int w = i, e = i + 1;
+      out_x[i] = (sa[w] - sa[e] - na[e] + na[w]) + (st[w] + st[e] - nt[e] - nt[w]) +
+                 (shx[w] - shx[e] + nhx[e] - nhx[w]);
+      out_y[i] = (sb[w] + sb[e] - nb[e] - nb[w]) + (st[w] - st[e] - nt[e] + nt[w]) +
+                 (shy[w] - shy[e] + nhy[e] - nhy[w]);
     }
   }
 
  private:
   void element_row(int j, const double* u, ElementRow& out) const {
-    const double* lo = u + level_.row_start(j);
-    const double* up = u + level_.row_start(j + 1);
+    const double* lx = u + level_.padded(0, j);  // corners 0 (i) and 1 (i + 1)
+    const double* ly = lx + level_.plane;
+    const double* ux = u + level_.padded(0, j + 1);  // corners 3 (i) and 2 (i + 1)
+    const double* uy = ux + level_.plane;
     const double* modulus = &level_.moduli[1 + static_cast<std::size_t>(j + 1) * (level_.nx + 2)];
     double *a = out.a.data() + 1, *b = out.b.data() + 1, *t = out.t.data() + 1;
     double *hx = out.hx.data() + 1, *hy = out.hy.data() + 1;
     for (int i = 0; i < level_.nx; ++i) {
-      // Corners 0..3: lower left, lower right, upper right, upper left.
-      const double u0x = lo[2 * i], u0y = lo[2 * i + 1], u1x = lo[2 * i + 2], u1y = lo[2 * i + 3];
-      const double u3x = up[2 * i], u3y = up[2 * i + 1], u2x = up[2 * i + 2], u2y = up[2 * i + 3];
+      const double u0x = lx[i], u1x = lx[i + 1], u2x = ux[i + 1], u3x = ux[i];
+      const double u0y = ly[i], u1y = ly[i + 1], u2y = uy[i + 1], u3y = uy[i];
       const double ax = u2x - u0x, bx = u1x - u3x, ay = u2y - u0y, by = u3y - u1y;
       const double exx = ax + bx, eyy = ay + by, gxy = (ax - bx) + (ay - by);  // 2ε, 2γ
       const double e = modulus[i];
@@ -225,8 +257,8 @@ class ElementOperator {
 
   Level& level_;
   double nu_, ca_, ct_, ch_;
-  ElementRow* prev_ = nullptr;
-  ElementRow* cur_ = nullptr;
+  ElementRow* below_ = nullptr;
+  ElementRow* above_ = nullptr;
 };
 
 template <class F>
@@ -258,14 +290,13 @@ void operator_block(const Level& level, int i, int j, int dx, int dy, double out
       }
     }
   } else {
-    const double* s = &level.stencil[static_cast<std::size_t>(i + j * (level.nx + 1)) * kStencil] +
-                      block_offset(dx, dy);
-    std::copy(s, s + 4, out);
+    for (int r = 0; r < 2; ++r) {
+      for (int c = 0; c < 2; ++c) out[2 * r + c] = level.coefficients(dx, dy, r, c, j)[i];
+    }
   }
-  const int n = i + j * (level.nx + 1), m = mi + mj * (level.nx + 1);
   for (int r = 0; r < 2; ++r) {
     for (int c = 0; c < 2; ++c) {
-      if (level.fixed[2 * n + r] || level.fixed[2 * m + c]) out[2 * r + c] = 0.0;
+      if (level.is_fixed(i, j, r) || level.is_fixed(mi, mj, c)) out[2 * r + c] = 0.0;
     }
   }
 }
@@ -277,30 +308,35 @@ void finish_level(Level& level) {
       double block[4];
       operator_block(level, i, j, 0, 0, block);
       for (int r = 0; r < 2; ++r) {
-        const std::size_t pd = 2 * static_cast<std::size_t>(level.padded(i, j)) + r;
-        if (level.fixed[2 * (i + j * (level.nx + 1)) + r]) continue;
+        if (level.is_fixed(i, j, r)) continue;
         const double diagonal = block[3 * r];
         if (!(diagonal > 0.0)) {
           throw std::invalid_argument("multigrid: a free DOF without stiffness (modulus ≤ 0?)");
         }
-        level.free_mask[pd] = 1.0;
-        level.inv_diag[pd] = 1.0 / diagonal;
+        level.free_mask[level.index(i, j, r)] = 1.0;
+        level.inv_diag[level.index(i, j, r)] = 1.0 / diagonal;
       }
     }
   }
 }
 
-// ---- Kernels over the real nodes of a level.
+// ---- Kernels over the node rows of a level.
 
 // y ← A u, 0 at fixed DOFs.
 void apply(Level& level, const double* u, double* y) {
   with_operator(level, [&](auto& op) {
-    const double* mask = level.free_mask.data();
-    double* row = level.row.data();
+    const int n = level.nx + 1;
+    double* rx = level.row_x.data();
+    double* ry = level.row_y.data();
     for (int j = 0; j <= level.ny; ++j) {
-      op.row(j, u, row);
-      const std::size_t q = level.row_start(j);
-      for (int k = 0; k < level.row_dofs(); ++k) y[q + k] = mask[q + k] * row[k];
+      op.row(j, u, rx, ry);
+      const std::size_t q = level.index(0, j, 0), qy = q + level.plane;
+      const double* mx = level.free_mask.data() + q;
+      const double* my = level.free_mask.data() + qy;
+      for (int i = 0; i < n; ++i) {
+        y[q + i] = mx[i] * rx[i];
+        y[qy + i] = my[i] * ry[i];
+      }
     }
   });
 }
@@ -309,23 +345,27 @@ void apply(Level& level, const double* u, double* y) {
 // behind, once no later row needs its old values.
 void chebyshev_step(Level& level, const double* b, double* x, double alpha, double beta) {
   with_operator(level, [&](auto& op) {
+    const int n = level.nx + 1;
+    double* rx = level.row_x.data();
+    double* ry = level.row_y.data();
     const double* inv = level.inv_diag.data();
     double* d = level.d.data();
-    double* row = level.row.data();
-    const int n = level.row_dofs();
+    auto update = [&](int j) {
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = level.index(0, j, c);
+        for (int i = 0; i < n; ++i) x[q + i] += d[q + i];
+      }
+    };
     for (int j = 0; j <= level.ny; ++j) {
-      op.row(j, x, row);
-      const std::size_t q = level.row_start(j);
-      for (int k = 0; k < n; ++k) {
-        d[q + k] = alpha * d[q + k] + beta * inv[q + k] * (b[q + k] - row[k]);
+      op.row(j, x, rx, ry);
+      const std::size_t q = level.index(0, j, 0), qy = q + level.plane;
+      for (int i = 0; i < n; ++i) {
+        d[q + i] = alpha * d[q + i] + beta * inv[q + i] * (b[q + i] - rx[i]);
+        d[qy + i] = alpha * d[qy + i] + beta * inv[qy + i] * (b[qy + i] - ry[i]);
       }
-      if (j > 0) {
-        const std::size_t q1 = level.row_start(j - 1);
-        for (int k = 0; k < n; ++k) x[q1 + k] += d[q1 + k];
-      }
+      if (j > 0) update(j - 1);
     }
-    const std::size_t q = level.row_start(level.ny);
-    for (int k = 0; k < n; ++k) x[q + k] += d[q + k];
+    update(level.ny);
   });
 }
 
@@ -348,47 +388,54 @@ void smooth(Level& level, const double* b, double* x, bool zero_start) {
   }
 }
 
-// Interpolation between a level and the next coarser one, with its scratch row.
+// Interpolation between a level and the next coarser one, with scratch rows.
 struct Transfer {
   Coarsening1D x, y;
-  std::vector<double> coarse_row;  // 2·(coarse nx + 1)
+  std::vector<double> fine_row;    // one component of a fine node row, ghosts at both ends
+  std::vector<double> coarse_row;  // both components of a coarse node row
   Transfer(int nx, int ny)
-      : x(nx), y(ny), coarse_row(2 * static_cast<std::size_t>(x.coarse_elements + 1)) {}
+      : x(nx),
+        y(ny),
+        fine_row(static_cast<std::size_t>(nx) + 3, 0.0),
+        coarse_row(2 * (static_cast<std::size_t>(x.coarse_elements) + 1), 0.0) {}
 };
 
 // coarse.b ← Pᵀ (b − A x) of the fine level: per fine row, the residual is restricted along x
-// into the scratch row, which is added to the one or two coarse rows it interpolates from.
+// and added to the one or two coarse rows the fine row interpolates from.
 void restrict_residual(Level& fine, Transfer& transfer, const double* b, const double* x,
                        Level& coarse) {
   std::fill(coarse.b.begin(), coarse.b.end(), 0.0);
   double* bc = coarse.b.data();
-  double* rc = transfer.coarse_row.data();
-  const int nc = static_cast<int>(transfer.coarse_row.size());
   const Coarsening1D& cx = transfer.x;
   const Coarsening1D& cy = transfer.y;
+  const int n = fine.nx + 1, m = coarse.nx + 1;
+  double* residual = transfer.fine_row.data() + 1;  // residual[−1] and residual[n] stay 0
+  double* restricted = transfer.coarse_row.data();
   with_operator(fine, [&](auto& op) {
-    const double* mask = fine.free_mask.data();
-    double* row = fine.row.data();
+    double* rows[2] = {fine.row_x.data(), fine.row_y.data()};
     for (int j = 0; j <= fine.ny; ++j) {
-      op.row(j, x, row);
-      const std::size_t q = fine.row_start(j);
-      std::fill(rc, rc + nc, 0.0);
-      for (int i = 0; i <= fine.nx; ++i) {
-        const double rx = mask[q + 2 * i] * (b[q + 2 * i] - row[2 * i]);
-        const double ry = mask[q + 2 * i + 1] * (b[q + 2 * i + 1] - row[2 * i + 1]);
-        const int lo = 2 * cx.lo[i], hi = 2 * cx.hi[i];
-        rc[lo] += cx.wlo[i] * rx;
-        rc[lo + 1] += cx.wlo[i] * ry;
-        rc[hi] += cx.whi[i] * rx;
-        rc[hi + 1] += cx.whi[i] * ry;
+      op.row(j, x, rows[0], rows[1]);
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = fine.index(0, j, c);
+        const double* mask = fine.free_mask.data() + q;
+        const double* row = rows[c];
+        for (int i = 0; i < n; ++i) residual[i] = mask[i] * (b[q + i] - row[i]);
+        double* rc = restricted + c * m;
+        for (int k = 0; k < m; ++k) {
+          const int at = cx.at[k];
+          rc[k] = cx.left[k] * residual[at - 1] + residual[at] + cx.right[k] * residual[at + 1];
+        }
       }
-      double* lo = bc + coarse.row_start(cy.lo[j]);
-      const double wlo = cy.wlo[j];
-      for (int k = 0; k < nc; ++k) lo[k] += wlo * rc[k];
-      if (cy.whi[j] != 0.0) {
-        double* hi = bc + coarse.row_start(cy.hi[j]);
-        const double whi = cy.whi[j];
-        for (int k = 0; k < nc; ++k) hi[k] += whi * rc[k];
+      for (int c = 0; c < 2; ++c) {
+        const double* rc = restricted + c * m;
+        double* lo = bc + coarse.index(0, cy.lo[j], c);
+        const double wlo = cy.wlo[j];
+        for (int k = 0; k < m; ++k) lo[k] += wlo * rc[k];
+        if (cy.whi[j] != 0.0) {
+          double* hi = bc + coarse.index(0, cy.hi[j], c);
+          const double whi = cy.whi[j];
+          for (int k = 0; k < m; ++k) hi[k] += whi * rc[k];
+        }
       }
     }
   });
@@ -400,22 +447,22 @@ void restrict_residual(Level& fine, Transfer& transfer, const double* b, const d
 // row, then along x.
 void prolongate_add(const Level& coarse, Transfer& transfer, const Level& fine, double* x) {
   const double* xc = coarse.x.data();
-  const double* mask = fine.free_mask.data();
-  double* rc = transfer.coarse_row.data();
-  const int nc = static_cast<int>(transfer.coarse_row.size());
   const Coarsening1D& cx = transfer.x;
   const Coarsening1D& cy = transfer.y;
+  const int n = fine.nx + 1, m = coarse.nx + 1;
+  double* rc = transfer.coarse_row.data();
   for (int j = 0; j <= fine.ny; ++j) {
-    const double* lo = xc + coarse.row_start(cy.lo[j]);
-    const double* hi = xc + coarse.row_start(cy.hi[j]);
     const double wlo = cy.wlo[j], whi = cy.whi[j];
-    for (int k = 0; k < nc; ++k) rc[k] = wlo * lo[k] + whi * hi[k];
-    const std::size_t q = fine.row_start(j);
-    for (int i = 0; i <= fine.nx; ++i) {
-      const int l = 2 * cx.lo[i], h = 2 * cx.hi[i];
-      const double wl = cx.wlo[i], wh = cx.whi[i];
-      x[q + 2 * i] += mask[q + 2 * i] * (wl * rc[l] + wh * rc[h]);
-      x[q + 2 * i + 1] += mask[q + 2 * i + 1] * (wl * rc[l + 1] + wh * rc[h + 1]);
+    for (int c = 0; c < 2; ++c) {
+      const double* lo = xc + coarse.index(0, cy.lo[j], c);
+      const double* hi = xc + coarse.index(0, cy.hi[j], c);
+      for (int k = 0; k < m; ++k) rc[k] = wlo * lo[k] + whi * hi[k];
+      const std::size_t q = fine.index(0, j, c);
+      const double* mask = fine.free_mask.data() + q;
+      double* row = x + q;
+      for (int i = 0; i < n; ++i) {
+        row[i] += mask[i] * (cx.wlo[i] * rc[cx.lo[i]] + cx.whi[i] * rc[cx.hi[i]]);
+      }
     }
   }
 }
@@ -432,23 +479,20 @@ void check_element_operator(double poisson, const ElementMatrix& unit) {
   level.moduli.assign(9, 0.0);
   level.moduli[4] = 1.0;
   for (ElementRow& row : level.element_rows) row.resize(1);
-  std::fill(level.free_mask.begin(), level.free_mask.end(), 0.0);
-  const int corner_node[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (const auto& node : corner) {
+    for (int r = 0; r < 2; ++r) level.free_mask[level.index(node[0], node[1], r)] = 1.0;
+  }
   double scale = 0.0;
   for (double k : unit) scale = std::max(scale, std::abs(k));
-  for (int a = 0; a < 4; ++a) {
-    for (int r = 0; r < 2; ++r) {
-      level.free_mask[2 * level.padded(corner_node[a][0], corner_node[a][1]) + r] = 1.0;
-    }
-  }
   std::vector<double> u(level.padded_dofs, 0.0), y(level.padded_dofs, 0.0);
   for (int col = 0; col < 8; ++col) {
-    const int pc = 2 * level.padded(corner_node[col / 2][0], corner_node[col / 2][1]) + col % 2;
+    const std::size_t pc = level.index(corner[col / 2][0], corner[col / 2][1], col % 2);
     u[pc] = 1.0;
     apply(level, u.data(), y.data());
     u[pc] = 0.0;
     for (int row = 0; row < 8; ++row) {
-      const int pr = 2 * level.padded(corner_node[row / 2][0], corner_node[row / 2][1]) + row % 2;
+      const std::size_t pr = level.index(corner[row / 2][0], corner[row / 2][1], row % 2);
       if (std::abs(y[pr] - unit[row * 8 + col]) > 1e-12 * scale) {
         throw std::logic_error("multigrid: element operator does not match unit_element_stiffness");
       }
@@ -460,13 +504,11 @@ void check_element_operator(double poisson, const ElementMatrix& unit) {
 Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy) {
   Level coarse = make_level(cx.coarse_elements, cy.coarse_elements);
   coarse.stencil.assign(static_cast<std::size_t>(coarse.real_nodes()) * kStencil, 0.0);
-  const int fnx = fine.nx + 1, cnx = coarse.nx + 1;
-  for (int j = 0; j <= fine.ny; ++j) {
-    for (int i = 0; i <= fine.nx; ++i) {
-      if (cx.whi[i] != 0.0 || cy.whi[j] != 0.0) continue;  // not at a coarse node
-      const int n = i + j * fnx, nc = cx.lo[i] + cy.lo[j] * cnx;
+  for (int j = 0; j <= coarse.ny; ++j) {
+    for (int i = 0; i <= coarse.nx; ++i) {
       for (int r = 0; r < 2; ++r) {
-        if (fine.fixed[2 * n + r]) coarse.fixed[2 * nc + r] = 1;
+        coarse.fixed[2 * static_cast<std::size_t>(coarse.node(i, j)) + r] =
+            fine.is_fixed(cx.at[i], cy.at[j], r) ? 1 : 0;
       }
     }
   }
@@ -486,7 +528,6 @@ Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy)
             const double wa = wi[a & 1] * wj[a >> 1];
             if (wa == 0.0) continue;
             const int ci = pi[a & 1], cj = pj[a >> 1];
-            double* s = &coarse.stencil[static_cast<std::size_t>(ci + cj * cnx) * kStencil];
             for (int bq = 0; bq < 4; ++bq) {
               const double w = wa * vi[bq & 1] * vj[bq >> 1];
               if (w == 0.0) continue;
@@ -494,28 +535,28 @@ Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy)
               if (ox < -1 || ox > 1 || oy < -1 || oy > 1) {
                 throw std::logic_error("multigrid: Galerkin product left the 9-node stencil");
               }
-              double* target = s + block_offset(ox, oy);
-              for (int k = 0; k < 4; ++k) target[k] += w * block[k];
+              for (int r = 0; r < 2; ++r) {
+                for (int c = 0; c < 2; ++c) {
+                  coarse.coefficients(ox, oy, r, c, cj)[ci] += w * block[2 * r + c];
+                }
+              }
             }
           }
         }
       }
     }
   }
-  // Columns of fixed coarse DOFs (P has zero columns there) and their rows.
+  // Rows and columns of fixed coarse DOFs (P has zero columns there), couplings to ghosts.
   for (int j = 0; j <= coarse.ny; ++j) {
     for (int i = 0; i <= coarse.nx; ++i) {
-      double* s = &coarse.stencil[static_cast<std::size_t>(i + j * cnx) * kStencil];
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int mi = i + dx, mj = j + dy;
           const bool inside = mi >= 0 && mj >= 0 && mi <= coarse.nx && mj <= coarse.ny;
-          const int n = i + j * cnx, m = mi + mj * cnx;
-          double* block = s + block_offset(dx, dy);
           for (int r = 0; r < 2; ++r) {
             for (int c = 0; c < 2; ++c) {
-              if (!inside || coarse.fixed[2 * n + r] || coarse.fixed[2 * m + c]) {
-                block[2 * r + c] = 0.0;
+              if (!inside || coarse.is_fixed(i, j, r) || coarse.is_fixed(mi, mj, c)) {
+                coarse.coefficients(dx, dy, r, c, j)[i] = 0.0;
               }
             }
           }
@@ -584,22 +625,19 @@ class BandedCholesky {
       for (int i = 0; i <= nx_; ++i) {
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
+            if (i + dx < 0 || j + dy < 0 || i + dx > nx_ || j + dy > ny_) continue;
             double block[4];
             operator_block(level, i, j, dx, dy, block);
-            if (i + dx < 0 || j + dy < 0 || i + dx > nx_ || j + dy > ny_) continue;
             for (int r = 0; r < 2; ++r) {
               for (int c = 0; c < 2; ++c) {
                 const int row = index(i, j, r), col = index(i + dx, j + dy, c);
-                if (col <= row)
-                  l_[static_cast<std::size_t>(row) * width + (row - col)] = block[2 * r + c];
+                if (col <= row) entry(row, col) = block[2 * r + c];
               }
             }
           }
         }
         for (int r = 0; r < 2; ++r) {
-          const int row = index(i, j, r);
-          if (level.fixed[2 * (i + j * (nx_ + 1)) + r])
-            l_[static_cast<std::size_t>(row) * width] = 1.0;
+          if (level.is_fixed(i, j, r)) entry(index(i, j, r), index(i, j, r)) = 1.0;
         }
       }
     }
@@ -628,7 +666,7 @@ class BandedCholesky {
     double* y = work_.data();
     for (int j = 0; j <= ny_; ++j) {
       for (int i = 0; i <= nx_; ++i) {
-        for (int r = 0; r < 2; ++r) y[index(i, j, r)] = b[2 * level.padded(i, j) + r];
+        for (int r = 0; r < 2; ++r) y[index(i, j, r)] = b[level.index(i, j, r)];
       }
     }
     for (int i = 0; i < n_; ++i) {  // L y = b
@@ -646,8 +684,8 @@ class BandedCholesky {
     for (int j = 0; j <= ny_; ++j) {
       for (int i = 0; i <= nx_; ++i) {
         for (int r = 0; r < 2; ++r) {
-          const std::size_t pd = 2 * static_cast<std::size_t>(level.padded(i, j)) + r;
-          x[pd] = level.free_mask[pd] * y[index(i, j, r)];
+          const std::size_t p = level.index(i, j, r);
+          x[p] = level.free_mask[p] * y[index(i, j, r)];
         }
       }
     }
@@ -656,6 +694,9 @@ class BandedCholesky {
  private:
   int index(int i, int j, int r) const {
     return 2 * (transposed_ ? j + i * (ny_ + 1) : i + j * (nx_ + 1)) + r;
+  }
+  double& entry(int row, int col) {  // col ≤ row
+    return l_[static_cast<std::size_t>(row) * (band_ + 1) + (row - col)];
   }
   int nx_ = 0, ny_ = 0, n_ = 0, band_ = 0;
   bool transposed_ = false;
@@ -701,7 +742,7 @@ class RigidModeDeflation {
       bool keep = false;
       for (int k = 0; k < 3; ++k) keep = keep || std::abs(kz[k][d]) > 1e-10 * largest[k];
       if (!keep) continue;  // rounding of K times a rigid motion
-      index_.push_back(static_cast<int>(d));
+      index_.push_back(d);
       for (int k = 0; k < 3; ++k) kz_.push_back(kz[k][d]);
     }
     saved_.assign(index_.size(), 0.0);
@@ -778,38 +819,43 @@ class RigidModeDeflation {
   void rigid_dot(const Level& fine, const double* v, double g[3]) const {
     g[0] = g[1] = g[2] = 0.0;
     for (int j = 0; j <= fine.ny; ++j) {
-      const double* row = v + fine.row_start(j);
-      const double y = scale_ * (j - centre_y_);
+      const double* vx = v + fine.index(0, j, 0);
+      const double* vy = v + fine.index(0, j, 1);
       double sx = 0.0, sy = 0.0, sxy = 0.0;
       for (int i = 0; i <= fine.nx; ++i) {
-        sx += row[2 * i];
-        sy += row[2 * i + 1];
-        sxy += scale_ * (i - centre_x_) * row[2 * i + 1];
+        sx += vx[i];
+        sy += vy[i];
+        sxy += (i - centre_x_) * vy[i];
       }
       g[0] += sx;
       g[1] += sy;
-      g[2] += sxy - y * sx;
+      g[2] += scale_ * (sxy - (j - centre_y_) * sx);
     }
   }
   // z ← z + Z γ at the free DOFs.
   void add_modes(const Level& fine, const double gamma[3], double* z) const {
     for (int j = 0; j <= fine.ny; ++j) {
-      const std::size_t q = fine.row_start(j);
-      const double* mask = fine.free_mask.data() + q;
-      double* row = z + q;
-      const double ux = gamma[0] - gamma[2] * scale_ * (j - centre_y_);
-      for (int i = 0; i <= fine.nx; ++i) {
-        row[2 * i] += mask[2 * i] * ux;
-        row[2 * i + 1] += mask[2 * i + 1] * (gamma[1] + gamma[2] * scale_ * (i - centre_x_));
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = fine.index(0, j, c);
+        const double* mask = fine.free_mask.data() + q;
+        double* row = z + q;
+        if (c == 0) {
+          const double ux = gamma[0] - gamma[2] * scale_ * (j - centre_y_);
+          for (int i = 0; i <= fine.nx; ++i) row[i] += mask[i] * ux;
+        } else {
+          for (int i = 0; i <= fine.nx; ++i) {
+            row[i] += mask[i] * (gamma[1] + gamma[2] * scale_ * (i - centre_x_));
+          }
+        }
       }
     }
   }
 
   bool active_ = false;
   double centre_x_ = 0, centre_y_ = 0, scale_ = 1;
-  std::vector<int> index_;     // padded DOFs where KZ ≠ 0
-  std::vector<double> kz_;     // 3 per index
-  std::vector<double> saved_;  // r at index_ during the V-cycle
+  std::vector<std::size_t> index_;  // padded DOFs where KZ ≠ 0
+  std::vector<double> kz_;          // 3 per index
+  std::vector<double> saved_;       // r at index_ during the V-cycle
   double e_inverse_[3][3] = {};
 };
 
@@ -869,14 +915,14 @@ class MultigridSolver final : public LinearSolver {
       throw std::invalid_argument("multigrid: load or displacement size does not match the mesh");
     }
     // Level 0's b and x hold the load and the solution.
-    const double* mask = fine.free_mask.data();
     for (int j = 0; j <= fine.ny; ++j) {
-      for (int i = 0; i <= fine.nx; ++i) {
-        const std::size_t d = 2 * static_cast<std::size_t>(i + j * (fine.nx + 1));
-        const std::size_t pd = 2 * static_cast<std::size_t>(fine.padded(i, j));
-        for (int c = 0; c < 2; ++c) {
-          fine.b[pd + c] = mask[pd + c] * load[d + c];
-          fine.x[pd + c] = mask[pd + c] * displacement[d + c];
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = fine.index(0, j, c);
+        const double* mask = fine.free_mask.data() + q;
+        for (int i = 0; i <= fine.nx; ++i) {
+          const std::size_t d = 2 * static_cast<std::size_t>(fine.node(i, j)) + c;
+          fine.b[q + i] = mask[i] * load[d];
+          fine.x[q + i] = mask[i] * displacement[d];
         }
       }
     }
@@ -888,11 +934,11 @@ class MultigridSolver final : public LinearSolver {
       report = conjugate_gradients(load_norm);
     }
     for (int j = 0; j <= fine.ny; ++j) {
-      for (int i = 0; i <= fine.nx; ++i) {
-        const std::size_t d = 2 * static_cast<std::size_t>(i + j * (fine.nx + 1));
-        const std::size_t pd = 2 * static_cast<std::size_t>(fine.padded(i, j));
-        displacement[d] = fine.x[pd];
-        displacement[d + 1] = fine.x[pd + 1];
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = fine.index(0, j, c);
+        for (int i = 0; i <= fine.nx; ++i) {
+          displacement[2 * static_cast<std::size_t>(fine.node(i, j)) + c] = fine.x[q + i];
+        }
       }
     }
     report.seconds =

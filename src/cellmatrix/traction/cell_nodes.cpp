@@ -17,54 +17,55 @@ void prepare_output(const Lattice& lattice, std::span<Vec2> nodal_force) {
   std::fill(nodal_force.begin(), nodal_force.end(), Vec2{});
 }
 
-void gather_cell_nodes(const Lattice& lattice, CellId cell_count, CellNodeLists& out) {
+void collect_node_cells(const Lattice& lattice, std::vector<NodeCell>& out) {
   const int nx = lattice.width();
   const int ny = lattice.height();
-  out.begin.assign(static_cast<std::size_t>(cell_count) + 1, 0);
-  // Pass 1: count the nodes of every cell (shifted by one for the prefix sum).
+  out.clear();
   for (int j = 1; j < ny; ++j) {
     const CellId* below = site_row(lattice, j - 1);
     const CellId* above = site_row(lattice, j);
+    // The left pair of sites is the previous node's right pair: two loads per node.
+    CellId below_left = below[0];
+    CellId above_left = above[0];
     for (int i = 1; i < nx; ++i) {
-      const NodeCells cells = cells_around(below, above, i);
-      for (int k = 0; k < cells.count; ++k) ++out.begin[cells.id[k] + 1];
+      const CellId below_right = below[i];
+      const CellId above_right = above[i];
+      if ((below_left | below_right | above_left | above_right) != kMediumCell) {
+        if (below_left == below_right && below_left == above_left && below_left == above_right) {
+          out.push_back({i, j, below_left});
+        } else {
+          const NodeCells cells = cells_around(below, above, i);
+          for (int k = 0; k < cells.count; ++k) out.push_back({i, j, cells.id[k]});
+        }
+      }
+      below_left = below_right;
+      above_left = above_right;
     }
   }
+}
+
+void gather_cell_nodes(std::span<const NodeCell> entries, CellId cell_count, CellNodeLists& out) {
+  // Counting sort by cell, stable (node order kept within a cell).
+  out.begin.assign(static_cast<std::size_t>(cell_count) + 1, 0);
+  for (const NodeCell& e : entries) ++out.begin[e.cell + 1];
   for (std::size_t c = 1; c < out.begin.size(); ++c) out.begin[c] += out.begin[c - 1];
-  out.nodes.resize(static_cast<std::size_t>(out.begin.back()));
-  // Pass 2: fill, using begin[c] as the write cursor of cell c, then shift back.
-  for (int j = 1; j < ny; ++j) {
-    const CellId* below = site_row(lattice, j - 1);
-    const CellId* above = site_row(lattice, j);
-    for (int i = 1; i < nx; ++i) {
-      const NodeCells cells = cells_around(below, above, i);
-      for (int k = 0; k < cells.count; ++k) {
-        out.nodes[static_cast<std::size_t>(out.begin[cells.id[k]]++)] = {i, j};
-      }
-    }
+  out.nodes.resize(entries.size());
+  // begin[c] serves as the write cursor of cell c and ends at the start of cell c + 1.
+  for (const NodeCell& e : entries) {
+    out.nodes[static_cast<std::size_t>(out.begin[e.cell]++)] = {e.i, e.j};
   }
   for (std::size_t c = out.begin.size() - 1; c > 0; --c) out.begin[c] = out.begin[c - 1];
   out.begin[0] = 0;
 }
 
-void sum_cell_nodes(const Lattice& lattice, CellId cell_count, NodeSums& out) {
-  const int nx = lattice.width();
-  const int ny = lattice.height();
+void sum_cell_nodes(std::span<const NodeCell> entries, CellId cell_count, NodeSums& out) {
   out.count.assign(cell_count, 0);
   out.sum_i.assign(cell_count, 0);
   out.sum_j.assign(cell_count, 0);
-  for (int j = 1; j < ny; ++j) {
-    const CellId* below = site_row(lattice, j - 1);
-    const CellId* above = site_row(lattice, j);
-    for (int i = 1; i < nx; ++i) {
-      const NodeCells cells = cells_around(below, above, i);
-      for (int k = 0; k < cells.count; ++k) {
-        const CellId c = cells.id[k];
-        ++out.count[c];
-        out.sum_i[c] += i;
-        out.sum_j[c] += j;
-      }
-    }
+  for (const NodeCell& e : entries) {
+    ++out.count[e.cell];
+    out.sum_i[e.cell] += e.i;
+    out.sum_j[e.cell] += e.j;
   }
 }
 

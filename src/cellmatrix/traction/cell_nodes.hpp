@@ -52,13 +52,22 @@ struct NodeCoord {
   std::int32_t j = 0;
 };
 
+// (node, cell) for every interior node and every cell it belongs to, in increasing node
+// index (one pass over the nodes).
+struct NodeCell {
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+  CellId cell = 0;
+};
+void collect_node_cells(const Lattice& lattice, std::vector<NodeCell>& out);
+
 // Nodes of every cell, compressed by cell id: the nodes of cell c are
 // nodes[begin[c] .. begin[c + 1]), in increasing node index. begin has cell_count + 1 entries.
 struct CellNodeLists {
   std::vector<std::int32_t> begin;
   std::vector<NodeCoord> nodes;
 };
-void gather_cell_nodes(const Lattice& lattice, CellId cell_count, CellNodeLists& out);
+void gather_cell_nodes(std::span<const NodeCell> entries, CellId cell_count, CellNodeLists& out);
 
 // Per cell: number of nodes and the sums of their integer coordinates (node units).
 struct NodeSums {
@@ -66,6 +75,16 @@ struct NodeSums {
   std::vector<std::int64_t> sum_i;
   std::vector<std::int64_t> sum_j;
 };
-void sum_cell_nodes(const Lattice& lattice, CellId cell_count, NodeSums& out);
+void sum_cell_nodes(std::span<const NodeCell> entries, CellId cell_count, NodeSums& out);
+
+// Buffers a model keeps between calls (allocating ~10⁵-entry vectors per MCS costs page
+// faults comparable to the computation itself).
+struct Scratch {
+  std::vector<NodeCell> entries;
+  CellNodeLists lists;
+  NodeSums sums;
+  std::vector<double> per_cell_x;
+  std::vector<double> per_cell_y;
+};
 
 }  // namespace cellmatrix::traction_detail

@@ -1,5 +1,6 @@
 #include "cellmatrix/traction/centroid_traction.hpp"
 
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -7,7 +8,10 @@
 
 namespace cellmatrix {
 
-CentroidTraction::CentroidTraction(CentroidParams params) : params_(params) {
+CentroidTraction::~CentroidTraction() = default;
+
+CentroidTraction::CentroidTraction(CentroidParams params)
+    : params_(params), scratch_(std::make_unique<traction_detail::Scratch>()) {
   if (!(params_.thickness_m > 0.0) || !(params_.spacing_m > 0.0)) {
     throw std::invalid_argument("centroid traction: thickness and spacing must be positive");
   }
@@ -18,17 +22,18 @@ void CentroidTraction::compute(const CpmState& state, std::span<Vec2> nodal_forc
   const CellRegistry& cells = state.cells();
   traction_detail::prepare_output(lattice, nodal_force);
   const CellId cell_count = cells.cell_count();
-  traction_detail::NodeSums sums;
-  traction_detail::sum_cell_nodes(lattice, cell_count, sums);
+  std::vector<traction_detail::NodeCell>& entries = scratch_->entries;
+  traction_detail::collect_node_cells(lattice, entries);
+  traction_detail::NodeSums& sums = scratch_->sums;
+  traction_detail::sum_cell_nodes(entries, cell_count, sums);
 
-  // Per cell, in node units: n_c·X_c (the "pull centre" times the node count).
-  std::vector<double> centre_x(cell_count, 0.0);
-  std::vector<double> centre_y(cell_count, 0.0);
-  for (CellId c = 1; c < cell_count; ++c) {
-    if (params_.center == CentroidKind::kNodeMean) {
-      centre_x[c] = static_cast<double>(sums.sum_i[c]);
-      centre_y[c] = static_cast<double>(sums.sum_j[c]);
-    } else {
+  // Per cell, in node units: n_c·X_c (the pull centre times the node count).
+  std::vector<double>& centre_x = scratch_->per_cell_x;
+  std::vector<double>& centre_y = scratch_->per_cell_y;
+  centre_x.assign(cell_count, 0.0);
+  centre_y.assign(cell_count, 0.0);
+  if (params_.center == CentroidKind::kSiteCentroid) {
+    for (CellId c = 1; c < cell_count; ++c) {
       const CellMoments& m = cells.moments(c);
       if (m.area == 0) continue;
       const double n = static_cast<double>(sums.count[c]);
@@ -39,26 +44,18 @@ void CentroidTraction::compute(const CpmState& state, std::span<Vec2> nodal_forc
   }
 
   const double scale = params_.traction / params_.thickness_m * params_.spacing_m;
-  const int nx = lattice.width();
-  const int ny = lattice.height();
-  for (int j = 1; j < ny; ++j) {
-    const CellId* below = traction_detail::site_row(lattice, j - 1);
-    const CellId* above = traction_detail::site_row(lattice, j);
-    Vec2* row = nodal_force.data() + static_cast<std::ptrdiff_t>(j) * (nx + 1);
-    for (int i = 1; i < nx; ++i) {
-      const traction_detail::NodeCells around = traction_detail::cells_around(below, above, i);
-      for (int k = 0; k < around.count; ++k) {
-        const CellId c = around.id[k];
-        if (params_.center == CentroidKind::kNodeMean) {
-          // Integer differences first, as in FmaTraction: exactly balanced.
-          row[i].x += scale * static_cast<double>(sums.sum_i[c] - sums.count[c] * i);
-          row[i].y += scale * static_cast<double>(sums.sum_j[c] - sums.count[c] * j);
-        } else {
-          const double n = static_cast<double>(sums.count[c]);
-          row[i].x += scale * (centre_x[c] - n * i);
-          row[i].y += scale * (centre_y[c] - n * j);
-        }
-      }
+  const int nodes_x = lattice.width() + 1;
+  for (const traction_detail::NodeCell& e : entries) {
+    const CellId c = e.cell;
+    Vec2& f = nodal_force[static_cast<std::size_t>(e.i + e.j * nodes_x)];
+    if (params_.center == CentroidKind::kNodeMean) {
+      // Integer differences first, as in FmaTraction: exactly balanced.
+      f.x += scale * static_cast<double>(sums.sum_i[c] - sums.count[c] * e.i);
+      f.y += scale * static_cast<double>(sums.sum_j[c] - sums.count[c] * e.j);
+    } else {
+      const double n = static_cast<double>(sums.count[c]);
+      f.x += scale * (centre_x[c] - n * e.i);
+      f.y += scale * (centre_y[c] - n * e.j);
     }
   }
 }

@@ -19,12 +19,17 @@
 // μ_t·n_c²·(X_c − x̄_c) (zero for shapes symmetric about their centre).
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string_view>
 
 #include "cellmatrix/traction/traction_model.hpp"
 
 namespace cellmatrix {
+
+namespace traction_detail {
+struct Scratch;
+}  // namespace traction_detail
 
 enum class CentroidKind {
   kNodeMean,      // mean of the cell's nodes (eq. 2.7 exactly)
@@ -41,12 +46,15 @@ struct CentroidParams {
 class CentroidTraction final : public TractionModel {
  public:
   explicit CentroidTraction(CentroidParams params);
+  ~CentroidTraction() override;
   std::string_view name() const override { return "centroid"; }
+  // Not safe to call concurrently on one object (it reuses scratch buffers).
   void compute(const CpmState& state, std::span<Vec2> nodal_force) const override;
   const CentroidParams& params() const { return params_; }
 
  private:
   CentroidParams params_;
+  std::unique_ptr<traction_detail::Scratch> scratch_;
 };
 
 }  // namespace cellmatrix

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -10,7 +11,6 @@
 
 namespace cellmatrix {
 
-using traction_detail::cells_around;
 using traction_detail::site_row;
 
 namespace {
@@ -209,7 +209,10 @@ constexpr int kMaxPatternExtent = 64;
 
 }  // namespace
 
-FmaTraction::FmaTraction(FmaParams params) : params_(params) {
+FmaTraction::~FmaTraction() = default;
+
+FmaTraction::FmaTraction(FmaParams params)
+    : params_(params), scratch_(std::make_unique<traction_detail::Scratch>()) {
   if (!(params_.thickness_m > 0.0) || !(params_.spacing_m > 0.0)) {
     throw std::invalid_argument("fma traction: thickness and spacing must be positive");
   }
@@ -230,33 +233,25 @@ void FmaTraction::compute_all_pairs(const CpmState& state, std::span<Vec2> nodal
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
   const CellId cell_count = cells.cell_count();
-  traction_detail::NodeSums sums;
-  traction_detail::sum_cell_nodes(lattice, cell_count, sums);
+  std::vector<traction_detail::NodeCell>& entries = scratch_->entries;
+  traction_detail::collect_node_cells(lattice, entries);
+  traction_detail::NodeSums& sums = scratch_->sums;
+  traction_detail::sum_cell_nodes(entries, cell_count, sums);
 
   const double base = params_.traction / params_.thickness_m * params_.spacing_m;
-  std::vector<double> scale(cell_count, base);
+  std::vector<double>& scale = scratch_->per_cell_x;
+  scale.assign(cell_count, base);
   if (params_.divide_by_area) {
     for (CellId c = 1; c < cell_count; ++c) {
       if (cells.area(c) > 0) scale[c] = base / static_cast<double>(cells.area(c));
     }
   }
-
-  const int nx = lattice.width();
-  const int ny = lattice.height();
-  for (int j = 1; j < ny; ++j) {
-    const CellId* below = site_row(lattice, j - 1);
-    const CellId* above = site_row(lattice, j);
-    Vec2* row = nodal_force.data() + static_cast<std::ptrdiff_t>(j) * (nx + 1);
-    for (int i = 1; i < nx; ++i) {
-      const traction_detail::NodeCells around = cells_around(below, above, i);
-      for (int k = 0; k < around.count; ++k) {
-        const CellId c = around.id[k];
-        const std::int64_t fx = sums.sum_i[c] - sums.count[c] * i;
-        const std::int64_t fy = sums.sum_j[c] - sums.count[c] * j;
-        row[i].x += scale[c] * static_cast<double>(fx);
-        row[i].y += scale[c] * static_cast<double>(fy);
-      }
-    }
+  const int nodes_x = lattice.width() + 1;
+  for (const traction_detail::NodeCell& e : entries) {
+    const CellId c = e.cell;
+    Vec2& f = nodal_force[static_cast<std::size_t>(e.i + e.j * nodes_x)];
+    f.x += scale[c] * static_cast<double>(sums.sum_i[c] - sums.count[c] * e.i);
+    f.y += scale[c] * static_cast<double>(sums.sum_j[c] - sums.count[c] * e.j);
   }
 }
 
@@ -266,8 +261,10 @@ void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> n
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
   const CellId cell_count = cells.cell_count();
-  traction_detail::CellNodeLists lists;
-  traction_detail::gather_cell_nodes(lattice, cell_count, lists);
+  std::vector<traction_detail::NodeCell>& entries = scratch_->entries;
+  traction_detail::collect_node_cells(lattice, entries);
+  traction_detail::CellNodeLists& lists = scratch_->lists;
+  traction_detail::gather_cell_nodes(entries, cell_count, lists);
 
   const double base = params_.traction / params_.thickness_m * params_.spacing_m;
   const int nodes_x = lattice.width() + 1;

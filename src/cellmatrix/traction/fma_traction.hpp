@@ -24,12 +24,17 @@
 #pragma once
 
 #include <cstdlib>
+#include <memory>
 #include <span>
 #include <string_view>
 
 #include "cellmatrix/traction/traction_model.hpp"
 
 namespace cellmatrix {
+
+namespace traction_detail {
+struct Scratch;
+}  // namespace traction_detail
 
 struct FmaParams {
   double traction = 1e-5;       // μ, N/m (0.01 nN/µm, ch. 2; ch. 3: 2.5e-6)
@@ -42,7 +47,9 @@ struct FmaParams {
 class FmaTraction final : public TractionModel {
  public:
   explicit FmaTraction(FmaParams params);
+  ~FmaTraction() override;
   std::string_view name() const override { return "fma"; }
+  // Not safe to call concurrently on one object (it reuses scratch buffers).
   void compute(const CpmState& state, std::span<Vec2> nodal_force) const override;
   const FmaParams& params() const { return params_; }
 
@@ -50,6 +57,7 @@ class FmaTraction final : public TractionModel {
   void compute_all_pairs(const CpmState& state, std::span<Vec2> nodal_force) const;
   void compute_line_of_sight(const CpmState& state, std::span<Vec2> nodal_force) const;
   FmaParams params_;
+  std::unique_ptr<traction_detail::Scratch> scratch_;
 };
 
 // The line-of-sight rule: does the segment from node a = (ax, ay) to node b = (bx, by) stay
