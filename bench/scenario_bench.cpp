@@ -4,8 +4,8 @@
 //    scenarios/cpm/network_layout.toml — 300×300, ≈450 cells of 50 sites, Moore copies,
 //    order-2 adhesion, relative area constraint, T = 1. Copy attempts per second.
 //  * coupled_network300: one coupled MCS of scenarios/ch2/network.toml at 10 kPa (traction →
-//    solve → strain → CPM), direct solver; and coupled_network1000: the same density on
-//    1000×1000 (multigrid solver). Milliseconds per MCS, split by phase.
+//    solve → strain → CPM), direct solver (and with multigrid); and coupled_network1000: the
+//    same density on 1000×1000 (multigrid solver). Milliseconds per MCS, split by phase.
 //
 // The cells first grow from one-pixel seeds (warm-up, not timed); then blocks of MCS are timed
 // and the median block is reported.
@@ -61,12 +61,19 @@ void cpm_network300() {
   std::printf("bench: cpm_network300_attempts_per_s %.4g 1/s\n", sites / t.seconds_per_mcs);
 }
 
-void coupled(const char* name, int size, const char* solver, int warmup, int block,
-             int repeats) {
+std::string tolerance_text(double tolerance) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", tolerance);
+  return text;
+}
+
+void coupled(const char* name, int size, const char* solver, double tolerance, int warmup,
+             int block, int repeats) {
   ScenarioOptions options;
   options.overrides = {"lattice.width=" + std::to_string(size),
                        "lattice.height=" + std::to_string(size),
-                       std::string("substrate.solver=") + solver};
+                       std::string("substrate.solver=") + solver,
+                       "substrate.tolerance=" + tolerance_text(tolerance)};
   const auto setup_start = std::chrono::steady_clock::now();
   Simulation simulation = build_simulation(
       load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
@@ -93,7 +100,16 @@ int main(int argc, char** argv) {
   const std::string only = argc > 1 ? argv[1] : "";
   auto wanted = [&](const char* name) { return only.empty() || std::strstr(name, only.c_str()); };
   if (wanted("cpm_network300")) cpm_network300();
-  if (wanted("coupled_network300")) coupled("coupled_network300", 300, "direct", 100, 20, 5);
-  if (wanted("coupled_network1000")) coupled("coupled_network1000", 1000, "multigrid", 20, 5, 3);
+  // Direct (exact) at 300 × 300; multigrid at 1000 × 1000 with tolerance 1e-5, which keeps the
+  // strain error below 1e-3 of the largest strain (tests/solver_agreement_test.cpp).
+  if (wanted("coupled_network300")) {
+    coupled("coupled_network300", 300, "direct", 1e-8, 100, 20, 5);
+  }
+  if (wanted("coupled_network300_multigrid")) {
+    coupled("coupled_network300_multigrid", 300, "multigrid", 1e-5, 100, 20, 5);
+  }
+  if (wanted("coupled_network1000")) {
+    coupled("coupled_network1000", 1000, "multigrid", 1e-5, 20, 5, 3);
+  }
   return 0;
 }

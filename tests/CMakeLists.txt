@@ -6,3 +6,5 @@ cellmatrix_add_test(sampler_equivalence_test LABEL slow SOURCES sampler_equivale
                     LIBS cellmatrix::cellmatrix)
 cellmatrix_add_test(stretch_orientation_test LABEL slow SOURCES stretch_orientation_test.cpp
                     LIBS cellmatrix::cellmatrix)
+cellmatrix_add_test(solver_agreement_test LABEL fast SOURCES solver_agreement_test.cpp
+                    LIBS cellmatrix::cellmatrix)

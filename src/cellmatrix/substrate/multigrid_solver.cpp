@@ -8,11 +8,11 @@
 //
 // Operators. Level 0 applies K matrix-free from the per-element moduli (8 bytes per element,
 // no stored matrix), with the element matrix split exactly into its one-point part and its
-// hourglass part (ElementOperator). Coarse levels are Galerkin products A_c = Pᵀ A P stored as
-// a 9-node stencil per node (nine 2×2 blocks: the 18 couplings of each DOF row); they stay
-// 9-node stencils because every fine node interpolates from adjacent coarse nodes. Galerkin
-// coarse operators follow moduli jumps and gradients without any averaging rule and make the
-// two-grid correction an A-orthogonal projection.
+// hourglass part (ElementOperator). Coarse levels are Galerkin products A_c = Pᵀ A P, 9-node
+// stencils (the 18 couplings of each DOF row) because every fine node interpolates from
+// adjacent coarse nodes, stored symmetric: 19 values per node. Galerkin coarse operators
+// follow moduli jumps and gradients without any averaging rule and make the two-grid
+// correction an A-orthogonal projection.
 //
 // Fixed DOFs. In the multigrid the operator of a level has the rows and columns of its fixed
 // DOFs removed (zero) and every vector keeps 0 there. A coarse DOF is fixed where the fine DOF
@@ -31,8 +31,8 @@
 // numbered along the shorter side first), computed at setup.
 //
 // Layout. Vectors hold an x plane and a y plane of nodes padded with a ring of ghost nodes
-// kept at 0 (level 0's moduli likewise with ghost elements of modulus 0), and coarse stencils
-// one plane per coefficient, so that the loops along a node row have unit stride, need no
+// kept at 0 (level 0's moduli likewise with ghost elements of modulus 0; coarse stencils one
+// such plane per coefficient), so that the loops along a node row have unit stride, need no
 // branches and vectorise. solve() allocates nothing; everything runs on one thread.
 #include <algorithm>
 #include <chrono>
@@ -52,10 +52,22 @@ constexpr double kSmoothingRange = 8.0;
 constexpr double kEigenSafety = 1.1;
 constexpr int kPowerIterations = 20;
 
-// Stencil coefficients: 9 neighbour blocks (dx, dy) of 2×2 (row r, column c) = 36 planes.
-constexpr int kStencil = 36;
-constexpr int coefficient(int dx, int dy, int r, int c) {
-  return 4 * ((dy + 1) * 3 + (dx + 1)) + 2 * r + c;
+// Coarse stencils, stored symmetric: the 2×2 block of a node with itself (xx, xy = yx, yy)
+// and its blocks with the four forward neighbours at offsets kForward (full 2×2, row r = this
+// node's component, column c = the neighbour's); the blocks with the four backward neighbours
+// are the transposed forward blocks of those neighbours. 19 planes in the padded node layout.
+constexpr int kForward[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+constexpr int kSelfXX = 0, kSelfXY = 1, kSelfYY = 2;
+constexpr int kStencilPlanes = 19;
+constexpr int forward_plane(int f, int r, int c) {
+  return 3 + 4 * f + 2 * r + c;
+}
+// Index f of a forward offset, or −1.
+constexpr int forward_index(int dx, int dy) {
+  for (int f = 0; f < 4; ++f) {
+    if (kForward[f][0] == dx && kForward[f][1] == dy) return f;
+  }
+  return -1;
 }
 
 // 1D coarsening of n elements (nodes 0..n): fine node i interpolates from coarse nodes lo[i]
@@ -118,7 +130,7 @@ struct Level {
   std::vector<double> moduli;       // elementwise: per padded element (i+1) + (j+1)·(nx+2)
   ElementMatrix unit{};             // elementwise: K_e for E = 1
   double poisson = 0.0;             // elementwise
-  std::vector<double> stencil;      // otherwise: plane coefficient(…) of node i + j·(nx+1)
+  std::vector<double> stencil;      // otherwise: kStencilPlanes padded planes
   std::vector<std::uint8_t> fixed;  // per DOF 2·(i + j·(nx+1)) + component
   std::vector<double> free_mask;    // padded: 1 free, 0 fixed or ghost
   std::vector<double> inv_diag;     // padded: 1/A_dd, 0 fixed or ghost
@@ -138,13 +150,8 @@ struct Level {
   bool is_fixed(int i, int j, int component) const {
     return fixed[2 * static_cast<std::size_t>(node(i, j)) + component] != 0;
   }
-  double* coefficients(int dx, int dy, int r, int c, int j) {  // along node row j
-    return &stencil[static_cast<std::size_t>(coefficient(dx, dy, r, c)) * real_nodes() +
-                    static_cast<std::size_t>(node(0, j))];
-  }
-  const double* coefficients(int dx, int dy, int r, int c, int j) const {
-    return const_cast<Level*>(this)->coefficients(dx, dy, r, c, j);
-  }
+  double* stencil_plane(int k) { return &stencil[static_cast<std::size_t>(k) * plane]; }
+  const double* stencil_plane(int k) const { return &stencil[static_cast<std::size_t>(k) * plane]; }
 };
 
 Level make_level(int nx, int ny) {
@@ -172,21 +179,33 @@ struct StencilOperator {
   const Level& level;
   void row(int j, const double* u, double* out_x, double* out_y) const {
     const int n = level.nx + 1;
+    const int p = level.padded(0, j);
+    const double* ux = u + p;
+    const double* uy = ux + level.plane;
+    auto plane = [&](int k) { return level.stencil_plane(k) + p; };
     std::fill(out_x, out_x + n, 0.0);
     std::fill(out_y, out_y + n, 0.0);
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const double* ux = u + level.padded(dx, j + dy);
-        const double* uy = ux + level.plane;
-        const double* sxx = level.coefficients(dx, dy, 0, 0, j);
-        const double* sxy = level.coefficients(dx, dy, 0, 1, j);
-        const double* syx = level.coefficients(dx, dy, 1, 0, j);
-        const double* syy = level.coefficients(dx, dy, 1, 1, j);
-        for (int i = 0; i < n; ++i) {
-          out_x[i] += sxx[i] * ux[i] + sxy[i] * uy[i];
-          out_y[i] += syx[i] * ux[i] + syy[i] * uy[i];
-        }
-      }
+    accumulate(n, plane(kSelfXX), plane(kSelfXY), plane(kSelfXY), plane(kSelfYY), ux, uy, out_x,
+               out_y);
+    for (int f = 0; f < 4; ++f) {
+      const int offset = kForward[f][0] + kForward[f][1] * level.px;
+      const double *fxx = plane(forward_plane(f, 0, 0)), *fxy = plane(forward_plane(f, 0, 1));
+      const double *fyx = plane(forward_plane(f, 1, 0)), *fyy = plane(forward_plane(f, 1, 1));
+      accumulate(n, fxx, fxy, fyx, fyy, ux + offset, uy + offset, out_x, out_y);
+      // Backward neighbour: the transposed forward block stored at that neighbour.
+      accumulate(n, fxx - offset, fyx - offset, fxy - offset, fyy - offset, ux - offset,
+                 uy - offset, out_x, out_y);
+    }
+  }
+  // (out_x, out_y) += [[a, b], [c, d]] · (ux, uy) along a row; restrict lets the loop
+  // vectorise (too many pointers for run-time alias checks).
+  static void accumulate(int n, const double* __restrict a, const double* __restrict b,
+                         const double* __restrict c, const double* __restrict d,
+                         const double* __restrict ux, const double* __restrict uy,
+                         double* __restrict out_x, double* __restrict out_y) {
+    for (int i = 0; i < n; ++i) {
+      out_x[i] += a[i] * ux[i] + b[i] * uy[i];
+      out_y[i] += c[i] * ux[i] + d[i] * uy[i];
     }
   }
 };
@@ -195,9 +214,10 @@ struct StencilOperator {
 // one-point part B(0)ᵀ D B(0) and the hourglass part c·(3 − ν)/24 · γγᵀ per component with
 // γ = (1, −1, 1, −1) over the corners: per element the half stresses A = σxx/2, B = σyy/2,
 // T = τxy/2 at the centre and the hourglass forces Hx, Hy give the corner forces
-//   corner 0 (lower left):  (−A − T + Hx, −B − T + Hy)    1 (lower right): (A − T − Hx, −B + T −
-//   Hy) corner 2 (upper right): ( A + T + Hx,  B + T + Hy)    3 (upper left):  (−A + T − Hx, B − T
-//   − Hy)
+//   corner 0 (lower left):  (−A − T + Hx, −B − T + Hy)
+//   corner 1 (lower right): ( A − T − Hx, −B + T − Hy)
+//   corner 2 (upper right): ( A + T + Hx,  B + T + Hy)
+//   corner 3 (upper left):  (−A + T − Hx,  B − T − Hy)
 // About 50 flops per node instead of 64 multiply-adds with E_e·K_unit blocks. Element rows
 // are computed once, each node row gathers from the one below and its own. The rows of fixed
 // DOFs are not zeroed here (callers mask them). check_element_operator() verifies the split
@@ -217,41 +237,60 @@ class ElementOperator {
     below_ = j == 0 ? &rows[2] : above_;
     above_ = j == level_.ny ? &rows[2] : (below_ == &rows[0] ? &rows[1] : &rows[0]);
     if (j < level_.ny) element_row(j, u, *above_);
-    // Node i: south-west element i − 1 and south-east element i below (their corners 2, 3),
-    // north-west i − 1 and north-east i above (corners 1, 0); element k sits at index k + 1.
-    const double *sa = below_->a.data(), *sb = below_->b.data(), *st = below_->t.data();
-    const double *shx = below_->hx.data(), *shy = below_->hy.data();
-    const double *na = above_->a.data(), *nb = above_->b.data(), *nt = above_->t.data();
-    const double *nhx = above_->hx.data(), *nhy = above_->hy.data();
-    for (int i = 0; i <= level_.nx; ++i) {
-      const int w = i, e = i + 1;
-      out_x[i] = (sa[w] - sa[e] - na[e] + na[w]) + (st[w] + st[e] - nt[e] - nt[w]) +
-                 (shx[w] - shx[e] + nhx[e] - nhx[w]);
-      out_y[i] = (sb[w] + sb[e] - nb[e] - nb[w]) + (st[w] - st[e] - nt[e] + nt[w]) +
-                 (shy[w] - shy[e] + nhy[e] - nhy[w]);
-    }
+    gather(level_.nx + 1, *below_, *above_, out_x, out_y);
   }
 
  private:
   void element_row(int j, const double* u, ElementRow& out) const {
-    const double* lx = u + level_.padded(0, j);  // corners 0 (i) and 1 (i + 1)
-    const double* ly = lx + level_.plane;
-    const double* ux = u + level_.padded(0, j + 1);  // corners 3 (i) and 2 (i + 1)
-    const double* uy = ux + level_.plane;
-    const double* modulus = &level_.moduli[1 + static_cast<std::size_t>(j + 1) * (level_.nx + 2)];
-    double *a = out.a.data() + 1, *b = out.b.data() + 1, *t = out.t.data() + 1;
-    double *hx = out.hx.data() + 1, *hy = out.hy.data() + 1;
-    for (int i = 0; i < level_.nx; ++i) {
+    const double* lower = u + level_.padded(0, j);      // corners 0 (i) and 1 (i + 1)
+    const double* upper = u + level_.padded(0, j + 1);  // corners 3 (i) and 2 (i + 1)
+    element_kernel(level_.nx, lower, lower + level_.plane, upper, upper + level_.plane,
+                   &level_.moduli[1 + static_cast<std::size_t>(j + 1) * (level_.nx + 2)],
+                   out.a.data() + 1, out.b.data() + 1, out.t.data() + 1, out.hx.data() + 1,
+                   out.hy.data() + 1);
+  }
+
+  // The kernels take restrict pointers so that they vectorise (too many pointers for run-time
+  // alias checks).
+  void element_kernel(int n, const double* __restrict lx, const double* __restrict ly,
+                      const double* __restrict ux, const double* __restrict uy,
+                      const double* __restrict modulus, double* __restrict a, double* __restrict b,
+                      double* __restrict t, double* __restrict hx, double* __restrict hy) const {
+    const double nu = nu_, ca = ca_, ct = ct_, ch = ch_;
+    for (int i = 0; i < n; ++i) {
       const double u0x = lx[i], u1x = lx[i + 1], u2x = ux[i + 1], u3x = ux[i];
       const double u0y = ly[i], u1y = ly[i + 1], u2y = uy[i + 1], u3y = uy[i];
       const double ax = u2x - u0x, bx = u1x - u3x, ay = u2y - u0y, by = u3y - u1y;
       const double exx = ax + bx, eyy = ay + by, gxy = (ax - bx) + (ay - by);  // 2ε, 2γ
       const double e = modulus[i];
-      a[i] = e * ca_ * (exx + nu_ * eyy);
-      b[i] = e * ca_ * (nu_ * exx + eyy);
-      t[i] = e * ct_ * gxy;
-      hx[i] = e * ch_ * ((u0x + u2x) - (u1x + u3x));
-      hy[i] = e * ch_ * ((u0y + u2y) - (u1y + u3y));
+      a[i] = e * ca * (exx + nu * eyy);
+      b[i] = e * ca * (nu * exx + eyy);
+      t[i] = e * ct * gxy;
+      hx[i] = e * ch * ((u0x + u2x) - (u1x + u3x));
+      hy[i] = e * ch * ((u0y + u2y) - (u1y + u3y));
+    }
+  }
+
+  // Node i: south-west element i − 1 and south-east element i below (their corners 2, 3),
+  // north-west i − 1 and north-east i above (corners 1, 0); element k sits at index k + 1.
+  static void gather(int n, const ElementRow& below, const ElementRow& above,
+                     double* __restrict out_x, double* __restrict out_y) {
+    const double* __restrict sa = below.a.data();
+    const double* __restrict sb = below.b.data();
+    const double* __restrict st = below.t.data();
+    const double* __restrict shx = below.hx.data();
+    const double* __restrict shy = below.hy.data();
+    const double* __restrict na = above.a.data();
+    const double* __restrict nb = above.b.data();
+    const double* __restrict nt = above.t.data();
+    const double* __restrict nhx = above.hx.data();
+    const double* __restrict nhy = above.hy.data();
+    for (int i = 0; i < n; ++i) {
+      const int w = i, e = i + 1;
+      out_x[i] = (sa[w] - sa[e] - na[e] + na[w]) + (st[w] + st[e] - nt[e] - nt[w]) +
+                 (shx[w] - shx[e] + nhx[e] - nhx[w]);
+      out_y[i] = (sb[w] + sb[e] - nb[e] - nb[w]) + (st[w] - st[e] - nt[e] + nt[w]) +
+                 (shy[w] - shy[e] + nhy[e] - nhy[w]);
     }
   }
 
@@ -289,9 +328,21 @@ void operator_block(const Level& level, int i, int j, int dx, int dy, double out
         }
       }
     }
+  } else if (dx == 0 && dy == 0) {
+    const int p = level.padded(i, j);
+    out[0] = level.stencil_plane(kSelfXX)[p];
+    out[1] = out[2] = level.stencil_plane(kSelfXY)[p];
+    out[3] = level.stencil_plane(kSelfYY)[p];
+  } else if (const int f = forward_index(dx, dy); f >= 0) {
+    for (int k = 0; k < 4; ++k) {
+      out[k] = level.stencil_plane(forward_plane(f, 0, 0) + k)[level.padded(i, j)];
+    }
   } else {
+    const int b = forward_index(-dx, -dy);  // transposed forward block of the neighbour
     for (int r = 0; r < 2; ++r) {
-      for (int c = 0; c < 2; ++c) out[2 * r + c] = level.coefficients(dx, dy, r, c, j)[i];
+      for (int c = 0; c < 2; ++c) {
+        out[2 * r + c] = level.stencil_plane(forward_plane(b, c, r))[level.padded(mi, mj)];
+      }
     }
   }
   for (int r = 0; r < 2; ++r) {
@@ -341,9 +392,42 @@ void apply(Level& level, const double* u, double* y) {
   });
 }
 
-// One Chebyshev step: d ← α·d + β·D⁻¹(b − A x), then x ← x + d. x is updated one node row
-// behind, once no later row needs its old values.
-void chebyshev_step(Level& level, const double* b, double* x, double alpha, double beta) {
+// p ← z + β·p and q ← A p (0 at fixed DOFs) in one sweep, p one node row ahead of q;
+// returns pᵀq.
+double update_and_apply(Level& level, const double* z, double beta, double* p, double* q) {
+  double pq = 0.0;
+  with_operator(level, [&](auto& op) {
+    const int n = level.nx + 1;
+    double* rx = level.row_x.data();
+    double* ry = level.row_y.data();
+    auto update = [&](int j) {
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t k = level.index(0, j, c);
+        for (int i = 0; i < n; ++i) p[k + i] = z[k + i] + beta * p[k + i];
+      }
+    };
+    update(0);
+    for (int j = 0; j <= level.ny; ++j) {
+      if (j < level.ny) update(j + 1);
+      op.row(j, p, rx, ry);
+      const std::size_t k = level.index(0, j, 0), ky = k + level.plane;
+      const double* mx = level.free_mask.data() + k;
+      const double* my = level.free_mask.data() + ky;
+      for (int i = 0; i < n; ++i) {
+        q[k + i] = mx[i] * rx[i];
+        q[ky + i] = my[i] * ry[i];
+        pq += p[k + i] * q[k + i] + p[ky + i] * q[ky + i];
+      }
+    }
+  });
+  return pq;
+}
+
+// One Chebyshev step: d ← α·d' + β·D⁻¹(b − A x), then x ← x + d, where d' (`previous`) is
+// level.d or, right after a zero start, x itself. x is updated one node row behind, once no
+// later row needs its old values.
+void chebyshev_step(Level& level, const double* b, double* x, const double* previous, double alpha,
+                    double beta) {
   with_operator(level, [&](auto& op) {
     const int n = level.nx + 1;
     double* rx = level.row_x.data();
@@ -360,8 +444,8 @@ void chebyshev_step(Level& level, const double* b, double* x, double alpha, doub
       op.row(j, x, rx, ry);
       const std::size_t q = level.index(0, j, 0), qy = q + level.plane;
       for (int i = 0; i < n; ++i) {
-        d[q + i] = alpha * d[q + i] + beta * inv[q + i] * (b[q + i] - rx[i]);
-        d[qy + i] = alpha * d[qy + i] + beta * inv[qy + i] * (b[qy + i] - ry[i]);
+        d[q + i] = alpha * previous[q + i] + beta * inv[q + i] * (b[q + i] - rx[i]);
+        d[qy + i] = alpha * previous[qy + i] + beta * inv[qy + i] * (b[qy + i] - ry[i]);
       }
       if (j > 0) update(j - 1);
     }
@@ -372,18 +456,20 @@ void chebyshev_step(Level& level, const double* b, double* x, double alpha, doub
 // Chebyshev smoothing of A x = b (kSmoothingSteps steps); x = 0 on entry when `zero_start`.
 void smooth(Level& level, const double* b, double* x, bool zero_start) {
   const double sigma = level.theta / level.delta;
-  if (zero_start) {
+  const double* previous = level.d.data();
+  if (zero_start) {  // the first direction is D⁻¹b/θ: x holds it
     const double* inv = level.inv_diag.data();
-    double* d = level.d.data();
     const double scale = 1.0 / level.theta;
-    for (std::size_t k = 0; k < level.padded_dofs; ++k) x[k] = d[k] = scale * inv[k] * b[k];
+    for (std::size_t k = 0; k < level.padded_dofs; ++k) x[k] = scale * inv[k] * b[k];
+    previous = x;
   } else {
-    chebyshev_step(level, b, x, 0.0, 1.0 / level.theta);
+    chebyshev_step(level, b, x, previous, 0.0, 1.0 / level.theta);
   }
   double rho = 1.0 / sigma;
   for (int step = 1; step < kSmoothingSteps; ++step) {
     const double next = 1.0 / (2.0 * sigma - rho);
-    chebyshev_step(level, b, x, next * rho, 2.0 * next / level.delta);
+    chebyshev_step(level, b, x, previous, next * rho, 2.0 * next / level.delta);
+    previous = level.d.data();
     rho = next;
   }
 }
@@ -501,9 +587,10 @@ void check_element_operator(double poisson, const ElementMatrix& unit) {
 }
 
 // Galerkin coarse level: a coarse DOF is fixed where the fine DOF at its node is; A_c = Pᵀ A P.
+// Only the self and forward blocks are accumulated (the backward ones are their transposes,
+// up to rounding); the self block's xy and yx entries are averaged.
 Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy) {
   Level coarse = make_level(cx.coarse_elements, cy.coarse_elements);
-  coarse.stencil.assign(static_cast<std::size_t>(coarse.real_nodes()) * kStencil, 0.0);
   for (int j = 0; j <= coarse.ny; ++j) {
     for (int i = 0; i <= coarse.nx; ++i) {
       for (int r = 0; r < 2; ++r) {
@@ -512,6 +599,9 @@ Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy)
       }
     }
   }
+  coarse.stencil.assign(static_cast<std::size_t>(kStencilPlanes) * coarse.plane, 0.0);
+  double* planes[kStencilPlanes];
+  for (int k = 0; k < kStencilPlanes; ++k) planes[k] = coarse.stencil_plane(k);
   for (int j = 0; j <= fine.ny; ++j) {
     for (int i = 0; i <= fine.nx; ++i) {
       const int pi[2] = {cx.lo[i], cx.hi[i]}, pj[2] = {cy.lo[j], cy.hi[j]};
@@ -527,7 +617,7 @@ Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy)
           for (int a = 0; a < 4; ++a) {
             const double wa = wi[a & 1] * wj[a >> 1];
             if (wa == 0.0) continue;
-            const int ci = pi[a & 1], cj = pj[a >> 1];
+            const int ci = pi[a & 1], cj = pj[a >> 1], p = coarse.padded(ci, cj);
             for (int bq = 0; bq < 4; ++bq) {
               const double w = wa * vi[bq & 1] * vj[bq >> 1];
               if (w == 0.0) continue;
@@ -535,10 +625,12 @@ Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy)
               if (ox < -1 || ox > 1 || oy < -1 || oy > 1) {
                 throw std::logic_error("multigrid: Galerkin product left the 9-node stencil");
               }
-              for (int r = 0; r < 2; ++r) {
-                for (int c = 0; c < 2; ++c) {
-                  coarse.coefficients(ox, oy, r, c, cj)[ci] += w * block[2 * r + c];
-                }
+              if (ox == 0 && oy == 0) {
+                planes[kSelfXX][p] += w * block[0];
+                planes[kSelfXY][p] += 0.5 * w * (block[1] + block[2]);
+                planes[kSelfYY][p] += w * block[3];
+              } else if (const int f = forward_index(ox, oy); f >= 0) {
+                for (int k = 0; k < 4; ++k) planes[forward_plane(f, 0, 0) + k][p] += w * block[k];
               }
             }
           }
@@ -546,18 +638,21 @@ Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy)
       }
     }
   }
-  // Rows and columns of fixed coarse DOFs (P has zero columns there), couplings to ghosts.
+  // Rows and columns of fixed coarse DOFs (P has zero columns there) stay 0.
   for (int j = 0; j <= coarse.ny; ++j) {
     for (int i = 0; i <= coarse.nx; ++i) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int mi = i + dx, mj = j + dy;
-          const bool inside = mi >= 0 && mj >= 0 && mi <= coarse.nx && mj <= coarse.ny;
-          for (int r = 0; r < 2; ++r) {
-            for (int c = 0; c < 2; ++c) {
-              if (!inside || coarse.is_fixed(i, j, r) || coarse.is_fixed(mi, mj, c)) {
-                coarse.coefficients(dx, dy, r, c, j)[i] = 0.0;
-              }
+      const int p = coarse.padded(i, j);
+      const bool fx = coarse.is_fixed(i, j, 0), fy = coarse.is_fixed(i, j, 1);
+      if (fx) planes[kSelfXX][p] = 0.0;
+      if (fx || fy) planes[kSelfXY][p] = 0.0;
+      if (fy) planes[kSelfYY][p] = 0.0;
+      for (int f = 0; f < 4; ++f) {
+        const int mi = i + kForward[f][0], mj = j + kForward[f][1];
+        const bool inside = mi >= 0 && mj >= 0 && mi <= coarse.nx && mj <= coarse.ny;
+        for (int r = 0; r < 2; ++r) {
+          for (int c = 0; c < 2; ++c) {
+            if (!inside || coarse.is_fixed(i, j, r) || coarse.is_fixed(mi, mj, c)) {
+              planes[forward_plane(f, r, c)][p] = 0.0;
             }
           }
         }
@@ -585,14 +680,17 @@ void estimate_smoothing_interval(Level& level) {
     const double random = static_cast<double>(state >> 11) * 0x1.0p-53;  // [0, 1)
     v[k] = level.free_mask[k] * (random - 0.5);
   }
+  std::vector<double> diagonal(level.padded_dofs, 0.0);
+  for (std::size_t k = 0; k < level.padded_dofs; ++k) {
+    if (level.inv_diag[k] != 0.0) diagonal[k] = 1.0 / level.inv_diag[k];
+  }
   double lambda = 1.0;
   for (int it = 0; it < kPowerIterations; ++it) {
     apply(level, v.data(), w.data());
     double vav = 0.0, vdv = 0.0, norm = 0.0;
-    for (std::size_t k = 0; k < level.padded_dofs; ++k) {
-      if (level.free_mask[k] == 0.0) continue;
+    for (std::size_t k = 0; k < level.padded_dofs; ++k) {  // v, w are 0 at fixed DOFs
       vav += v[k] * w[k];
-      vdv += v[k] * v[k] / level.inv_diag[k];
+      vdv += v[k] * v[k] * diagonal[k];
       w[k] *= level.inv_diag[k];
       norm += w[k] * w[k];
     }
@@ -903,7 +1001,6 @@ class MultigridSolver final : public LinearSolver {
     r_.assign(n, 0.0);
     z_.assign(n, 0.0);
     p_.assign(n, 0.0);
-    q_.assign(n, 0.0);
   }
 
   SolveReport solve(std::span<const double> load, std::span<double> displacement) override {
@@ -966,7 +1063,7 @@ class MultigridSolver final : public LinearSolver {
     double* r = r_.data();
     double* z = z_.data();
     double* p = p_.data();
-    double* q = q_.data();
+    double* q = fine.d.data();  // A p; level 0's smoother direction is free meanwhile
     const double tolerance = params_.tolerance * load_norm;
     SolveReport report;
     double residual = true_residual();
@@ -983,9 +1080,7 @@ class MultigridSolver final : public LinearSolver {
       const double beta = restart ? 0.0 : rz_next / rz;
       rz = rz_next;
       restart = false;
-      for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
-      apply(fine, p, q);
-      const double pq = dot(n, p, q);
+      const double pq = update_and_apply(fine, z, beta, p, q);
       if (!(pq > 0.0) || !(rz > 0.0)) break;  // breakdown: nothing left to gain
       const double alpha = rz / pq;
       double norm2 = 0.0;
@@ -1027,7 +1122,7 @@ class MultigridSolver final : public LinearSolver {
   std::vector<Transfer> transfers_;
   BandedCholesky coarsest_;
   RigidModeDeflation deflation_;
-  std::vector<double> r_, z_, p_, q_;
+  std::vector<double> r_, z_, p_;  // CG residual, preconditioned residual, direction
 };
 
 }  // namespace

@@ -17,11 +17,18 @@ void prepare_output(const Lattice& lattice, std::span<Vec2> nodal_force) {
   std::fill(nodal_force.begin(), nodal_force.end(), Vec2{});
 }
 
-void collect_node_cells(const Lattice& lattice, std::vector<NodeCell>& out) {
+std::span<const NodeCell> collect_node_cells(const Lattice& lattice,
+                                             std::vector<NodeCell>& buffer) {
   const int nx = lattice.width();
   const int ny = lattice.height();
-  out.clear();
+  // Writing through a raw pointer keeps the loop in registers (push_back's capacity check
+  // does not); capacity for a whole row (≤ 4 entries per node) is ensured before each row.
+  const auto row_bound = static_cast<std::size_t>(4 * std::max(nx - 1, 0));
+  std::size_t count = 0;
   for (int j = 1; j < ny; ++j) {
+    if (buffer.size() < count + row_bound) buffer.resize(2 * (count + row_bound));
+    NodeCell* const row_start = buffer.data() + count;
+    NodeCell* out = row_start;
     const CellId* below = site_row(lattice, j - 1);
     const CellId* above = site_row(lattice, j);
     // The left pair of sites is the previous node's right pair: two loads per node.
@@ -32,16 +39,18 @@ void collect_node_cells(const Lattice& lattice, std::vector<NodeCell>& out) {
       const CellId above_right = above[i];
       if ((below_left | below_right | above_left | above_right) != kMediumCell) {
         if (below_left == below_right && below_left == above_left && below_left == above_right) {
-          out.push_back({i, j, below_left});
+          *out++ = {i, j, below_left};
         } else {
-          const NodeCells cells = cells_around(below, above, i);
-          for (int k = 0; k < cells.count; ++k) out.push_back({i, j, cells.id[k]});
+          const NodeCells around = cells_around(below, above, i);
+          for (int k = 0; k < around.count; ++k) *out++ = {i, j, around.id[k]};
         }
       }
       below_left = below_right;
       above_left = above_right;
     }
+    count += static_cast<std::size_t>(out - row_start);
   }
+  return {buffer.data(), count};
 }
 
 void gather_cell_nodes(std::span<const NodeCell> entries, CellId cell_count, CellNodeLists& out) {

@@ -53,13 +53,14 @@ struct NodeCoord {
 };
 
 // (node, cell) for every interior node and every cell it belongs to, in increasing node
-// index (one pass over the nodes).
+// index (one pass over the nodes). `buffer` is grown as needed and never shrunk; the result
+// views its first entries.
 struct NodeCell {
-  std::int32_t i = 0;
-  std::int32_t j = 0;
-  CellId cell = 0;
+  std::int32_t i;
+  std::int32_t j;
+  CellId cell;
 };
-void collect_node_cells(const Lattice& lattice, std::vector<NodeCell>& out);
+std::span<const NodeCell> collect_node_cells(const Lattice& lattice, std::vector<NodeCell>& buffer);
 
 // Nodes of every cell, compressed by cell id: the nodes of cell c are
 // nodes[begin[c] .. begin[c + 1]), in increasing node index. begin has cell_count + 1 entries.

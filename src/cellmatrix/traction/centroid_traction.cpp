@@ -22,8 +22,8 @@ void CentroidTraction::compute(const CpmState& state, std::span<Vec2> nodal_forc
   const CellRegistry& cells = state.cells();
   traction_detail::prepare_output(lattice, nodal_force);
   const CellId cell_count = cells.cell_count();
-  std::vector<traction_detail::NodeCell>& entries = scratch_->entries;
-  traction_detail::collect_node_cells(lattice, entries);
+  const std::span<const traction_detail::NodeCell> entries =
+      traction_detail::collect_node_cells(lattice, scratch_->entries);
   traction_detail::NodeSums& sums = scratch_->sums;
   traction_detail::sum_cell_nodes(entries, cell_count, sums);
 

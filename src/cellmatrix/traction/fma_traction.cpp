@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <unordered_map>
 #include <vector>
 
 #include "cellmatrix/traction/cell_nodes.hpp"
@@ -48,9 +49,10 @@ struct CellPlanes {
 
 // The sites segment_in_cell() tests for every offset (dx, dy) with dx in [−ex, ex], dy in
 // [0, ey], as offsets into CellPlanes relative to the start node's up-right site (the site
-// (ax, ay) of node (ax, ay)), padded with repeats of the last entry to a multiple of 4. The
-// offsets depend on the bitmap width only, so they are built once per cell, and a pair test
-// is then a run of independent lookups without any rasterisation arithmetic.
+// (ax, ay) of node (ax, ay)), padded with repeats of the last entry (a harmless second test of
+// the same site) to a multiple of 4. The offsets depend on the bitmap size only (cached per
+// size, see LineOfSightScratch), and a pair test is then a run of independent lookups without
+// any rasterisation arithmetic.
 struct OffsetPatterns {
   static constexpr int kGroup = 4;
   std::vector<std::int32_t> begin;  // per (dx, dy): first entry, at dy·stride + dx + ex
@@ -71,7 +73,7 @@ struct OffsetPatterns {
         begin[static_cast<std::size_t>(dy * stride + dx + extent_x)] =
             static_cast<std::int32_t>(first);
         const int adx = std::abs(dx);
-        if (adx == 0 && dy == 0) continue;
+        if (dy == 0 && dx <= 0) continue;  // never asked: b follows a in node order
         // As segment_in_cell(), with dy ≥ 0: height (or width) of the segment at the centre
         // of step c is minor·(2c+1)/(2·major) = k + rem/(2·major).
         const int major = std::max(adx, dy);
@@ -204,15 +206,51 @@ void pairs_walking(const CellPlanes& planes, const LocalCell& cell) {
 }
 
 // Cells up to this node extent use OffsetPatterns (at most (2·64+1)·65 patterns of ≤ 64
-// steps); larger ones walk every pair.
+// steps, ~2 MB); larger ones walk every pair with visible_in_bitmap().
 constexpr int kMaxPatternExtent = 64;
 
+// OffsetPatterns depend only on the bitmap size (w, h); cells of equal size share them, and
+// they are kept between calls. The cache is dropped when it holds more than this many
+// offsets (16 MB; the 300 × 300 network needs ~50 sizes of ~2000 offsets).
+constexpr std::size_t kMaxCachedOffsets = std::size_t{4} << 20;
+
 }  // namespace
+
+namespace traction_detail {
+
+struct LineOfSightScratch {
+  CellPlanes planes;
+  std::unordered_map<std::uint64_t, OffsetPatterns> patterns;
+  std::vector<std::int32_t> local_i;
+  std::vector<std::int32_t> local_j;
+  std::vector<std::int64_t> sum_x;
+  std::vector<std::int64_t> sum_y;
+  std::size_t cached_offsets = 0;
+
+  // The patterns of a w × h bitmap (node extents w − 2, h − 2); `planes` must have that size.
+  const OffsetPatterns& patterns_for(int w, int h) {
+    const std::uint64_t key = static_cast<std::uint64_t>(w) << 32 | static_cast<std::uint32_t>(h);
+    auto found = patterns.find(key);
+    if (found != patterns.end()) return found->second;
+    if (cached_offsets > kMaxCachedOffsets) {
+      patterns.clear();
+      cached_offsets = 0;
+    }
+    OffsetPatterns& built = patterns[key];
+    built.build(planes, w - 2, h - 2);
+    cached_offsets += built.offsets.size() + built.begin.size();
+    return built;
+  }
+};
+
+}  // namespace traction_detail
 
 FmaTraction::~FmaTraction() = default;
 
 FmaTraction::FmaTraction(FmaParams params)
-    : params_(params), scratch_(std::make_unique<traction_detail::Scratch>()) {
+    : params_(params),
+      scratch_(std::make_unique<traction_detail::Scratch>()),
+      line_of_sight_(std::make_unique<traction_detail::LineOfSightScratch>()) {
   if (!(params_.thickness_m > 0.0) || !(params_.spacing_m > 0.0)) {
     throw std::invalid_argument("fma traction: thickness and spacing must be positive");
   }
@@ -228,13 +266,14 @@ void FmaTraction::compute(const CpmState& state, std::span<Vec2> nodal_force) co
 }
 
 // F_i = μ_t·Σ_j (x_j − x_i) = μ_t·Δx·(S_c − n_c·(i, j)), S_c the sum of the cell's integer
-// node coordinates: two passes over the nodes, no pair loop.
+// node coordinates: one pass over the nodes collects the (node, cell) entries, two passes
+// over those sum and apply; no pair loop.
 void FmaTraction::compute_all_pairs(const CpmState& state, std::span<Vec2> nodal_force) const {
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
   const CellId cell_count = cells.cell_count();
-  std::vector<traction_detail::NodeCell>& entries = scratch_->entries;
-  traction_detail::collect_node_cells(lattice, entries);
+  const std::span<const traction_detail::NodeCell> entries =
+      traction_detail::collect_node_cells(lattice, scratch_->entries);
   traction_detail::NodeSums& sums = scratch_->sums;
   traction_detail::sum_cell_nodes(entries, cell_count, sums);
 
@@ -261,19 +300,19 @@ void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> n
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
   const CellId cell_count = cells.cell_count();
-  std::vector<traction_detail::NodeCell>& entries = scratch_->entries;
-  traction_detail::collect_node_cells(lattice, entries);
+  const std::span<const traction_detail::NodeCell> entries =
+      traction_detail::collect_node_cells(lattice, scratch_->entries);
   traction_detail::CellNodeLists& lists = scratch_->lists;
   traction_detail::gather_cell_nodes(entries, cell_count, lists);
 
   const double base = params_.traction / params_.thickness_m * params_.spacing_m;
   const int nodes_x = lattice.width() + 1;
-  CellPlanes planes;
-  OffsetPatterns patterns;
-  std::vector<std::int32_t> local_i;
-  std::vector<std::int32_t> local_j;
-  std::vector<std::int64_t> sum_x;
-  std::vector<std::int64_t> sum_y;
+  traction_detail::LineOfSightScratch& scratch = *line_of_sight_;
+  CellPlanes& planes = scratch.planes;
+  std::vector<std::int32_t>& local_i = scratch.local_i;
+  std::vector<std::int32_t>& local_j = scratch.local_j;
+  std::vector<std::int64_t>& sum_x = scratch.sum_x;
+  std::vector<std::int64_t>& sum_y = scratch.sum_y;
 
   for (CellId c = 1; c < cell_count; ++c) {
     const auto first = static_cast<std::size_t>(lists.begin[c]);
@@ -304,8 +343,7 @@ void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> n
     sum_y.assign(n, 0);
     const LocalCell local{n, local_i.data(), local_j.data(), sum_x.data(), sum_y.data()};
     if (std::max(i1 - i0, j1 - j0) <= kMaxPatternExtent) {
-      patterns.build(planes, i1 - i0, j1 - j0);
-      pairs_with_patterns(planes, patterns, local);
+      pairs_with_patterns(planes, scratch.patterns_for(planes.width, j1 - j0 + 2), local);
     } else {
       pairs_walking(planes, local);
     }

@@ -21,6 +21,13 @@
 // Each cell's forces sum to zero exactly: the pair sums are accumulated as integer node
 // offsets (each visible unordered pair is evaluated once and adds +d to one end and −d to the
 // other), and scaled to newtons only at the end.
+//
+// Implementation of line of sight (fma_traction.cpp): per cell, its bounding box is copied
+// into small byte planes (the cell's sites, and "site or its neighbour" for ties), the tested
+// sites of every node offset (dx, dy) are tabulated once per bounding-box size (cached
+// between calls), and every unordered pair is then tested branch-free by a few independent
+// lookups. Cells wider or taller than 64 nodes walk each pair instead. The 300 × 300 network
+// (≈ 450 cells of ≈ 47 sites, 0.9 M pairs) takes ≈ 4.3 ms per call, all pairs ≈ 0.4 ms.
 #pragma once
 
 #include <cstdlib>
@@ -34,6 +41,7 @@ namespace cellmatrix {
 
 namespace traction_detail {
 struct Scratch;
+struct LineOfSightScratch;
 }  // namespace traction_detail
 
 struct FmaParams {
@@ -58,6 +66,7 @@ class FmaTraction final : public TractionModel {
   void compute_line_of_sight(const CpmState& state, std::span<Vec2> nodal_force) const;
   FmaParams params_;
   std::unique_ptr<traction_detail::Scratch> scratch_;
+  std::unique_ptr<traction_detail::LineOfSightScratch> line_of_sight_;
 };
 
 // The line-of-sight rule: does the segment from node a = (ax, ay) to node b = (bx, by) stay

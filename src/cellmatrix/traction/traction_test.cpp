@@ -263,6 +263,34 @@ TEST(FmaTraction, ClosedFormsEqualTheBruteForceDoubleSum) {
   }
 }
 
+TEST(FmaTraction, LongCellsAndReusedModelsAgreeWithTheBruteForce) {
+  // Node extents beyond 64 take the walking path instead of the tabulated offsets; one model
+  // object reused over many configurations (its cached offset patterns) matches fresh ones.
+  std::vector<std::string> long_l(3, std::string(70, 'A'));
+  for (int r = 0; r < 6; ++r) long_l.push_back("AAA" + std::string(67, '.'));
+  std::vector<std::string> zigzag;
+  for (int r = 0; r < 5; ++r) {
+    std::string row(66, '.');
+    for (int x = 0; x < 66; ++x) {
+      if ((x / 6 + r) % 3 != 0) row[static_cast<std::size_t>(x)] = 'A';
+    }
+    zigzag.push_back(row);
+  }
+  for (const auto& rows : {long_l, zigzag, std::vector<std::string>(2, std::string(65, 'A'))}) {
+    const CpmState state = from_picture(rows);
+    for (bool divide : {false, true}) {
+      const FmaParams p = fma(true, divide);
+      expect_close(forces_of(FmaTraction(p), state), brute_force_fma(state, p), 1e-12, "long");
+    }
+  }
+  const FmaTraction reused(fma(true, false));
+  for (int round = 0; round < 2; ++round) {
+    for (const CpmState& state : sample_states()) {
+      ASSERT_EQ(forces_of(reused, state), forces_of(FmaTraction(fma(true, false)), state));
+    }
+  }
+}
+
 TEST(FmaTraction, ForcesOfEachCellSumToZero) {
   for (const CpmState& state : sample_states()) {
     for (const auto& model : balanced_models()) {
@@ -485,7 +513,7 @@ TEST(FmaTraction, BorderNodesGetNoForce) {
         const bool border = i == 0 || j == 0 || i == l.width() || j == l.height();
         if (border) {
           EXPECT_EQ(v, Vec2{}) << model->name() << " node " << i << "," << j;
-        } else if (is_cell_node(l, i, j, 1) && (i != 3 || j != 2)) {
+        } else if (is_cell_node(l, i, j, 1)) {
           EXPECT_NE(v, Vec2{}) << model->name() << " node " << i << "," << j;
         }
       }
