@@ -37,7 +37,8 @@ BlockTiming time_blocks(Simulation& simulation, int warmup, int block, int repea
     for (const PhaseTiming& p : simulation.phase_timings()) before[p.name] = p.seconds;
     const auto start = std::chrono::steady_clock::now();
     simulation.run(block);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     BlockTiming t{s / block, {}};
     for (const PhaseTiming& p : simulation.phase_timings()) {
       t.phase_seconds_per_mcs[p.name] = (p.seconds - before[p.name]) / block;
@@ -75,14 +76,14 @@ void coupled(const char* name, int size, const char* solver, double tolerance, i
                        std::string("substrate.solver=") + solver,
                        "substrate.tolerance=" + tolerance_text(tolerance)};
   const auto setup_start = std::chrono::steady_clock::now();
-  Simulation simulation = build_simulation(
-      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
+  Simulation simulation =
+      build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
   const double setup =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   const BlockTiming t = time_blocks(simulation, warmup, block, repeats);
-  std::fprintf(stderr, "%s: %u cells, %s solver, setup %.2f s, median of %d × %d MCS after %d:",
-               name, simulation.state().cells().cell_count() - 1, solver, setup, repeats, block,
-               warmup);
+  std::fprintf(stderr,
+               "%s: %u cells, %s solver, setup %.2f s, median of %d × %d MCS after %d:", name,
+               simulation.state().cells().cell_count() - 1, solver, setup, repeats, block, warmup);
   for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
     std::fprintf(stderr, " %s %.2f ms", phase.c_str(), 1e3 * seconds);
   }

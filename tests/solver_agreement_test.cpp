@@ -26,8 +26,8 @@ double max_strain_difference(const ElasticProblem& problem, const std::vector<do
       const SymTensor2 ea = element_strain(problem.mesh, a, i, j);
       const SymTensor2 eb = element_strain(problem.mesh, b, i, j);
       max_strain = std::max({max_strain, std::abs(ea.xx), std::abs(ea.yy), std::abs(ea.xy)});
-      diff = std::max({diff, std::abs(ea.xx - eb.xx), std::abs(ea.yy - eb.yy),
-                       std::abs(ea.xy - eb.xy)});
+      diff = std::max(
+          {diff, std::abs(ea.xx - eb.xx), std::abs(ea.yy - eb.yy), std::abs(ea.xy - eb.xy)});
     }
   }
   return diff;
@@ -36,8 +36,8 @@ double max_strain_difference(const ElasticProblem& problem, const std::vector<do
 TEST(SolverAgreement, MultigridMatchesDirectOnANetworkLoad) {
   ScenarioOptions options;
   options.overrides = {"lattice.width=150", "lattice.height=150"};
-  Simulation simulation = build_simulation(
-      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
+  Simulation simulation =
+      build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
   simulation.run(40);
   const Substrate& substrate = *simulation.substrate();
   const ElasticProblem& problem = substrate.problem();
@@ -57,9 +57,10 @@ TEST(SolverAgreement, MultigridMatchesDirectOnANetworkLoad) {
       problem, exact, solve_with(make_multigrid_solver({1e-5, 1000})), max_strain);
   const double original = max_strain_difference(
       problem, exact, solve_with(make_jacobi_pcg_solver({1e-5, 100000})), max_strain);
-  std::printf("max strain %.3g; relative strain error: multigrid 1e-8 %.2g, multigrid 1e-5 %.2g, "
-              "original Jacobi PCG %.2g\n",
-              max_strain, mg_default / max_strain, mg_loose / max_strain, original / max_strain);
+  std::printf(
+      "max strain %.3g; relative strain error: multigrid 1e-8 %.2g, multigrid 1e-5 %.2g, "
+      "original Jacobi PCG %.2g\n",
+      max_strain, mg_default / max_strain, mg_loose / max_strain, original / max_strain);
   ASSERT_GT(max_strain, 0.0);
   EXPECT_LE(mg_default, 1e-6 * max_strain);
   EXPECT_LE(mg_loose, 1e-3 * max_strain);

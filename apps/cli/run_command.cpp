@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cellmatrix/analysis/observers.hpp"
+#include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/validate.hpp"
@@ -45,9 +46,28 @@ void add_observers(Simulation& simulation, const Scenario& s, const fs::path& ou
     style.pixels_per_site = static_cast<int>(s.output.integer("pixels_per_site"));
     style.scale_bar_um = s.output.real("scale_bar_um");
     StrainOverlay overlay;
-    if (simulation.substrate() != nullptr && s.output.boolean("strain_lines")) {
-      overlay.strain = &simulation.fields().get<Principal>("strain");
+    if (simulation.substrate() != nullptr) {
       overlay.every = static_cast<int>(s.output.integer("strain_line_every"));
+      if (s.output.boolean("strain_lines")) {
+        overlay.strain = &simulation.fields().get<Principal>("strain");
+      }
+      const std::string background = s.output.text("frame_background");
+      if (background == "principal_strain") {
+        overlay.background = FrameBackground::kPrincipalStrain;
+        overlay.background_strain = &simulation.fields().get<Principal>("strain");
+      } else if (background == "hydrostatic_stress") {
+        overlay.background = FrameBackground::kHydrostaticStress;
+        overlay.background_scalar = &simulation.fields().get<double>("hydrostatic_stress");
+        simulation.substrate()->set_stress_needed(true);
+      } else if (background == "youngs_modulus") {
+        overlay.background = FrameBackground::kYoungsModulus;
+        overlay.background_scalar = &simulation.fields().get<double>("youngs_modulus");
+      }
+      if (s.output.boolean("traction_arrows")) {
+        if (const auto* traction = simulation.phase<TractionPhase>()) {
+          overlay.nodal_force = &traction->nodal_force();
+        }
+      }
     }
     simulation.add_observer(
         std::make_unique<FrameObserver>(out / "frames", style, spacing, overlay), Trigger{every});

@@ -32,12 +32,23 @@ class CellTableObserver final : public Observer {
   CsvWriter writer_;
 };
 
-// Optional substrate overlay of frames: principal-strain line pieces (thesis figures): on
-// every `every`-th site, a segment along the first principal direction with length ∝ |ε₁|
-// (the largest |ε₁| of the frame spans `every` sites), black for stretch, red for compression.
+// Optional substrate overlays of frames (thesis figures):
+//  * principal-strain line pieces: on every `every`-th site, a segment along the first
+//    principal direction with length ∝ |ε₁| (the largest |ε₁| of the frame spans `every`
+//    sites), black for stretch, red for compression;
+//  * a colour map under the cells (medium sites): |ε₁|, the hydrostatic stress or E, scaled
+//    from 0 to the frame's maximum (white → blue → dark red);
+//  * traction arrows: on every `every`-th node, the nodal force, the largest spanning `every`
+//    sites, blue.
+enum class FrameBackground { kNone, kPrincipalStrain, kHydrostaticStress, kYoungsModulus };
+
 struct StrainOverlay {
-  const SiteField<Principal>* strain = nullptr;
+  const SiteField<Principal>* strain = nullptr;  // line pieces (nullptr: none)
   int every = 3;
+  FrameBackground background = FrameBackground::kNone;
+  const SiteField<Principal>* background_strain = nullptr;
+  const SiteField<double>* background_scalar = nullptr;  // stress or modulus
+  const std::vector<Vec2>* nodal_force = nullptr;        // traction arrows (nullptr: none)
 };
 
 class FrameObserver final : public Observer {
@@ -50,6 +61,8 @@ class FrameObserver final : public Observer {
 
  private:
   void draw_strain(RgbImage& image, const Lattice& lattice) const;
+  std::vector<Rgb> background_colours(const Lattice& lattice) const;
+  void draw_traction(RgbImage& image, const Lattice& lattice) const;
 
   std::filesystem::path directory_;
   FrameStyle style_;

@@ -81,6 +81,14 @@ class Simulation {
   const std::vector<PhaseTiming>& phase_timings() const { return timings_; }
   double observer_seconds() const { return observer_seconds_; }
   const CpmSweep* cpm_sweep() const;
+  // The first phase of type T, or nullptr.
+  template <class T>
+  const T* phase() const {
+    for (const auto& p : phases_) {
+      if (const auto* typed = dynamic_cast<const T*>(p.get())) return typed;
+    }
+    return nullptr;
+  }
   // The substrate, when the scenario has one (phases refer to it; the simulation owns it).
   Substrate* substrate() const { return substrate_.get(); }
   Substrate& set_substrate(std::unique_ptr<Substrate> substrate) {

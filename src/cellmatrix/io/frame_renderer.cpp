@@ -186,7 +186,8 @@ double auto_scale_bar_um(double lattice_width_um) {
   return exponent >= 0 ? 0.5 * power : 0.5 / power;
 }
 
-RgbImage render_frame(const FrameInput& input, const FrameStyle& style) {
+RgbImage render_frame(const FrameInput& input, const FrameStyle& style,
+                      const std::function<void(RgbImage&)>& overlay) {
   const int w = input.width;
   const int h = input.height;
   const int pps = style.pixels_per_site;
@@ -201,6 +202,9 @@ RgbImage render_frame(const FrameInput& input, const FrameStyle& style) {
         fmt::format("render_frame: {} cell ids for a {}x{} lattice", input.cells.size(), w, h));
   }
 
+  if (!input.medium_colour.empty() && input.medium_colour.size() != input.cells.size()) {
+    throw std::invalid_argument("render_frame: medium_colour must have one colour per site");
+  }
   RgbImage image(w * pps, h * pps, kMediumColour);
   auto cell_at = [&](int x, int y) { return input.cells[static_cast<std::size_t>(y) * w + x]; };
 
@@ -218,6 +222,9 @@ RgbImage render_frame(const FrameInput& input, const FrameStyle& style) {
         kind = input.kind_of_cell[cell];
       }
       Rgb colour = cell == kOutsideLattice ? kOutsideColour : cell_colour(cell, kind);
+      if (cell == kMediumCell && !input.medium_colour.empty()) {
+        colour = input.medium_colour[static_cast<std::size_t>(y) * w + x];
+      }
       const int px0 = x * pps;
 
       // Which of the four edges this site shares with a different cell.
@@ -244,6 +251,7 @@ RgbImage render_frame(const FrameInput& input, const FrameStyle& style) {
     }
   }
 
+  if (overlay) overlay(image);
   const int scale = style.text_scale > 0 ? style.text_scale : auto_text_scale(image);
   if (style.draw_scale_bar) draw_scale_bar(image, input, style, scale);
   if (input.mcs >= 0) draw_mcs_label(image, input.mcs, style, scale);

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string_view>
 
@@ -38,6 +39,9 @@ struct FrameInput {
   std::span<const KindId> kind_of_cell;
   double spacing_um = 1.0;  // edge length of one site
   std::int64_t mcs = -1;    // >= 0: draw "MCS <mcs>" at the top left
+  // Optional colour per site for medium sites (a colour map of a substrate field), in the
+  // order of `cells`; empty: kMediumColour.
+  std::span<const Rgb> medium_colour = {};
 };
 
 struct FrameStyle {
@@ -70,7 +74,10 @@ Rgb cell_colour(CellId cell, KindId kind);
 // 1 pixel per site, a site of a cell (not the medium) next to a different id is drawn darker.
 // Edges on the lattice border get no boundary. Throws std::invalid_argument for a bad size,
 // a `cells` span of the wrong length or an id without a kind.
-RgbImage render_frame(const FrameInput& input, const FrameStyle& style = {});
+// `overlay` (optional) draws on the image after the cells and before the scale bar and labels,
+// so that the labels stay readable (strain lines, traction arrows).
+RgbImage render_frame(const FrameInput& input, const FrameStyle& style = {},
+                      const std::function<void(RgbImage&)>& overlay = {});
 
 // The scale-bar length chosen when FrameStyle::scale_bar_um is 0: the largest 1, 2 or 5 × 10^k
 // not above lattice_width_um / 5 (0 if lattice_width_um is not positive).

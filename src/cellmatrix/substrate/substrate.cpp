@@ -42,7 +42,8 @@ const SolveReport& Substrate::solve() {
   if (!solver_ready_) {
     const auto start = std::chrono::steady_clock::now();
     solver_->setup(problem_);
-    setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    setup_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     solver_ready_ = true;
   }
   for (std::size_t d = 0; d < total_load_.size(); ++d) {
