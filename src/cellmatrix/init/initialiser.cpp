@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "cellmatrix/io/csv_grid.hpp"
 #include "cellmatrix/io/png_writer.hpp"
 
 namespace cellmatrix {
@@ -202,40 +203,6 @@ void apply_eden_disc(const ParamValues& v, CpmState& state, RandomStream& random
   for (std::int64_t r = 0; r < rounds; ++r) eden_growth_round(state, cx, cy, radius, random);
 }
 
-std::vector<CellId> read_csv_ids(const std::filesystem::path& path, int& width, int& height,
-                                 const ParamValues& v) {
-  std::ifstream in(path);
-  if (!in) throw v.error("file", "cannot open '" + path.string() + "'");
-  std::vector<std::vector<CellId>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<CellId> row;
-    std::stringstream fields(line);
-    std::string field;
-    while (std::getline(fields, field, ',')) {
-      try {
-        row.push_back(static_cast<CellId>(std::stoul(field)));
-      } catch (const std::exception&) {
-        throw InputError(path.string(), static_cast<int>(rows.size()) + 1, "",
-                         "not a cell id: '" + field + "'");
-      }
-    }
-    if (!rows.empty() && row.size() != rows.front().size()) {
-      throw InputError(path.string(), static_cast<int>(rows.size()) + 1, "",
-                       "rows differ in length");
-    }
-    rows.push_back(std::move(row));
-  }
-  height = static_cast<int>(rows.size());
-  width = rows.empty() ? 0 : static_cast<int>(rows.front().size());
-  std::vector<CellId> ids;
-  // The file's first line is the top row of the lattice (as an image is read).
-  for (auto it = rows.rbegin(); it != rows.rend(); ++it)
-    ids.insert(ids.end(), it->begin(), it->end());
-  return ids;
-}
-
 void apply_image(const ParamValues& v, CpmState& state, RandomStream&,
                  const std::string& scenario_dir) {
   std::filesystem::path path = v.text("file");
@@ -243,7 +210,14 @@ void apply_image(const ParamValues& v, CpmState& state, RandomStream&,
   int width = 0, height = 0;
   std::vector<CellId> ids;
   if (path.extension() == ".csv") {
-    ids = read_csv_ids(path, width, height, v);
+    const CsvGrid grid = read_csv_grid(path, [](double id) {
+      const bool valid =
+          id >= 0 && id < 4294967295.0 && id == static_cast<double>(static_cast<CellId>(id));
+      return valid ? std::string() : std::string("not a cell id");
+    });
+    width = grid.width;
+    height = grid.height;
+    for (double id : grid.values) ids.push_back(static_cast<CellId>(id));
   } else {
     try {
       const std::vector<std::uint32_t> raw = read_png_ids(path, width, height);  // lattice order

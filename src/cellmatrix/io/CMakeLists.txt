@@ -1,3 +1,3 @@
-add_library(cellmatrix_io STATIC atomic_file.cpp csv_writer.cpp png_writer.cpp frame_renderer.cpp vti_writer.cpp)
+add_library(cellmatrix_io STATIC csv_grid.cpp atomic_file.cpp csv_writer.cpp png_writer.cpp frame_renderer.cpp vti_writer.cpp)
 target_link_libraries(cellmatrix_io PUBLIC cellmatrix_core PNG::PNG fmt::fmt)
 cellmatrix_add_test(io_test LABEL fast SOURCES io_test.cpp LIBS cellmatrix_io)

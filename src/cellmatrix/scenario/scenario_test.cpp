@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix {
@@ -104,6 +107,65 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
       "unknown cell kind 'b'", 8);
   expect_error("[lattice]\nwidth = 10\nheight = 10\n[[init]]\ntype = \"disc\"\nkind = \"x\"\n",
                "unknown cell kind 'x'", 6);
+}
+
+const char* kSubstrate = R"(
+[lattice]
+width = 50
+height = 20
+spacing = 2.5
+[[kinds]]
+name = "cell"
+target_area = 50
+[energy.durotaxis]
+lambda = 10
+[substrate]
+youngs_modulus = 6000
+modulus = "gradient"
+gradient_slope = 20        # Pa/µm
+gradient_origin = 25       # µm: element 10
+)";
+
+// E(x) = max(1 Pa, E₀ + slope·(x − x₀)) per element, x = i·Δx (thesis §4.4.5).
+TEST(Scenario, StiffnessGradientPerElement) {
+  Simulation sim = build_simulation(load_scenario_text(kSubstrate, "gradient.toml", "."));
+  const auto& e = sim.fields().get<double>("youngs_modulus");
+  EXPECT_DOUBLE_EQ(e.at(10, 3), 6000.0);
+  EXPECT_DOUBLE_EQ(e.at(20, 3), 6000.0 + 20 * 25.0);
+  ScenarioOptions steep;
+  steep.overrides = {"substrate.gradient_slope=-1000"};
+  Simulation clamped =
+      build_simulation(load_scenario_text(kSubstrate, "gradient.toml", ".", steep));
+  EXPECT_DOUBLE_EQ(clamped.fields().get<double>("youngs_modulus").at(40, 0), 1.0);
+}
+
+// A modulus map from CSV (first line = top row), and its errors with file and line.
+TEST(Scenario, ModulusFileAndItsErrors) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "modulus";
+  std::filesystem::create_directories(dir);
+  std::string top(49, ','), text;
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 50; ++x) text += (x ? "," : "") + std::to_string(y == 0 ? 9000 : 3000);
+    text += "\n";
+  }
+  std::ofstream(dir / "e.csv") << text;
+  ScenarioOptions options;
+  options.overrides = {"substrate.modulus=file", "substrate.modulus_file=e.csv"};
+  Simulation sim =
+      build_simulation(load_scenario_text(kSubstrate, "m.toml", dir.string(), options));
+  EXPECT_DOUBLE_EQ(sim.fields().get<double>("youngs_modulus").at(7, 19), 9000.0);  // top row
+  EXPECT_DOUBLE_EQ(sim.fields().get<double>("youngs_modulus").at(7, 0), 3000.0);
+  std::ofstream(dir / "bad.csv") << "1,2\n3,-4\n";
+  options.overrides = {"substrate.modulus=file", "substrate.modulus_file=bad.csv"};
+  try {
+    build_simulation(load_scenario_text(kSubstrate, "m.toml", dir.string(), options));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(e.located_message().find("bad.csv:2: Young's modulus must be > 0 Pa"),
+              std::string::npos)
+        << e.located_message();
+  }
 }
 
 }  // namespace

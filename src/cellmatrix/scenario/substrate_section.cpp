@@ -1,9 +1,8 @@
 #include "cellmatrix/scenario/substrate_section.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "cellmatrix/io/csv_grid.hpp"
 #include "cellmatrix/substrate/boundary_conditions.hpp"
 
 namespace cellmatrix {
@@ -20,44 +19,18 @@ std::vector<double> read_modulus_csv(const ParamValues& v, const std::string& di
                                      int height) {
   std::filesystem::path path = v.text("modulus_file");
   if (path.is_relative()) path = std::filesystem::path(dir) / path;
-  std::ifstream in(path);
-  if (!in) throw v.error("modulus_file", "cannot open '" + path.string() + "'");
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream fields(line);
-    std::string field;
-    while (std::getline(fields, field, ',')) {
-      try {
-        row.push_back(std::stod(field));
-      } catch (const std::exception&) {
-        throw InputError(path.string(), static_cast<int>(rows.size()) + 1, "",
-                         "not a Young's modulus: '" + field + "'");
-      }
-      if (!(row.back() > 0)) {
-        throw InputError(path.string(), static_cast<int>(rows.size()) + 1, "",
-                         "Young's modulus must be > 0 Pa");
-      }
-    }
-    rows.push_back(std::move(row));
+  if (!std::filesystem::exists(path)) {
+    throw v.error("modulus_file", "cannot open '" + path.string() + "'");
   }
-  if (static_cast<int>(rows.size()) != height) {
-    throw v.error("modulus_file", "'" + path.string() + "' has " + std::to_string(rows.size()) +
-                                      " rows, the lattice " + std::to_string(height));
+  const CsvGrid grid = read_csv_grid(path, [](double e) {
+    return e > 0 ? std::string() : std::string("Young's modulus must be > 0 Pa");
+  });
+  if (grid.width != width || grid.height != height) {
+    throw v.error("modulus_file", "'" + path.string() + "' is " + std::to_string(grid.width) + "×" +
+                                      std::to_string(grid.height) + ", the lattice is " +
+                                      std::to_string(width) + "×" + std::to_string(height));
   }
-  std::vector<double> e(static_cast<std::size_t>(width) * height);
-  for (int j = 0; j < height; ++j) {
-    const auto& row = rows[static_cast<std::size_t>(height - 1 - j)];  // first line = top
-    if (static_cast<int>(row.size()) != width) {
-      throw InputError(path.string(), height - j, "",
-                       "row has " + std::to_string(row.size()) + " values, the lattice " +
-                           std::to_string(width));
-    }
-    for (int i = 0; i < width; ++i) e[static_cast<std::size_t>(i + j * width)] = row[i];
-  }
-  return e;
+  return grid.values;
 }
 
 }  // namespace
