@@ -105,7 +105,11 @@ TEST(Substrate, ReactionsBalanceLoads) {
   apply_stiffness(unconstrained, unit_element_stiffness(p.poisson_ratio), u, k_u);
   double load[2] = {0, 0}, reaction[2] = {0, 0};
   for (std::size_t d = 0; d < u.size(); ++d) {
-    (p.fixed[d] ? reaction : load)[d % 2] += p.fixed[d] ? k_u[d] : f[d];
+    if (p.fixed[d]) {
+      reaction[d % 2] += k_u[d];
+    } else {
+      load[d % 2] += f[d];
+    }
   }
   // At a fixed DOF, (K u)_d is the support reaction R_d; equilibrium: ΣR + Σf = 0.
   for (int axis = 0; axis < 2; ++axis) {
