@@ -36,4 +36,13 @@ class YieldEnergy {
   virtual double yield_energy(const CopyAttempt& attempt, const CpmState& state) const = 0;
 };
 
+// Told about every accepted copy, after the state changed: for models that keep per-site state
+// in step with the cells (focal adhesions: a retraction removes the site's adhesion, an
+// extension seeds a nascent one). Never consulted for the acceptance itself.
+class CopyListener {
+ public:
+  virtual ~CopyListener() = default;
+  virtual void on_copy_accepted(const CopyAttempt& attempt, const CpmState& state) = 0;
+};
+
 }  // namespace cellmatrix

@@ -15,6 +15,11 @@ class Hamiltonian {
   void add_term(std::unique_ptr<EnergyTerm> term) { terms_.push_back(std::move(term)); }
   void add_constraint(std::unique_ptr<CopyConstraint> c) { constraints_.push_back(std::move(c)); }
   void set_yield(std::unique_ptr<YieldEnergy> yield) { yield_ = std::move(yield); }
+  // Listeners are borrowed (their owner outlives the Hamiltonian's use).
+  void add_copy_listener(CopyListener& listener) { listeners_.push_back(&listener); }
+  void notify_accepted(const CopyAttempt& attempt, const CpmState& state) const {
+    for (CopyListener* l : listeners_) l->on_copy_accepted(attempt, state);
+  }
 
   bool allows(const CopyAttempt& attempt, const CpmState& state) const {
     for (const auto& c : constraints_) {
@@ -42,6 +47,7 @@ class Hamiltonian {
   std::vector<std::unique_ptr<EnergyTerm>> terms_;
   std::vector<std::unique_ptr<CopyConstraint>> constraints_;
   std::unique_ptr<YieldEnergy> yield_;
+  std::vector<CopyListener*> listeners_;
 };
 
 }  // namespace cellmatrix

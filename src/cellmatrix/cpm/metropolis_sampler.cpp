@@ -19,6 +19,7 @@ inline bool try_copy(CpmState& state, const Hamiltonian& hamiltonian, double tem
   const double yield = hamiltonian.yield_energy(attempt, state);
   if (!metropolis_accepts(delta + yield, temperature, random)) return false;
   state.copy_site(attempt.target, attempt.source_cell);
+  hamiltonian.notify_accepted(attempt, state);
   ++stats.accepted;
   stats.accepted_delta_energy += delta;
   return true;

@@ -199,6 +199,33 @@ TEST(Metropolis, SameSeedSameLatticeDifferentSeedDifferent) {
   EXPECT_NE(run(1), run(2));
 }
 
+// Copy listeners hear about every accepted copy, after the state changed, and nothing else.
+TEST(Metropolis, ListenersSeeEveryAcceptedCopy) {
+  struct Counter final : CopyListener {
+    std::uint64_t calls = 0;
+    bool consistent = true;
+    void on_copy_accepted(const CopyAttempt& a, const CpmState& state) override {
+      ++calls;
+      consistent = consistent && state.cell_at(a.target) == a.source_cell;
+    }
+  };
+  for (SamplerKind kind : {SamplerKind::kPlain, SamplerKind::kBoundary}) {
+    CpmState state = make_random_state({}, 8);
+    Hamiltonian h = standard_hamiltonian(state, true);
+    Counter counter;
+    h.add_copy_listener(counter);
+    auto sampler = make_sampler(kind, state.lattice(), Neighbourhood::of_order(2));
+    SweepStatistics total;
+    for (int mcs = 0; mcs < 5; ++mcs) {
+      RandomStream random(4, 1, static_cast<std::uint64_t>(mcs));
+      total += sampler->sweep(state, h, 2.0, random);
+    }
+    EXPECT_GT(total.accepted, 0u);
+    EXPECT_EQ(counter.calls, total.accepted);
+    EXPECT_TRUE(counter.consistent);
+  }
+}
+
 // The boundary sampler's bookkeeping (unlike pairs, boundary set) equals a rebuild from
 // scratch after a run, including after outside edits.
 TEST(BoundarySampler, BookkeepingMatchesRebuild) {
