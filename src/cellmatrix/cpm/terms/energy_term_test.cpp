@@ -3,6 +3,8 @@
 // total_energy(after) − total_energy(before), and evaluating changes nothing. A new term
 // only needs a sample configuration in kSamples below (the test fails until it has one).
 // Directional terms (kDirectionalTerms) have no H; they get the weaker check_directional_term.
+// Adhesion with include_centre = true (the ch. 4 original) is also no difference of H: its
+// samples live in kCentreSamples and are checked as ΔH(plain) + J(τ_s, τ_t) instead.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +12,8 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
@@ -32,7 +36,8 @@ const std::multimap<std::string, std::string> kSamples = {
     {"adhesion",
      R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
                     neighbourhood = "disc"
-                    radius = 6.5)"},
+                    radius = 6.5
+                    include_centre = false)"},
     {"area_absolute", "lambda = { kind1 = 50, kind2 = 3.5 }"},
     {"area_relative", "lambda = 500"},
     {"compression", "lambda = { kind1 = 2e-4, kind2 = 1e-2 }"},
@@ -55,6 +60,24 @@ const std::multimap<std::string, std::string> kSamples = {
 // evaluation changes nothing, ΔH finite and not always 0); their ΔH values are checked by hand
 // in their own tests (durotaxis_term_test.cpp).
 const std::set<std::string> kDirectionalTerms = {"durotaxis"};
+
+// Adhesion configurations with include_centre = true (model-spec §2: the original FA code's
+// disc r² ≤ 100 also visits the target site). ΔH = ΔH(plain) + J(τ_s, τ_t) ≠ H(after) −
+// H(before), so they are EXCLUDED from DeltaEqualsDifferenceOfTotals (like kDirectionalTerms)
+// and checked by AdhesionWithCentreIsPlainPlusCentrePair and AdhesionWithCentreByHand, with
+// the J of kSampleJBody (sample_j).
+const char kSampleJBody[] =
+    R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 })";
+double sample_j(KindId a, KindId b) {
+  // medium = 0, kind1 = 1, kind2 = 2; J(medium, medium) is never used (no copy is evaluated).
+  static const double j[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  return j[a][b];
+}
+const std::vector<std::string> kCentreSamples = {
+    "neighbourhood = \"disc\"\nradius = 6.5\ninclude_centre = true",
+    "neighbourhood = \"disc\"\nradius = 10\ninclude_centre = true",  // the ch. 4 original
+    "neighbourhood = \"disc\"\nradius = 1.5\ninclude_centre = true",
+};
 
 // The fields a sample may read, for the state's lattice: "strain" (principal strains in
 // [−0.2, 0.2], random directions) and "modulus" (E₀ in 1–30 kPa). Halo entries are NaN, so a
@@ -175,6 +198,8 @@ TEST(EnergyTerms, EveryRegisteredTermHasASample) {
 TEST(EnergyTerms, DeltaEqualsDifferenceOfTotals) {
   std::uint64_t seed = 1;
   for (const auto& [type, body] : kSamples) {
+    ASSERT_EQ(body.find("include_centre = true"), std::string::npos)
+        << "ΔH with the centre is no difference of H: put the sample in kCentreSamples";
     for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
       TestLatticeOptions o;
       o.boundary_x = b;
@@ -228,6 +253,117 @@ TEST(EnergyTerms, AdhesionByHand) {
   const CopyAttempt attempt{
       state.lattice().index(5, 5), state.lattice().index(6, 5), c, kMediumCell, -1, 0};
   EXPECT_DOUBLE_EQ(term->delta_energy(attempt, state), 4.0);
+}
+
+// include_centre = true: on random walks of copies (walls and periodic), ΔH is the plain ΔH
+// (verified against H by the disc sample of kSamples) plus J(τ_s, τ_t), H is unchanged, and
+// evaluating changes nothing.
+TEST(EnergyTerms, AdhesionWithCentreIsPlainPlusCentrePair) {
+  std::uint64_t seed = 200;
+  for (const std::string& stencil : kCentreSamples) {
+    for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
+      TestLatticeOptions o;
+      o.boundary_x = b;
+      o.boundary_y = Boundary::kWall;
+      o.width = 26;
+      CpmState state = make_random_state(o, seed++);
+      const std::string centre_body = std::string(kSampleJBody) + "\n" + stencil;
+      std::string plain_body = centre_body;
+      plain_body.replace(plain_body.find("include_centre = true"), 21, "include_centre = false");
+      const auto centre = build("adhesion", centre_body, state);
+      const auto plain = build("adhesion", plain_body, state);
+      SCOPED_TRACE(stencil + (b == Boundary::kWall ? " walls" : " periodic-x"));
+
+      RandomStream random(seed, 99, 0);
+      const Lattice& lattice = state.lattice();
+      const auto copy_offsets = Neighbourhood::of_order(2).offsets();
+      const KindId* kind_of = state.cells().kind_table();
+      int checked = 0;
+      for (int i = 0; i < 4000 && checked < 400; ++i) {
+        const SiteIndex target =
+            lattice.index_of_nth(random.below(static_cast<std::uint32_t>(lattice.site_count())));
+        const Offset d =
+            copy_offsets[random.below(static_cast<std::uint32_t>(copy_offsets.size()))];
+        const SiteIndex source = target + lattice.padded_offset(d);
+        const CellId source_cell = lattice.at(source);
+        const CellId target_cell = lattice.at(target);
+        if (source_cell == kOutsideLattice || source_cell == target_cell) continue;
+        const CopyAttempt attempt{source, target, source_cell, target_cell, d.dx, d.dy};
+        const auto before_lattice = lattice.snapshot();
+        const auto before_version = state.version();
+        if (checked % 50 == 0) {  // H is the same (totals are slow for r = 10 in Debug)
+          ASSERT_EQ(centre->total_energy(state), plain->total_energy(state));
+        }
+        const double delta = centre->delta_energy(attempt, state);
+        ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
+        ASSERT_EQ(state.version(), before_version);
+        const double expected = plain->delta_energy(attempt, state) +
+                                sample_j(kind_of[source_cell], kind_of[target_cell]);
+        ASSERT_NEAR(delta, expected, 1e-12 * (1.0 + std::abs(expected)))
+            << "attempt " << i << " target (" << lattice.x_of(target) << "," << lattice.y_of(target)
+            << ")";
+        ++checked;
+        state.copy_site(target, source_cell);
+        if (random.below(2) == 0) state.copy_site(target, target_cell);
+      }
+      EXPECT_GT(checked, 100);
+    }
+  }
+}
+
+// The ch. 4 original by hand: the disc r = 10 has 316 neighbours; with its centre every copy
+// costs J(τ_s, τ_t) more.
+TEST(EnergyTerms, AdhesionWithCentreByHand) {
+  TestLatticeOptions o;
+  o.width = o.height = 30;
+  o.cells = 0;
+  CpmState state = make_random_state(o, 1);
+  const Lattice& lattice = state.lattice();
+  const CellId c = state.add_cell(1);
+  state.copy_site(lattice.index(15, 15), c);
+  const std::string disc = std::string(kSampleJBody) + "\nneighbourhood = \"disc\"\nradius = 10";
+  const auto plain = build("adhesion", disc, state);
+  const auto centre = build("adhesion", disc + "\ninclude_centre = true", state);
+  // One site with 316 medium neighbours, J(kind1, medium) = 1.
+  EXPECT_DOUBLE_EQ(plain->total_energy(state), 316.0);
+  EXPECT_DOUBLE_EQ(centre->total_energy(state), 316.0);
+  // Retraction of the site (medium from (16,15)): H → 0.
+  const CopyAttempt retract{lattice.index(16, 15), lattice.index(15, 15), kMediumCell, c, 1, 0};
+  EXPECT_DOUBLE_EQ(plain->delta_energy(retract, state), -316.0);
+  EXPECT_DOUBLE_EQ(centre->delta_energy(retract, state), -316.0 + 1.0);
+  // Extension into (16,15): two sites with 315 medium neighbours each, H = 630.
+  const CopyAttempt extend{lattice.index(15, 15), lattice.index(16, 15), c, kMediumCell, -1, 0};
+  EXPECT_DOUBLE_EQ(plain->delta_energy(extend, state), 630.0 - 316.0);
+  EXPECT_DOUBLE_EQ(centre->delta_energy(extend, state), 630.0 - 316.0 + 1.0);
+
+  // Cell–cell with the disc r = 1 (von Neumann): kind-1 a at (5,5), kind-2 b at (6,5).
+  // H = 3·J(1,m) + J(1,2) + 3·J(2,m) = 3 + 4 + 6 = 13; b copied into (5,5): H = 6·J(2,m) = 12.
+  CpmState pair = make_random_state(o, 1);
+  const CellId a = pair.add_cell(1);
+  const CellId b = pair.add_cell(2);
+  pair.copy_site(pair.lattice().index(5, 5), a);
+  pair.copy_site(pair.lattice().index(6, 5), b);
+  const std::string small = std::string(kSampleJBody) + "\nneighbourhood = \"disc\"\nradius = 1";
+  const auto small_plain = build("adhesion", small, pair);
+  const auto small_centre = build("adhesion", small + "\ninclude_centre = true", pair);
+  EXPECT_DOUBLE_EQ(small_centre->total_energy(pair), 13.0);
+  const CopyAttempt invade{pair.lattice().index(6, 5), pair.lattice().index(5, 5), b, a, 1, 0};
+  EXPECT_DOUBLE_EQ(small_plain->delta_energy(invade, pair), -1.0);
+  EXPECT_DOUBLE_EQ(small_centre->delta_energy(invade, pair), -1.0 + 4.0);  // + J(kind2, kind1)
+}
+
+// include_centre is the disc's option: with an order stencil it is an error, not a no-op.
+TEST(EnergyTerms, AdhesionCentreNeedsTheDisc) {
+  CpmState state = make_random_state({}, 1);
+  try {
+    build("adhesion", std::string(kSampleJBody) + "\norder = 10\ninclude_centre = true", state);
+    ADD_FAILURE() << "include_centre accepted with an order neighbourhood";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "energy.adhesion.include_centre");
+  }
+  EXPECT_NO_THROW(build("adhesion", std::string(kSampleJBody) + "\norder = 10", state));
+  EXPECT_NO_THROW(
+      build("adhesion", std::string(kSampleJBody) + "\norder = 10\ninclude_centre = false", state));
 }
 
 // Area terms by hand for a cell of area 40, target 30, gaining one site.

@@ -35,13 +35,29 @@ std::vector<EnergyTermFactory> build_registry() {
        "contact energy J(τ, τ′) per unordered pair of kinds, e.g. { \"cell:medium\" = 1.25 }",
        {}}};
   for (ParamSpec& p : neighbourhood_specs(2)) adhesion_params.push_back(std::move(p));
+  adhesion_params.push_back(
+      {"include_centre",
+       ParamType::kBoolean,
+       "",
+       std::nullopt,
+       std::nullopt,
+       "false",
+       "ΔH also visits the target site, adding J(τ_s, τ_t) to every copy (the ch. 4 original's "
+       "disc r = 10; neighbourhood = \"disc\" only)",
+       {}});
   registry.push_back(
       {{"adhesion", "contact energy Σ J(τ,τ′)(1−δ(σ,σ′)) over neighbour pairs (eq. 1.1, 2.1, 4.2)",
         std::move(adhesion_params)},
        [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
-         AdhesionParams params{kind_pair_matrix(v, "J", ctx.cells), neighbourhood_from(v)};
+         AdhesionParams params{kind_pair_matrix(v, "J", ctx.cells), neighbourhood_from(v),
+                               v.boolean("include_centre")};
          if (params.neighbourhood.reach() > ctx.lattice.halo()) {
            throw v.error("order", "neighbourhood reaches beyond the lattice halo");
+         }
+         if (params.include_centre && v.text("neighbourhood") != "disc") {
+           throw v.error("include_centre",
+                         "include_centre = true needs neighbourhood = \"disc\" (the ch. 4 "
+                         "original's disc with its centre)");
          }
          return std::make_unique<AdhesionTerm>(std::move(params), ctx.lattice,
                                                ctx.cells.kind_count());
