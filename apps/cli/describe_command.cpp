@@ -2,6 +2,7 @@
 #include <string>
 
 #include "cellmatrix/cpm/terms/register_terms.hpp"
+#include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
@@ -56,6 +57,12 @@ int describe_command(const std::string& type) {
   for (const TractionFactory& f : traction_registry()) {
     if (type.empty() || type == f.spec.type || type == "traction") {
       print_object("[traction] type = \"" + f.spec.type + "\"", f.spec);
+      found = true;
+    }
+  }
+  for (const YieldFactory& f : yield_registry()) {
+    if (type.empty() || type == f.spec.type || type == "yield") {
+      print_object("[yield] type = \"" + f.spec.type + "\"", f.spec);
       found = true;
     }
   }

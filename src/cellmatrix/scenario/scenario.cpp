@@ -8,6 +8,7 @@
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
+#include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/scenario/validate.hpp"
@@ -218,6 +219,7 @@ Scenario validate_root(const toml::table& root, const std::string& file,
              {},
              {},
              std::nullopt,
+             std::nullopt,
              std::nullopt};
   if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
     for (std::size_t i = 0; i < kinds->size(); ++i) {
@@ -278,6 +280,16 @@ Scenario validate_root(const toml::table& root, const std::string& file,
       throw InputError(file_of(*node, file), line_of(*node), "traction",
                        "[traction] needs a [substrate] to pull on");
     }
+  }
+  if (const toml::node* node = root.get("yield")) {
+    if (!node->is_table()) {
+      throw InputError(file_of(*node, file), line_of(*node), "yield", "'yield' must be a table");
+    }
+    std::vector<std::string> yield_types;
+    for (const auto& f : yield_registry()) yield_types.push_back(f.spec.type);
+    const std::string type = type_of(*node->as_table(), "yield", "", file, yield_types);
+    s.yield = NamedObject{
+        "yield", type, validate_object(*node->as_table(), find_yield(type)->spec, file, "yield")};
   }
   std::vector<std::string> init_types;
   for (const auto& f : initialiser_registry()) init_types.push_back(f.spec.type);
@@ -354,10 +366,11 @@ toml::table Scenario::resolved() const {
   }
   if (!init_tables.empty()) root.insert("init", std::move(init_tables));
   if (substrate) root.insert("substrate", substrate->table());
-  if (traction) {
-    toml::table t = traction->values.table();
-    t.insert_or_assign("type", traction->type);
-    root.insert("traction", std::move(t));
+  for (const std::optional<NamedObject>* object : {&traction, &yield}) {
+    if (!*object) continue;
+    toml::table t = (*object)->values.table();
+    t.insert_or_assign("type", (*object)->type);
+    root.insert((*object)->name, std::move(t));
   }
   root.insert("output", output.table());
   return root;
@@ -406,6 +419,10 @@ Simulation build_simulation(const Scenario& s) {
   for (const NamedObject& e : s.energy) {
     hamiltonian.add_term(
         find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
+  }
+  if (s.yield) {
+    hamiltonian.set_yield(
+        find_yield(s.yield->type)->make(s.yield->values, {state.lattice(), state.cells(), *fields}));
   }
   const std::string connectivity = s.cpm.text("connectivity");
   if (connectivity != "none") {
