@@ -94,6 +94,25 @@ void coupled(const char* name, int size, const char* solver, double tolerance, i
   }
 }
 
+// One MCS of the chapter 4 Figure 2 set-up: 200×200, one spreading cell, 50 kPa, model M2
+// (stall forces → adhesion sub-steps → solve → strain → CPM → re-seed).
+void fa_figure2() {
+  ScenarioOptions options;
+  options.overrides = {"substrate.youngs_modulus=50000"};
+  Simulation simulation = build_simulation(
+      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch4/m2_elongation.toml", options));
+  const BlockTiming t = time_blocks(simulation, 50, 20, 5);
+  std::fprintf(stderr, "fa_figure2: median of 5 × 20 MCS after 50:");
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::fprintf(stderr, " %s %.2f ms", phase.c_str(), 1e3 * seconds);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("bench: fa_figure2_ms_per_mcs %.4g ms\n", 1e3 * t.seconds_per_mcs);
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::printf("bench: fa_figure2_%s_ms %.4g ms\n", phase.c_str(), 1e3 * seconds);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -109,6 +128,7 @@ int main(int argc, char** argv) {
   if (wanted("coupled_network300_multigrid")) {
     coupled("coupled_network300_multigrid", 300, "multigrid", 1e-5, 100, 20, 5);
   }
+  if (wanted("fa_figure2")) fa_figure2();
   if (wanted("coupled_network1000")) {
     coupled("coupled_network1000", 1000, "multigrid", 1e-5, 20, 5, 3);
   }

@@ -8,3 +8,5 @@ cellmatrix_add_test(stretch_orientation_test LABEL slow SOURCES stretch_orientat
                     LIBS cellmatrix::cellmatrix)
 cellmatrix_add_test(solver_agreement_test LABEL fast SOURCES solver_agreement_test.cpp
                     LIBS cellmatrix::cellmatrix)
+cellmatrix_add_test(fa_stiffness_test LABEL slow SOURCES fa_stiffness_test.cpp
+                    LIBS cellmatrix::cellmatrix)

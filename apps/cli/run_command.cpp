@@ -39,8 +39,12 @@ toml::table provenance(const Simulation& simulation, const std::string& file) {
 
 void add_observers(Simulation& simulation, const Scenario& s, const fs::path& out) {
   const double spacing = s.lattice.real("spacing");
-  simulation.add_observer(std::make_unique<CellTableObserver>(out / "cells.csv"),
-                          Trigger{std::max<std::int64_t>(s.output.integer("cells_every"), 0)});
+  const Trigger cells_trigger{std::max<std::int64_t>(s.output.integer("cells_every"), 0)};
+  simulation.add_observer(std::make_unique<CellTableObserver>(out / "cells.csv"), cells_trigger);
+  if (const FocalAdhesionModel* adhesions = simulation.adhesions()) {
+    simulation.add_observer(
+        std::make_unique<AdhesionTableObserver>(out / "adhesions.csv", *adhesions), cells_trigger);
+  }
   if (const auto every = s.output.integer("frame_every"); every > 0) {
     FrameStyle style;
     style.pixels_per_site = static_cast<int>(s.output.integer("pixels_per_site"));
@@ -62,6 +66,10 @@ void add_observers(Simulation& simulation, const Scenario& s, const fs::path& ou
       } else if (background == "youngs_modulus") {
         overlay.background = FrameBackground::kYoungsModulus;
         overlay.background_scalar = &simulation.fields().get<double>("youngs_modulus");
+      }
+      if (const FocalAdhesionModel* adhesions = simulation.adhesions()) {
+        overlay.adhesion_size = &simulation.fields().get<double>("adhesion_size");
+        overlay.adhesion_max = adhesions->params().max_size;
       }
       if (s.output.boolean("traction_arrows")) {
         if (const auto* traction = simulation.phase<TractionPhase>()) {

@@ -1,2 +1,2 @@
 add_library(cellmatrix_analysis STATIC observers.cpp)
-target_link_libraries(cellmatrix_analysis PUBLIC cellmatrix_cpm cellmatrix_io)
+target_link_libraries(cellmatrix_analysis PUBLIC cellmatrix_cpm cellmatrix_io cellmatrix_adhesions)

@@ -67,6 +67,7 @@ void FrameObserver::observe(const Observation& observation) {
   const RgbImage image = render_frame(input, style_, [&](RgbImage& picture) {
     if (overlay_.strain != nullptr) draw_strain(picture, lattice);
     if (overlay_.nodal_force != nullptr) draw_traction(picture, lattice);
+    if (overlay_.adhesion_size != nullptr) draw_adhesions(picture, lattice);
   });
   write_png_atomically(directory_ / mcs_file_name(observation.mcs, "png"), image);
 }
@@ -123,6 +124,19 @@ void FrameObserver::draw_traction(RgbImage& image, const Lattice& lattice) const
       const PixelPoint b = site_to_pixel(i + f.x * sites_per_force, j + f.y * sites_per_force,
                                          lattice.height(), pps);
       draw_line(image, a.x, a.y, b.x, b.y, Rgb{30, 60, 220});
+    }
+  }
+}
+
+void FrameObserver::draw_adhesions(RgbImage& image, const Lattice& lattice) const {
+  const int pps = style_.pixels_per_site;
+  const int dot = std::max(1, pps / 2);
+  for (int y = 0; y < lattice.height(); ++y) {
+    for (int x = 0; x < lattice.width(); ++x) {
+      const double n = overlay_.adhesion_size->at(x, y);
+      if (n <= 0.0 || lattice.at(x, y) == kMediumCell) continue;
+      image.fill_rect(x * pps + (pps - dot) / 2, (lattice.height() - 1 - y) * pps + (pps - dot) / 2,
+                      dot, dot, colour_map(n / overlay_.adhesion_max));
     }
   }
 }
@@ -224,6 +238,40 @@ void SubstrateVtiObserver::observe(const Observation& observation) {
                         VtiField{"youngs_modulus_pa", std::span<const double>(modulus)},
                         VtiField{"displacement_um", std::span<const double>(displacement), 2}},
                        VtiEncoding::kBase64);
+}
+
+}  // namespace cellmatrix
+
+namespace cellmatrix {
+
+namespace {
+constexpr int kAdhesionBins = 10;
+
+std::vector<std::string> adhesion_header() {
+  std::vector<std::string> h = {"mcs", "time_s", "cell", "sites", "mature_sites", "sum_n", "pool"};
+  for (int b = 0; b < kAdhesionBins; ++b) h.push_back("hist_" + std::to_string(b));
+  return h;
+}
+}  // namespace
+
+AdhesionTableObserver::AdhesionTableObserver(const std::filesystem::path& path,
+                                             const FocalAdhesionModel& model)
+    : model_(model), writer_(path, adhesion_header()) {}
+
+void AdhesionTableObserver::observe(const Observation& observation) {
+  const double time_s = static_cast<double>(observation.mcs) * model_.params().fa_time_s;
+  std::vector<CsvValue> row;
+  for (const CellAdhesionSummary& c : model_.summarise(observation.state, kAdhesionBins)) {
+    if (c.sites == 0) continue;
+    row.assign({observation.mcs, time_s, c.cell, c.sites, c.mature_sites, c.total, c.pool});
+    for (std::int64_t count : c.histogram) row.emplace_back(count);
+    writer_.row(row);
+  }
+  writer_.flush();
+}
+
+void AdhesionTableObserver::finish() {
+  writer_.finalize();
 }
 
 }  // namespace cellmatrix

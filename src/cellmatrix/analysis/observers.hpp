@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/analysis/observer.hpp"
 #include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
@@ -49,6 +50,9 @@ struct StrainOverlay {
   const SiteField<Principal>* background_strain = nullptr;
   const SiteField<double>* background_scalar = nullptr;  // stress or modulus
   const std::vector<Vec2>* nodal_force = nullptr;        // traction arrows (nullptr: none)
+  // Focal-adhesion size per cell site, drawn as a dot coloured by N/N_max (nullptr: none).
+  const SiteField<double>* adhesion_size = nullptr;
+  double adhesion_max = 1.0;
 };
 
 class FrameObserver final : public Observer {
@@ -63,6 +67,7 @@ class FrameObserver final : public Observer {
   void draw_strain(RgbImage& image, const Lattice& lattice) const;
   std::vector<Rgb> background_colours(const Lattice& lattice) const;
   void draw_traction(RgbImage& image, const Lattice& lattice) const;
+  void draw_adhesions(RgbImage& image, const Lattice& lattice) const;
 
   std::filesystem::path directory_;
   FrameStyle style_;
@@ -98,6 +103,21 @@ class SubstrateVtiObserver final : public Observer {
   double spacing_um_;
   const FieldRegistry& fields_;
   const std::vector<double>& displacement_;
+};
+
+// adhesions.csv: per cell per sampled MCS the focal-adhesion summary (thesis ch. 4): number of
+// cell sites, sites with N > N₀, ΣN, the free pool N_a, and a histogram of N over 10 bins of
+// width N_b/10 (the last bin also holds N ≥ N_b); time_s = MCS·t_FA.
+class AdhesionTableObserver final : public Observer {
+ public:
+  AdhesionTableObserver(const std::filesystem::path& path, const FocalAdhesionModel& model);
+  std::string_view name() const override { return "adhesions_csv"; }
+  void observe(const Observation& observation) override;
+  void finish() override;
+
+ private:
+  const FocalAdhesionModel& model_;
+  CsvWriter writer_;
 };
 
 // "mcs_000120.png" style names (6 digits, more when needed).

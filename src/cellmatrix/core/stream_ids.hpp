@@ -8,6 +8,7 @@ namespace cellmatrix {
 enum class StreamId : std::uint32_t {
   kMetropolis = 1,   // copy attempts; substream = MCS
   kInitialiser = 2,  // initial configuration; substream = initialiser index
+  kAdhesion = 3,     // focal-adhesion seeding; substream = MCS (initial seeding: 2⁶⁴ − 1)
   kStatisticalTest = 99,
 };
 

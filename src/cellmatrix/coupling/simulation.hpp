@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/analysis/observer.hpp"
 #include "cellmatrix/cpm/metropolis_sampler.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
@@ -95,6 +96,20 @@ class Simulation {
     substrate_ = std::move(substrate);
     return *substrate_;
   }
+  // Takes ownership of a component that phases refer to (a focal-adhesion model, buffers);
+  // it lives as long as the simulation, at a stable address.
+  template <class T>
+  T& own(std::unique_ptr<T> component) {
+    T& ref = *component;
+    owned_.push_back(std::shared_ptr<void>(std::move(component)));
+    return ref;
+  }
+  // The focal-adhesion model, when the scenario has one.
+  FocalAdhesionModel* adhesions() const { return adhesions_.get(); }
+  FocalAdhesionModel& set_adhesions(std::unique_ptr<FocalAdhesionModel> model) {
+    adhesions_ = std::move(model);
+    return *adhesions_;
+  }
 
  private:
   void observe(std::int64_t last_mcs);
@@ -102,6 +117,8 @@ class Simulation {
   CpmState state_;
   std::unique_ptr<FieldRegistry> fields_;
   std::unique_ptr<Substrate> substrate_;
+  std::unique_ptr<FocalAdhesionModel> adhesions_;
+  std::vector<std::shared_ptr<void>> owned_;
   std::unique_ptr<Hamiltonian> hamiltonian_;  // heap: phases may keep its address
   std::uint64_t seed_;
   std::int64_t mcs_ = 0;

@@ -5,11 +5,13 @@
 #include <utility>
 
 #include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/coupling/adhesion_phases.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
+#include "cellmatrix/scenario/adhesions_section.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
@@ -124,9 +126,9 @@ const ObjectSpec& kind_spec() {
   return spec;
 }
 
-const std::vector<std::string> kTopLevel = {"simulation", "lattice",   "cpm",    "kinds",
-                                            "energy",     "init",      "output", "substrate",
-                                            "traction",   "provenance"};
+const std::vector<std::string> kTopLevel = {"simulation", "lattice", "cpm",       "kinds",
+                                            "energy",     "init",    "output",    "substrate",
+                                            "traction",   "yield",   "adhesions", "provenance"};
 
 // Values given with --set come from a one-line snippet: they have no meaningful line.
 int line_of(const toml::node& node) {
@@ -220,6 +222,7 @@ Scenario validate_root(const toml::table& root, const std::string& file,
              {},
              std::nullopt,
              std::nullopt,
+             std::nullopt,
              std::nullopt};
   if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
     for (std::size_t i = 0; i < kinds->size(); ++i) {
@@ -279,6 +282,17 @@ Scenario validate_root(const toml::table& root, const std::string& file,
     if (!s.substrate) {
       throw InputError(file_of(*node, file), line_of(*node), "traction",
                        "[traction] needs a [substrate] to pull on");
+    }
+  }
+  if (const toml::node* node = root.get("adhesions")) {
+    if (!node->is_table()) {
+      throw InputError(file_of(*node, file), line_of(*node), "adhesions",
+                       "'adhesions' must be a table");
+    }
+    s.adhesions = validate_object(*node->as_table(), adhesions_spec(), file, "adhesions", {});
+    if (!s.substrate || !s.traction) {
+      throw InputError(file_of(*node, file), line_of(*node), "adhesions",
+                       "[adhesions] needs a [substrate] and a [traction] (the stall forces)");
     }
   }
   if (const toml::node* node = root.get("yield")) {
@@ -366,6 +380,7 @@ toml::table Scenario::resolved() const {
   }
   if (!init_tables.empty()) root.insert("init", std::move(init_tables));
   if (substrate) root.insert("substrate", substrate->table());
+  if (adhesions) root.insert("adhesions", adhesions->table());
   for (const std::optional<NamedObject>* object : {&traction, &yield}) {
     if (!*object) continue;
     toml::table t = (*object)->values.table();
@@ -415,14 +430,28 @@ Simulation build_simulation(const Scenario& s) {
     substrate = build_substrate(*s.substrate, state.lattice(), s.lattice.real("spacing"),
                                 s.directory, *fields);
   }
+  // Focal adhesions next: they create the "adhesion_size" field the yield energy reads.
+  std::unique_ptr<FocalAdhesionModel> adhesions;
+  std::unique_ptr<AdhesionCopyListener> adhesion_listener;
+  if (s.adhesions) {
+    SiteField<double>& size = add_adhesion_fields(*fields, LatticeGeometry(state.lattice()));
+    const ElasticProblem& problem = substrate->problem();
+    const std::vector<double> diagonal =
+        stiffness_diagonal(problem, unit_element_stiffness(problem.poisson_ratio));
+    adhesions = std::make_unique<FocalAdhesionModel>(adhesion_params_from(*s.adhesions),
+                                                     state.lattice(), size, diagonal);
+    adhesion_listener = std::make_unique<AdhesionCopyListener>(*adhesions);
+    substrate->set_stress_needed(true);  // the yield's matrix-stress reinforcement (M2)
+  }
   Hamiltonian hamiltonian;
+  if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
   for (const NamedObject& e : s.energy) {
     hamiltonian.add_term(
         find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
   }
   if (s.yield) {
-    hamiltonian.set_yield(
-        find_yield(s.yield->type)->make(s.yield->values, {state.lattice(), state.cells(), *fields}));
+    hamiltonian.set_yield(find_yield(s.yield->type)
+                              ->make(s.yield->values, {state.lattice(), state.cells(), *fields}));
   }
   const std::string connectivity = s.cpm.text("connectivity");
   if (connectivity != "none") {
@@ -441,7 +470,25 @@ Simulation build_simulation(const Scenario& s) {
   }
 
   Simulation simulation(std::move(state), std::move(fields), std::move(hamiltonian), s.seed());
-  if (substrate) {
+  if (substrate && adhesions) {
+    Substrate& pulled = simulation.set_substrate(std::move(substrate));
+    FocalAdhesionModel& model = simulation.set_adhesions(std::move(adhesions));
+    simulation.own(std::move(adhesion_listener));
+    RandomStream seeding(s.seed(), stream_number(StreamId::kAdhesion), ~std::uint64_t{0});
+    model.initialise(simulation.state(), seeding);
+    auto& stall = simulation.own(
+        std::make_unique<std::vector<Vec2>>(traction_node_count(simulation.state().lattice())));
+    const TractionContext context{simulation.state().lattice(), s.lattice.real("spacing") * 1e-6,
+                                  &simulation.hamiltonian()};
+    // Per MCS (model-spec §5): stall forces → force build-up and cluster growth over t_FA →
+    // solve with the built-up forces → strains and stresses → CPM sweep with the yield →
+    // re-seed nascent adhesions.
+    simulation.add_phase(std::make_unique<StallForcePhase>(
+        find_traction(s.traction->type)->make(s.traction->values, context), stall));
+    simulation.add_phase(std::make_unique<AdhesionGrowthPhase>(model, stall, pulled));
+    simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
+    simulation.add_phase(std::make_unique<StrainPhase>(pulled));
+  } else if (substrate) {
     Substrate& pulled = simulation.set_substrate(std::move(substrate));
     if (s.traction) {
       // Per MCS (§2.4.3): traction from the current cells → solve → strains → CPM sweep.

@@ -11,6 +11,7 @@
 //   [substrate]       the FEM substrate (scenario/substrate_section.hpp)
 //   [traction]        cell traction on the substrate; `type` picks a model
 //   [yield]           the yield energy Y of eq. 4.1 (focal adhesions); `type` picks one
+//   [adhesions]       focal-adhesion dynamics (scenario/adhesions_section.hpp)
 //   [output]          cells_every, frame_every, vti_every, pixels_per_site, scale_bar_um
 //   [provenance]      written by cellmatrix into run folders; ignored on input
 #pragma once
@@ -47,6 +48,7 @@ struct Scenario {
   std::optional<ParamValues> substrate;  // [substrate], if the scenario has one
   std::optional<NamedObject> traction;   // [traction], if the scenario has one
   std::optional<NamedObject> yield;      // [yield], the yield energy Y of eq. 4.1, if any
+  std::optional<ParamValues> adhesions;  // [adhesions], focal adhesions (ch. 4), if any
 
   std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation.integer("seed")); }
   std::int64_t mcs() const { return simulation.integer("mcs"); }

@@ -1,0 +1,63 @@
+#include "cellmatrix/scenario/adhesions_section.hpp"
+
+#include <stdexcept>
+
+namespace cellmatrix {
+namespace {
+
+ParamSpec spec(std::string key, ParamType type, std::string unit, std::optional<double> min,
+               std::optional<double> max, std::string def, std::string doc,
+               std::vector<std::string> choices = {}) {
+  return {std::move(key), type,           std::move(unit),   min, max,
+          std::move(def), std::move(doc), std::move(choices)};
+}
+
+}  // namespace
+
+const ObjectSpec& adhesions_spec() {
+  static const ObjectSpec s{
+      "adhesions",
+      "focal adhesions: force build-up (eq. 4.8) and catch–slip integrin clusters (eq. 4.10–4.11)",
+      {spec("preset", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"original\"",
+            "parameter set: the original FA-CPM-FEM code's (figures) or the thesis text's",
+            {"original", "thesis"}),
+       spec("motor_velocity", ParamType::kReal, "nm/s", 1e-6, std::nullopt, "100",
+            "v₀, myosin motor velocity (fig. 4.4: 10, 100, 1000)"),
+       spec("growth_rate", ParamType::kReal, "1/s", 0.0, std::nullopt, "0",
+            "γ, integrin binding rate; 0 = the preset's (original 0.01, thesis 0.05)"),
+       spec("integrator", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"explicit_euler\"",
+            "sub-step integrator: explicit Euler (original) or exponential (stable for large Δt)",
+            {"explicit_euler", "exponential"}),
+       spec("fa_time", ParamType::kReal, "s", 1e-6, std::nullopt, "10",
+            "t_FA, adhesion time per MCS (1 MCS = t_FA)"),
+       spec("fa_time_step", ParamType::kReal, "s", 1e-6, std::nullopt, "0.01",
+            "Δt_FA, sub-step (t_FA/Δt_FA must be a whole number)"),
+       spec("max_bound_per_cell", ParamType::kReal, "integrin units", 0.0, std::nullopt, "0",
+            "N_m, integrins per cell; 0 = the preset's (original 1e5; durotaxis runs 1e7)"),
+       spec("reseed", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"preset\"",
+            "nascent-adhesion re-seeding rule: the preset's, the original's or the thesis's",
+            {"preset", "original", "thesis"})}};
+  return s;
+}
+
+FocalAdhesionParams adhesion_params_from(const ParamValues& v) {
+  FocalAdhesionParams p = v.text("preset") == "thesis" ? thesis_fa_params() : original_fa_params();
+  p.motor_velocity_m_per_s = v.real("motor_velocity") * 1e-9;
+  if (v.real("growth_rate") > 0) p.growth_rate_per_s = v.real("growth_rate");
+  p.integrator = v.text("integrator") == "exponential" ? FaIntegrator::kExponential
+                                                       : FaIntegrator::kExplicitEuler;
+  p.fa_time_s = v.real("fa_time");
+  p.fa_time_step_s = v.real("fa_time_step");
+  if (v.real("max_bound_per_cell") > 0) p.max_bound_per_cell = v.real("max_bound_per_cell");
+  if (const std::string rule = v.text("reseed"); rule != "preset") {
+    p.reseed = rule == "thesis" ? ReseedRule::kThesis : ReseedRule::kOriginal;
+  }
+  try {
+    validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw v.error("fa_time_step", e.what());
+  }
+  return p;
+}
+
+}  // namespace cellmatrix
