@@ -4,6 +4,28 @@
 
 namespace cellmatrix {
 
+void StallForcePhase::apply(SimulationContext& context) {
+  model_->compute(context.state, stall_force_);
+  if (reinforcement_.strength <= 0.0 || reinforcement_.hydrostatic_stress == nullptr) return;
+  const SiteField<double>& g = *reinforcement_.hydrostatic_stress;
+  const Lattice& lattice = context.state.lattice();
+  const int nodes_x = lattice.width() + 1;
+  auto saturation = [&](int x, int y) {
+    const double stress = g.at(x, y);
+    return stress / (reinforcement_.stress_half_pa + stress);
+  };
+  for (int j = 1; j < lattice.height(); ++j) {
+    for (int i = 1; i < lattice.width(); ++i) {
+      Vec2& f = stall_force_[static_cast<std::size_t>(i + j * nodes_x)];
+      if (f.x == 0.0 && f.y == 0.0) continue;
+      const double mean = 0.25 * (saturation(i - 1, j - 1) + saturation(i, j - 1) +
+                                  saturation(i - 1, j) + saturation(i, j));
+      const double factor = 1.0 + reinforcement_.strength * mean;
+      f = factor * f;
+    }
+  }
+}
+
 void AdhesionGrowthPhase::apply(SimulationContext& context) {
   model_.advance_mcs(context.state, stall_force_);
   const std::span<const Vec2> force = model_.force();

@@ -28,16 +28,27 @@ class AdhesionCopyListener final : public CopyListener {
   FocalAdhesionModel& model_;
 };
 
+// Stall-force reinforcement (eq. 4.14, fig. 4.12), the alternative to the yield's stress
+// reinforcement: F_s at a node is multiplied by 1 + λ_s·⟨g/(σ_h + g)⟩ over the node's four
+// sites, g the hydrostatic stress of the previous MCS. λ_s = 0 switches it off.
+struct StallReinforcement {
+  double strength = 0.0;         // λ_s (thesis: 5)
+  double stress_half_pa = 5000;  // σ_h, Pa
+  const SiteField<double>* hydrostatic_stress = nullptr;
+};
+
 class StallForcePhase final : public Operation {
  public:
-  StallForcePhase(std::unique_ptr<TractionModel> model, std::vector<Vec2>& stall_force)
-      : model_(std::move(model)), stall_force_(stall_force) {}
+  StallForcePhase(std::unique_ptr<TractionModel> model, std::vector<Vec2>& stall_force,
+                  StallReinforcement reinforcement = {})
+      : model_(std::move(model)), stall_force_(stall_force), reinforcement_(reinforcement) {}
   std::string_view name() const override { return "stall_forces"; }
-  void apply(SimulationContext& context) override { model_->compute(context.state, stall_force_); }
+  void apply(SimulationContext& context) override;
 
  private:
   std::unique_ptr<TractionModel> model_;
   std::vector<Vec2>& stall_force_;
+  StallReinforcement reinforcement_;
 };
 
 class AdhesionGrowthPhase final : public Operation {

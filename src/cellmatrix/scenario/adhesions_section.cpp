@@ -36,7 +36,11 @@ const ObjectSpec& adhesions_spec() {
             "N_m, integrins per cell; 0 = the preset's (original 1e5; durotaxis runs 1e7)"),
        spec("reseed", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"preset\"",
             "nascent-adhesion re-seeding rule: the preset's, the original's or the thesis's",
-            {"preset", "original", "thesis"})}};
+            {"preset", "original", "thesis"}),
+       spec("stall_reinforcement", ParamType::kReal, "1", 0.0, std::nullopt, "0",
+            "λ_s of eq. 4.14: F_s·(1 + λ_s·⟨g/(σ_h + g)⟩) (fig. 4.12: 5); 0 = off"),
+       spec("stall_stress_half", ParamType::kReal, "Pa", 1e-9, std::nullopt, "5000",
+            "σ_h of eq. 4.14")}};
   return s;
 }
 

@@ -483,8 +483,11 @@ Simulation build_simulation(const Scenario& s) {
     // Per MCS (model-spec §5): stall forces → force build-up and cluster growth over t_FA →
     // solve with the built-up forces → strains and stresses → CPM sweep with the yield →
     // re-seed nascent adhesions.
+    const StallReinforcement reinforcement{s.adhesions->real("stall_reinforcement"),
+                                           s.adhesions->real("stall_stress_half"),
+                                           &simulation.fields().get<double>("hydrostatic_stress")};
     simulation.add_phase(std::make_unique<StallForcePhase>(
-        find_traction(s.traction->type)->make(s.traction->values, context), stall));
+        find_traction(s.traction->type)->make(s.traction->values, context), stall, reinforcement));
     simulation.add_phase(std::make_unique<AdhesionGrowthPhase>(model, stall, pulled));
     simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
     simulation.add_phase(std::make_unique<StrainPhase>(pulled));
