@@ -89,8 +89,11 @@ void add_observers(Simulation& simulation, const Scenario& s, const fs::path& ou
         Trigger{every});
   }
   if (const auto every = s.output.integer("vti_every"); every > 0) {
-    simulation.add_observer(std::make_unique<LatticeVtiObserver>(out / "lattice", spacing),
-                            Trigger{every});
+    const SiteField<double>* adhesion_size =
+        simulation.adhesions() ? &simulation.fields().get<double>("adhesion_size") : nullptr;
+    simulation.add_observer(
+        std::make_unique<LatticeVtiObserver>(out / "lattice", spacing, adhesion_size),
+        Trigger{every});
   }
 }
 

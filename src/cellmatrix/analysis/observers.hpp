@@ -77,7 +77,9 @@ class FrameObserver final : public Observer {
 
 class LatticeVtiObserver final : public Observer {
  public:
-  LatticeVtiObserver(std::filesystem::path directory, double spacing_um);
+  // adhesion_size (optional): also written, as "adhesion_size" (focal-adhesion N per site).
+  LatticeVtiObserver(std::filesystem::path directory, double spacing_um,
+                     const SiteField<double>* adhesion_size = nullptr);
   std::string_view name() const override { return "lattice_vti"; }
   void observe(const Observation& observation) override;
   void finish() override {}
@@ -85,6 +87,7 @@ class LatticeVtiObserver final : public Observer {
  private:
   std::filesystem::path directory_;
   double spacing_um_;
+  const SiteField<double>* adhesion_size_;
 };
 
 // substrate/mcs_NNNNNN.vti: per site (= element) strain tensor, principal strains, stress

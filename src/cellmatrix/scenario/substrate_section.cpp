@@ -51,6 +51,10 @@ const ObjectSpec& substrate_spec() {
             "x₀ where E = E₀ (ch. 4: pixel 100 = 250 µm)"),
        spec("modulus_file", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
             "CSV of E in Pa per site, first line = top row (modulus = \"file\")"),
+       spec("stress_modulus", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"element\"",
+            "stresses with each element's own E, or with youngs_modulus everywhere (the "
+            "original's behaviour on gradients, model-spec §3)",
+            {"element", "uniform"}),
        spec("boundary", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"fixed\"",
             "fixed border (u = 0) or uniaxial stretch with free sides (ch. 3)",
             {"fixed", "stretch"}),
@@ -107,8 +111,10 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
                                              ? make_multigrid_solver(iterative)
                                              : make_jacobi_pcg_solver(iterative);
   SubstrateFields substrate_fields = add_substrate_fields(fields, LatticeGeometry(lattice));
-  return std::make_unique<Substrate>(std::move(problem), std::move(solver), substrate_fields,
-                                     std::move(boundary_load));
+  auto substrate = std::make_unique<Substrate>(std::move(problem), std::move(solver),
+                                               substrate_fields, std::move(boundary_load));
+  if (v.text("stress_modulus") == "uniform") substrate->set_uniform_stress_modulus(e0);
+  return substrate;
 }
 
 }  // namespace cellmatrix

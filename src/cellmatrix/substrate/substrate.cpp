@@ -67,7 +67,8 @@ void Substrate::update_fields() {
       (*fields_.strain_tensor)[site] = strain;
       (*fields_.strain)[site] = principal_of(strain);
       if (!stress_needed_) continue;
-      const double e = problem_.youngs_modulus[i + j * mesh.nx];
+      const double e = uniform_stress_modulus_ > 0.0 ? uniform_stress_modulus_
+                                                     : problem_.youngs_modulus[i + j * mesh.nx];
       const SymTensor2 stress = plane_stress(strain, e, problem_.poisson_ratio);
       (*fields_.stress)[site] = stress;
       (*fields_.hydrostatic_stress)[site] = std::max(0.0, 0.5 * (stress.xx + stress.yy));

@@ -43,6 +43,11 @@ class Substrate {
   // Writes the strain fields, and the stress fields when something reads them (see
   // set_stress_needed): stresses cost as much as the strains and only some models use them.
   void update_fields();
+  // Stresses with one Young's modulus for every element (the original code's behaviour on
+  // gradient substrates, model-spec §3) instead of each element's own; 0 = own E.
+  void set_uniform_stress_modulus(double youngs_modulus) {
+    uniform_stress_modulus_ = youngs_modulus;
+  }
   // Turning it on after a solve refreshes the fields at once.
   void set_stress_needed(bool needed) {
     stress_needed_ = needed;
@@ -75,6 +80,7 @@ class Substrate {
   double max_residual_ = 0.0;
   int solves_ = 0;
   bool stress_needed_ = false;
+  double uniform_stress_modulus_ = 0.0;
   bool solver_ready_ = false;
   double setup_seconds_ = 0.0;
 };
