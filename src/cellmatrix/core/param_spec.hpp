@@ -43,4 +43,14 @@ struct ObjectSpec {
 
 const char* param_type_name(ParamType type);
 
+// A ParamSpec from positional arguments (GCC warns on designated initialisers that leave
+// members out, so specs are built through this one helper).
+inline ParamSpec make_param(std::string key, ParamType type, std::string unit,
+                            std::optional<double> min, std::optional<double> max,
+                            std::string default_toml, std::string doc,
+                            std::vector<std::string> choices = {}) {
+  return {std::move(key),          type,           std::move(unit),   min, max,
+          std::move(default_toml), std::move(doc), std::move(choices)};
+}
+
 }  // namespace cellmatrix

@@ -3,44 +3,35 @@
 #include <stdexcept>
 
 namespace cellmatrix {
-namespace {
-
-ParamSpec spec(std::string key, ParamType type, std::string unit, std::optional<double> min,
-               std::optional<double> max, std::string def, std::string doc,
-               std::vector<std::string> choices = {}) {
-  return {std::move(key), type,           std::move(unit),   min, max,
-          std::move(def), std::move(doc), std::move(choices)};
-}
-
-}  // namespace
 
 const ObjectSpec& adhesions_spec() {
   static const ObjectSpec s{
       "adhesions",
       "focal adhesions: force build-up (eq. 4.8) and catch–slip integrin clusters (eq. 4.10–4.11)",
-      {spec("preset", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"original\"",
-            "parameter set: the original FA-CPM-FEM code's (figures) or the thesis text's",
-            {"original", "thesis"}),
-       spec("motor_velocity", ParamType::kReal, "nm/s", 1e-6, std::nullopt, "100",
-            "v₀, myosin motor velocity (fig. 4.4: 10, 100, 1000)"),
-       spec("growth_rate", ParamType::kReal, "1/s", 0.0, std::nullopt, "0",
-            "γ, integrin binding rate; 0 = the preset's (original 0.01, thesis 0.05)"),
-       spec("integrator", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"explicit_euler\"",
-            "sub-step integrator: explicit Euler (original) or exponential (stable for large Δt)",
-            {"explicit_euler", "exponential"}),
-       spec("fa_time", ParamType::kReal, "s", 1e-6, std::nullopt, "10",
-            "t_FA, adhesion time per MCS (1 MCS = t_FA)"),
-       spec("fa_time_step", ParamType::kReal, "s", 1e-6, std::nullopt, "0.01",
-            "Δt_FA, sub-step (t_FA/Δt_FA must be a whole number)"),
-       spec("max_bound_per_cell", ParamType::kReal, "integrin units", 0.0, std::nullopt, "0",
-            "N_m, integrins per cell; 0 = the preset's (original 1e5; durotaxis runs 1e7)"),
-       spec("reseed", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"preset\"",
-            "nascent-adhesion re-seeding rule: the preset's, the original's or the thesis's",
-            {"preset", "original", "thesis"}),
-       spec("stall_reinforcement", ParamType::kReal, "1", 0.0, std::nullopt, "0",
-            "λ_s of eq. 4.14: F_s·(1 + λ_s·⟨g/(σ_h + g)⟩) (fig. 4.12: 5); 0 = off"),
-       spec("stall_stress_half", ParamType::kReal, "Pa", 1e-9, std::nullopt, "5000",
-            "σ_h of eq. 4.14")}};
+      {make_param("preset", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"original\"",
+                  "parameter set: the original FA-CPM-FEM code's (figures) or the thesis text's",
+                  {"original", "thesis"}),
+       make_param("motor_velocity", ParamType::kReal, "nm/s", 1e-6, std::nullopt, "100",
+                  "v₀, myosin motor velocity (fig. 4.4: 10, 100, 1000)"),
+       make_param("growth_rate", ParamType::kReal, "1/s", 0.0, std::nullopt, "0",
+                  "γ, integrin binding rate; 0 = the preset's (original 0.01, thesis 0.05)"),
+       make_param(
+           "integrator", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"explicit_euler\"",
+           "sub-step integrator: explicit Euler (original) or exponential (stable for large Δt)",
+           {"explicit_euler", "exponential"}),
+       make_param("fa_time", ParamType::kReal, "s", 1e-6, std::nullopt, "10",
+                  "t_FA, adhesion time per MCS (1 MCS = t_FA)"),
+       make_param("fa_time_step", ParamType::kReal, "s", 1e-6, std::nullopt, "0.01",
+                  "Δt_FA, sub-step (t_FA/Δt_FA must be a whole number)"),
+       make_param("max_bound_per_cell", ParamType::kReal, "integrin units", 0.0, std::nullopt, "0",
+                  "N_m, integrins per cell; 0 = the preset's (original 1e5; durotaxis runs 1e7)"),
+       make_param("reseed", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"preset\"",
+                  "nascent-adhesion re-seeding rule: the preset's, the original's or the thesis's",
+                  {"preset", "original", "thesis"}),
+       make_param("stall_reinforcement", ParamType::kReal, "1", 0.0, std::nullopt, "0",
+                  "λ_s of eq. 4.14: F_s·(1 + λ_s·⟨g/(σ_h + g)⟩) (fig. 4.12: 5); 0 = off"),
+       make_param("stall_stress_half", ParamType::kReal, "Pa", 1e-9, std::nullopt, "5000",
+                  "σ_h of eq. 4.14")}};
   return s;
 }
 

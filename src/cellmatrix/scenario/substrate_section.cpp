@@ -8,13 +8,6 @@
 namespace cellmatrix {
 namespace {
 
-ParamSpec spec(std::string key, ParamType type, std::string unit, std::optional<double> min,
-               std::optional<double> max, std::string def, std::string doc,
-               std::vector<std::string> choices = {}) {
-  return {std::move(key), type,           std::move(unit),   min, max,
-          std::move(def), std::move(doc), std::move(choices)};
-}
-
 std::vector<double> read_modulus_csv(const ParamValues& v, const std::string& dir, int width,
                                      int height) {
   std::filesystem::path path = v.text("modulus_file");
@@ -39,36 +32,39 @@ const ObjectSpec& substrate_spec() {
   static const ObjectSpec s{
       "substrate",
       "linear elastic plane-stress substrate, one bilinear element per site (eq. 2.3–2.6)",
-      {spec("youngs_modulus", ParamType::kReal, "Pa", 1e-3, std::nullopt, "10000",
-            "Young's modulus E (ch. 2: 0.5–32 kPa); E₀ of a gradient"),
-       spec("poisson_ratio", ParamType::kReal, "1", 0.0, 0.4999, "0.45", "Poisson's ratio ν"),
-       spec("modulus", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"uniform\"",
-            "E per element: uniform, a linear gradient along x (§4.4.5), or from a file",
-            {"uniform", "gradient", "file"}),
-       spec("gradient_slope", ParamType::kReal, "Pa/µm", std::nullopt, std::nullopt, "20",
-            "slope of E(x) = max(1 Pa, E₀ + slope·(x − x₀)) (ch. 4: 20 Pa/µm)"),
-       spec("gradient_origin", ParamType::kReal, "µm", std::nullopt, std::nullopt, "250",
-            "x₀ where E = E₀ (ch. 4: pixel 100 = 250 µm)"),
-       spec("modulus_file", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
-            "CSV of E in Pa per site, first line = top row (modulus = \"file\")"),
-       spec("stress_modulus", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"element\"",
-            "stresses with each element's own E, or with youngs_modulus everywhere (the "
-            "original's behaviour on gradients, model-spec §3)",
-            {"element", "uniform"}),
-       spec("boundary", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"fixed\"",
-            "fixed border (u = 0) or uniaxial stretch with free sides (ch. 3)",
-            {"fixed", "stretch"}),
-       spec("stretch_stress", ParamType::kReal, "Pa", 0.0, std::nullopt, "0",
-            "uniaxial boundary stress σ of the stretch"),
-       spec("stretch_angle_deg", ParamType::kReal, "degrees", 0.0, 180.0, "0",
-            "stretch direction θ ∈ [0, 180): stress along (−sin θ, cos θ); 0° = along y"),
-       spec("solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"direct\"",
-            "direct (CHOLMOD, default), multigrid (MG-preconditioned CG), jacobi_pcg (original)",
-            {"direct", "multigrid", "jacobi_pcg"}),
-       spec("tolerance", ParamType::kReal, "1", 1e-16, 1.0, "1e-8",
-            "multigrid: relative residual; jacobi_pcg: ψ of rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (original 1e-5)"),
-       spec("max_iterations", ParamType::kInteger, "1", 1.0, std::nullopt, "10000",
-            "iteration limit of the iterative solvers")}};
+      {make_param("youngs_modulus", ParamType::kReal, "Pa", 1e-3, std::nullopt, "10000",
+                  "Young's modulus E (ch. 2: 0.5–32 kPa); E₀ of a gradient"),
+       make_param("poisson_ratio", ParamType::kReal, "1", 0.0, 0.4999, "0.45", "Poisson's ratio ν"),
+       make_param("modulus", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"uniform\"",
+                  "E per element: uniform, a linear gradient along x (§4.4.5), or from a file",
+                  {"uniform", "gradient", "file"}),
+       make_param("gradient_slope", ParamType::kReal, "Pa/µm", std::nullopt, std::nullopt, "20",
+                  "slope of E(x) = max(1 Pa, E₀ + slope·(x − x₀)) (ch. 4: 20 Pa/µm)"),
+       make_param("gradient_origin", ParamType::kReal, "µm", std::nullopt, std::nullopt, "250",
+                  "x₀ where E = E₀ (ch. 4: pixel 100 = 250 µm)"),
+       make_param("modulus_file", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
+                  "CSV of E in Pa per site, first line = top row (modulus = \"file\")"),
+       make_param("stress_modulus", ParamType::kChoice, "", std::nullopt, std::nullopt,
+                  "\"element\"",
+                  "stresses with each element's own E, or with youngs_modulus everywhere (the "
+                  "original's behaviour on gradients, model-spec §3)",
+                  {"element", "uniform"}),
+       make_param("boundary", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"fixed\"",
+                  "fixed border (u = 0) or uniaxial stretch with free sides (ch. 3)",
+                  {"fixed", "stretch"}),
+       make_param("stretch_stress", ParamType::kReal, "Pa", 0.0, std::nullopt, "0",
+                  "uniaxial boundary stress σ of the stretch"),
+       make_param("stretch_angle_deg", ParamType::kReal, "degrees", 0.0, 180.0, "0",
+                  "stretch direction θ ∈ [0, 180): stress along (−sin θ, cos θ); 0° = along y"),
+       make_param(
+           "solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"direct\"",
+           "direct (CHOLMOD, default), multigrid (MG-preconditioned CG), jacobi_pcg (original)",
+           {"direct", "multigrid", "jacobi_pcg"}),
+       make_param(
+           "tolerance", ParamType::kReal, "1", 1e-16, 1.0, "1e-8",
+           "multigrid: relative residual; jacobi_pcg: ψ of rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (original 1e-5)"),
+       make_param("max_iterations", ParamType::kInteger, "1", 1.0, std::nullopt, "10000",
+                  "iteration limit of the iterative solvers")}};
   return s;
 }
 

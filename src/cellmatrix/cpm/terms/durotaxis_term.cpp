@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "cellmatrix/cpm/terms/field_lookup.hpp"
 #include "cellmatrix/cpm/terms/kind_params.hpp"
 
 namespace cellmatrix {
@@ -118,34 +119,6 @@ double DurotaxisTerm::delta_energy(const CopyAttempt& attempt, const CpmState& s
 namespace {
 
 // "energy.durotaxis.strain_field": the dotted key, so that the message names it.
-std::string full_key(const ParamValues& values, const std::string& key) {
-  return values.path().empty() ? key : values.path() + "." + key;
-}
-
-template <class T>
-const SiteField<T>& field_named(const ParamValues& values, const std::string& key,
-                                const TermContext& ctx, const char* what) {
-  const std::string name = values.text(key);
-  const std::string quoted = "'" + full_key(values, key) + "' = \"" + name + "\"";
-  if (!ctx.fields.has(name)) {
-    throw values.error(key, quoted + ": no such field (" + what +
-                                "; is a substrate or other phase configured to write it?)");
-  }
-  const SiteField<T>* field = nullptr;
-  try {
-    field = &ctx.fields.get<T>(name);
-  } catch (const std::logic_error&) {
-    throw values.error(key, quoted + ": the field does not hold " + what);
-  }
-  const LatticeGeometry expected(ctx.lattice);
-  const LatticeGeometry& actual = field->geometry();
-  if (actual.width != expected.width || actual.height != expected.height ||
-      actual.halo != expected.halo) {
-    throw values.error(key, quoted + ": the field does not match the lattice");
-  }
-  return *field;
-}
-
 template <class Enum>
 Enum choice_of(const ParamValues& values, const std::string& key,
                const std::vector<std::pair<std::string, Enum>>& table) {

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "cellmatrix/cpm/terms/field_lookup.hpp"
+
 namespace cellmatrix {
 
 FocalAdhesionYield::FocalAdhesionYield(FocalAdhesionYieldParams params,
@@ -63,33 +65,6 @@ double FocalAdhesionYield::yield_energy(const CopyAttempt& attempt, const CpmSta
 namespace {
 
 // "yield.adhesion_field": the dotted key, so that the message names it.
-std::string full_key(const ParamValues& values, const std::string& key) {
-  return values.path().empty() ? key : values.path() + "." + key;
-}
-
-const SiteField<double>& double_field_named(const ParamValues& values, const std::string& key,
-                                            const TermContext& ctx, const char* what) {
-  const std::string name = values.text(key);
-  const std::string quoted = "'" + full_key(values, key) + "' = \"" + name + "\"";
-  if (!ctx.fields.has(name)) {
-    throw values.error(
-        key, quoted + ": no such field (" + what + "; is a phase configured to write it?)");
-  }
-  const SiteField<double>* field = nullptr;
-  try {
-    field = &ctx.fields.get<double>(name);
-  } catch (const std::logic_error&) {
-    throw values.error(key, quoted + ": the field does not hold " + what);
-  }
-  const LatticeGeometry expected(ctx.lattice);
-  const LatticeGeometry& actual = field->geometry();
-  if (actual.width != expected.width || actual.height != expected.height ||
-      actual.halo != expected.halo) {
-    throw values.error(key, quoted + ": the field does not match the lattice");
-  }
-  return *field;
-}
-
 ParamSpec real_spec(std::string key, std::string unit, std::optional<double> min,
                     std::optional<double> max, std::string default_toml, std::string doc) {
   return {std::move(key),
@@ -159,10 +134,10 @@ YieldFactory focal_adhesion_yield_factory() {
                                              "denominator N_h − 2N₀ + N");
             }
             const SiteField<double>& adhesion =
-                double_field_named(v, "adhesion_field", ctx, "focal-adhesion sizes");
+                field_named<double>(v, "adhesion_field", ctx, "focal-adhesion sizes");
             const SiteField<double>* stress = nullptr;
             if (p.reinforcement > 0.0) {
-              stress = &double_field_named(v, "stress_field", ctx, "hydrostatic stresses in Pa");
+              stress = &field_named<double>(v, "stress_field", ctx, "hydrostatic stresses in Pa");
             }
             return std::make_unique<FocalAdhesionYield>(p, adhesion, stress);
           }};
