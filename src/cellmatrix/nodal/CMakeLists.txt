@@ -1,0 +1,3 @@
+add_library(cellmatrix_nodal STATIC nodal_model.cpp)
+target_link_libraries(cellmatrix_nodal PUBLIC cellmatrix_core)
+cellmatrix_add_test(nodal_test LABEL fast SOURCES nodal_model_test.cpp LIBS cellmatrix_nodal)
