@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/fields/reaction_diffusion.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 
@@ -107,6 +108,33 @@ BENCHMARK_CAPTURE(BM_SubstrateSolve, direct, "direct")->Arg(300)->Unit(benchmark
 BENCHMARK_CAPTURE(BM_SubstrateSolve, jacobi_pcg, "jacobi_pcg")
     ->Arg(300)
     ->Unit(benchmark::kMillisecond);
+
+// One MCS of the ch. 6 field: 450 × 450, cells in a disc of radius 126 sites, 15 forward-Euler
+// steps of 0.2 s (thesis table 6.1).
+void BM_ReactionDiffusion450(benchmark::State& bench_state) {
+  const int n = 450;
+  Lattice lattice(n, n, Boundary::kWall, Boundary::kWall, 10);
+  CpmState state(lattice, CellRegistry({{"medium", 0}, {"epithelial", 50}}, 0, 0),
+                 Neighbourhood::of_order(1));
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double dx = x - n / 2.0, dy = y - n / 2.0;
+      if (dx * dx + dy * dy <= 126.0 * 126.0) {
+        state.copy_site(state.lattice().index(x, y), state.add_cell(1));
+      }
+    }
+  }
+  SiteField<double> field(LatticeGeometry(state.lattice()), 0.0);
+  ReactionDiffusionParams params;
+  params.diffusion = 1.5e-12;
+  params.spacing = 2e-6;
+  params.secretion = {0.0, 5e-4};
+  params.decay = 5e-3;
+  params.decay_region = DecayRegion::kMedium;
+  ReactionDiffusion rd(params, state.lattice(), field);
+  for (auto _ : bench_state) rd.advance(0.2, 15, state);
+}
+BENCHMARK(BM_ReactionDiffusion450)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

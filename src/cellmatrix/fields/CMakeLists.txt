@@ -1,0 +1,3 @@
+add_library(cellmatrix_fields STATIC reaction_diffusion.cpp)
+target_link_libraries(cellmatrix_fields PUBLIC cellmatrix_cpm)
+cellmatrix_add_test(fields_test LABEL fast SOURCES reaction_diffusion_test.cpp LIBS cellmatrix_fields)

@@ -1,0 +1,121 @@
+// A reaction–diffusion field on the CPM lattice (thesis ch. 6, eq. 6.4/6.10):
+//
+//   ∂c/∂t = D∇²c + α(τ(σ))·1[σ>0] − ε·c·1[x in decay region] − u(τ(σ))·c·1[σ>0]
+//
+// α: secretion rate per cell kind (concentration per s), ε: decay rate (1/s) in the medium,
+// in cells or everywhere, u: first-order uptake rate per cell kind (1/s). The field is a
+// SiteField<double> in the lattice's padded index space, so the chemoinhibition term
+// (eq. 6.11) reads c(x′) as `field[attempt.target]`.
+//
+// Space: 5-point Laplacian with spacing h; one ghost layer in the halo per step carries the
+// boundary condition: sink (ghost c = 0, i.e. c vanishes one spacing beyond the last real
+// site), no-flux (ghost mirrors the adjacent real site, so the boundary face carries no flux)
+// or periodic (ghost is the real site on the other side). Walls take sink or no-flux by
+// option; a periodic lattice axis is periodic.
+//
+// Time: forward Euler (the thesis' scheme), or backward Euler solved by Jacobi-preconditioned
+// conjugate gradients for large D·dt. Forward Euler keeps c ≥ 0 and is stable when
+// dt·(4D/h² + k_max) ≤ 1 (the centre coefficient 1 − 4D·dt/h² − k·dt stays ≥ 0); the
+// von Neumann limit dt·(8D/h² + k) ≤ 2 is weaker. With on_unstable = kError a step beyond
+// the limit is refused; with kSubstep it is split into the fewest equal stable sub-steps.
+//
+// Amounts are sums of c over real sites (multiply by h² for concentration × area). The ledger
+// keeps secreted, decayed (decay plus uptake) and sink losses so that
+// secreted − decayed − lost − solver_defect = total() − initial total, to round-off; the
+// solver defect (Σ of the final linear residual) is zero for forward Euler.
+//
+// Single-threaded and bit-reproducible (every sum runs in a fixed order); advance() does not
+// allocate: buffers are sized once by the constructor.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cellmatrix/cpm/cpm_state.hpp"
+#include "cellmatrix/lattice/site_field.hpp"
+
+namespace cellmatrix {
+
+enum class DecayRegion { kMedium, kCells, kEverywhere };
+enum class WallBoundary { kSink, kNoFlux };
+enum class UnstablePolicy { kError, kSubstep };
+enum class TimeScheme { kExplicit, kImplicit };
+
+struct ReactionDiffusionParams {
+  double diffusion = 0.0;  // D, m²/s
+  double spacing = 1.0;    // h = Δx = Δy, m
+  // α per cell kind, indexed by KindId (concentration per s); missing kinds secrete nothing;
+  // entry 0 (the medium) must be 0, since only cell sites secrete (1[σ>0] in eq. 6.10).
+  std::vector<double> secretion;
+  // u per cell kind (1/s), indexed by KindId; entry 0 must be 0.
+  std::vector<double> uptake;
+  double decay = 0.0;  // ε, 1/s
+  DecayRegion decay_region = DecayRegion::kMedium;
+  WallBoundary walls = WallBoundary::kSink;
+  UnstablePolicy on_unstable = UnstablePolicy::kError;
+  TimeScheme scheme = TimeScheme::kExplicit;
+  double cg_tolerance = 1e-13;  // ‖b − Ac‖ ≤ tol·‖b‖ ends the CG iteration
+  int cg_max_iterations = 2000;
+};
+
+struct MassLedger {
+  double secreted = 0.0;
+  double decayed = 0.0;        // first-order removal: decay and uptake
+  double lost = 0.0;           // flux out through sink walls
+  double solver_defect = 0.0;  // Σ(b − Ac) of the implicit solves (0 for explicit)
+};
+
+class ReactionDiffusion {
+ public:
+  // `field` must outlive this object and match `lattice`; its real sites hold the initial c.
+  ReactionDiffusion(ReactionDiffusionParams params, const Lattice& lattice,
+                    SiteField<double>& field);
+
+  // `steps` steps of length dt (s) with the sources of `state` (whose lattice must have the
+  // geometry of the field). Throws std::invalid_argument if dt is unstable under kError.
+  void advance(double dt, int steps, const CpmState& state);
+
+  // Sub-steps per step of length dt (1 when stable, or for the implicit scheme).
+  int substeps_for(double dt) const;
+  // Largest stable forward-Euler dt: 1 / (4D/h² + k_max).
+  double stable_dt() const;
+
+  // The sources are cached per (state address, version()); call this after changing cell
+  // kinds or rates without going through CpmState::copy_site.
+  void invalidate_sources() { rates_state_ = nullptr; }
+
+  double total() const;  // Σ c over real sites
+  const MassLedger& ledger() const { return ledger_; }
+  int last_cg_iterations() const { return last_cg_iterations_; }
+  const ReactionDiffusionParams& params() const { return params_; }
+  const SiteField<double>& field() const { return field_; }
+
+ private:
+  void rebuild_rates(const CpmState& state);
+  void fill_ghosts(double* c) const;
+  double sink_edge_sum(const double* c) const;
+  void explicit_step(double* in, double* out, double dt);
+  void implicit_step(double dt);
+  void apply_operator(double* x, double* y, double dt);  // y = A x (fills x's ghosts)
+  double dot(const double* a, const double* b) const;
+
+  ReactionDiffusionParams params_;
+  SiteField<double>& field_;
+  LatticeGeometry geometry_;
+  bool periodic_x_;
+  bool periodic_y_;
+  double d_over_h2_;
+  double max_rate_;
+  std::vector<double> scratch_;  // the other forward-Euler buffer
+  std::vector<double> source_;   // α(τ(σ)) per padded site
+  std::vector<double> rate_;     // ε·1[region] + u(τ(σ)) per padded site
+  double total_source_ = 0.0;    // Σ source_
+  const CpmState* rates_state_ = nullptr;
+  std::uint64_t rates_version_ = 0;
+  // Conjugate-gradient work vectors (sized only for the implicit scheme).
+  std::vector<double> cg_b_, cg_r_, cg_z_, cg_p_, cg_q_;
+  int last_cg_iterations_ = 0;
+  MassLedger ledger_;
+};
+
+}  // namespace cellmatrix
