@@ -113,6 +113,20 @@ void fa_figure2() {
   }
 }
 
+// One MCS of the chapter 6 branching set-up: 450×450, ≈1000 cells, 15 field steps of 0.2 s and
+// one CPM sweep (timed after the 100 settling MCS, when the field runs).
+void branching450() {
+  Simulation simulation =
+      build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch6/branching.toml"));
+  const BlockTiming t = time_blocks(simulation, 120, 50, 5);
+  std::fprintf(stderr, "branching450: median of 5 × 50 MCS after 120:");
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::fprintf(stderr, " %s %.2f ms", phase.c_str(), 1e3 * seconds);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("bench: branching450_ms_per_mcs %.4g ms\n", 1e3 * t.seconds_per_mcs);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,6 +143,7 @@ int main(int argc, char** argv) {
     coupled("coupled_network300_multigrid", 300, "multigrid", 1e-5, 100, 20, 5);
   }
   if (wanted("fa_figure2")) fa_figure2();
+  if (wanted("branching450")) branching450();
   if (wanted("coupled_network1000")) {
     coupled("coupled_network1000", 1000, "multigrid", 1e-5, 20, 5, 3);
   }

@@ -1,4 +1,4 @@
 add_library(cellmatrix_coupling STATIC simulation.cpp mechanics_phases.cpp adhesion_phases.cpp)
 target_link_libraries(cellmatrix_coupling PUBLIC cellmatrix_cpm cellmatrix_analysis
                                                  cellmatrix_substrate cellmatrix_traction
-                                                 cellmatrix_adhesions)
+                                                 cellmatrix_adhesions cellmatrix_fields)

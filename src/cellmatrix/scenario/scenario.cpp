@@ -12,6 +12,7 @@
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/adhesions_section.hpp"
+#include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
@@ -126,9 +127,9 @@ const ObjectSpec& kind_spec() {
   return spec;
 }
 
-const std::vector<std::string> kTopLevel = {"simulation", "lattice", "cpm",       "kinds",
-                                            "energy",     "init",    "output",    "substrate",
-                                            "traction",   "yield",   "adhesions", "provenance"};
+const std::vector<std::string> kTopLevel = {
+    "simulation", "lattice",  "cpm",   "kinds",     "energy", "init",      "output",
+    "substrate",  "traction", "yield", "adhesions", "fields", "provenance"};
 
 // Values given with --set come from a one-line snippet: they have no meaningful line.
 int line_of(const toml::node& node) {
@@ -223,7 +224,8 @@ Scenario validate_root(const toml::table& root, const std::string& file,
              std::nullopt,
              std::nullopt,
              std::nullopt,
-             std::nullopt};
+             std::nullopt,
+             {}};
   if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
     for (std::size_t i = 0; i < kinds->size(); ++i) {
       const std::string path = "kinds." + std::to_string(i);
@@ -282,6 +284,23 @@ Scenario validate_root(const toml::table& root, const std::string& file,
     if (!s.substrate) {
       throw InputError(file_of(*node, file), line_of(*node), "traction",
                        "[traction] needs a [substrate] to pull on");
+    }
+  }
+  if (const toml::node* node = root.get("fields")) {
+    const toml::table* table = node->as_table();
+    if (table == nullptr) {
+      throw InputError(file_of(*node, file), line_of(*node), "fields",
+                       "'fields' must be a table of [fields.NAME] tables");
+    }
+    for (const auto& [key, child] : *table) {
+      const std::string name(key.str());
+      const std::string path = "fields." + name;
+      if (!child.is_table()) {
+        throw InputError(file_of(child, file), line_of(child), path,
+                         "'" + path + "' must be a table");
+      }
+      s.fields.push_back(
+          {name, "field", validate_object(*child.as_table(), field_spec(), file, path, {})});
     }
   }
   if (const toml::node* node = root.get("adhesions")) {
@@ -381,6 +400,9 @@ toml::table Scenario::resolved() const {
   if (!init_tables.empty()) root.insert("init", std::move(init_tables));
   if (substrate) root.insert("substrate", substrate->table());
   if (adhesions) root.insert("adhesions", adhesions->table());
+  toml::table field_tables;
+  for (const NamedObject& f : fields) field_tables.insert(f.name, f.values.table());
+  if (!field_tables.empty()) root.insert("fields", std::move(field_tables));
   for (const std::optional<NamedObject>* object : {&traction, &yield}) {
     if (!*object) continue;
     toml::table t = (*object)->values.table();
@@ -442,6 +464,12 @@ Simulation build_simulation(const Scenario& s) {
                                                      state.lattice(), size, diagonal);
     adhesion_listener = std::make_unique<AdhesionCopyListener>(*adhesions);
     substrate->set_stress_needed(true);  // the yield's matrix-stress reinforcement (M2)
+  }
+  // Chemical fields before the terms that read them.
+  std::vector<std::unique_ptr<FieldPhase>> field_phases;
+  for (const NamedObject& f : s.fields) {
+    field_phases.push_back(
+        build_field(f.name, f.values, state, s.lattice.real("spacing"), *fields));
   }
   Hamiltonian hamiltonian;
   if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
@@ -509,9 +537,13 @@ Simulation build_simulation(const Scenario& s) {
   }
   const SamplerKind sampler =
       s.simulation.text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
+  for (auto& phase : field_phases) simulation.add_phase(std::move(phase));
   simulation.add_phase(
       std::make_unique<CpmSweep>(make_sampler(sampler, simulation.state().lattice(), copy_stencil),
                                  s.cpm.real("temperature")));
+  if (FocalAdhesionModel* model = simulation.adhesions()) {
+    simulation.add_phase(std::make_unique<AdhesionReseedPhase>(*model));
+  }
   return simulation;
 }
 

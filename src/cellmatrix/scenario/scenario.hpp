@@ -12,6 +12,7 @@
 //   [traction]        cell traction on the substrate; `type` picks a model
 //   [yield]           the yield energy Y of eq. 4.1 (focal adhesions); `type` picks one
 //   [adhesions]       focal-adhesion dynamics (scenario/adhesions_section.hpp)
+//   [fields.NAME]     chemical fields (scenario/fields_section.hpp)
 //   [output]          cells_every, frame_every, vti_every, pixels_per_site, scale_bar_um
 //   [provenance]      written by cellmatrix into run folders; ignored on input
 #pragma once
@@ -49,6 +50,7 @@ struct Scenario {
   std::optional<NamedObject> traction;   // [traction], if the scenario has one
   std::optional<NamedObject> yield;      // [yield], the yield energy Y of eq. 4.1, if any
   std::optional<ParamValues> adhesions;  // [adhesions], focal adhesions (ch. 4), if any
+  std::vector<NamedObject> fields;       // [fields.NAME], chemical fields (ch. 6)
 
   std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation.integer("seed")); }
   std::int64_t mcs() const { return simulation.integer("mcs"); }

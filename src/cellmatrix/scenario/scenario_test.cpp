@@ -168,5 +168,51 @@ TEST(Scenario, ModulusFileAndItsErrors) {
   }
 }
 
+// A [fields.NAME] table adds the field and its phase before the CPM sweep; it starts at
+// start_mcs and then accumulates what the cells secrete.
+TEST(Scenario, ChemicalFieldPhaseRunsFromItsStart) {
+  const std::string text = R"(
+[lattice]
+width = 40
+height = 40
+spacing = 2.0
+[[kinds]]
+name = "epi"
+target_area = 50
+[energy.inhibition]
+type = "chemoinhibition"
+field = "c"
+chi = 250
+[fields.c]
+secretion = 5e-4
+decay = 5e-3
+start_mcs = 2
+[[init]]
+type = "disc"
+kind = "epi"
+area = 50
+)";
+  Simulation sim = build_simulation(load_scenario_text(text, "field.toml", "."));
+  const auto names = sim.phase_names();
+  ASSERT_EQ(names.size(), 2u);
+  EXPECT_EQ(names[0], "field:c");
+  EXPECT_EQ(names[1], "cpm_sweep");
+  const auto& c = sim.fields().get<double>("c");
+  sim.run(2);
+  EXPECT_EQ(c.at(20, 20), 0.0);  // not started yet
+  sim.run(1);
+  EXPECT_GT(c.at(20, 20), 0.0);
+  // An unstable explicit step is refused at load time, naming the key.
+  try {
+    ScenarioOptions options;
+    options.overrides = {"fields.c.time_step=5"};
+    build_simulation(load_scenario_text(text, "field.toml", ".", options));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.located_message().find("fields.c.time_step"), std::string::npos)
+        << e.located_message();
+  }
+}
+
 }  // namespace
 }  // namespace cellmatrix

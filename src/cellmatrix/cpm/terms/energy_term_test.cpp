@@ -51,6 +51,8 @@ const std::multimap<std::string, std::string> kSamples = {
         site_rule = "target_extension_source_retraction"
         retraction_factor = 2
         cell_cell = "both")"},
+    {"chemoinhibition", "field = \"modulus\"\nchi = 0.01\ncell_cell = true"},
+    {"chemotaxis", "field = \"modulus\"\nlambda = 0.001"},
 };
 
 // Terms whose ΔH depends on the copy direction, not only on the configurations before and
@@ -59,7 +61,7 @@ const std::multimap<std::string, std::string> kSamples = {
 // DeltaEqualsDifferenceOfTotals. check_directional_term checks what still holds (no H,
 // evaluation changes nothing, ΔH finite and not always 0); their ΔH values are checked by hand
 // in their own tests (durotaxis_term_test.cpp).
-const std::set<std::string> kDirectionalTerms = {"durotaxis"};
+const std::set<std::string> kDirectionalTerms = {"durotaxis", "chemoinhibition", "chemotaxis"};
 
 // Adhesion configurations with include_centre = true (model-spec §2: the original FA code's
 // disc r² ≤ 100 also visits the target site). ΔH = ΔH(plain) + J(τ_s, τ_t) ≠ H(after) −

@@ -2,6 +2,7 @@
 
 #include "cellmatrix/cpm/terms/adhesion_term.hpp"
 #include "cellmatrix/cpm/terms/area_terms.hpp"
+#include "cellmatrix/cpm/terms/chemical_terms.hpp"
 #include "cellmatrix/cpm/terms/durotaxis_term.hpp"
 #include "cellmatrix/cpm/terms/kind_params.hpp"
 
@@ -88,6 +89,8 @@ std::vector<EnergyTermFactory> build_registry() {
          return std::make_unique<CellAreaTerm<CellMatrixAdhesionLaw>>(std::move(law));
        }});
   registry.push_back(durotaxis_term_factory());
+  registry.push_back(chemoinhibition_term_factory());
+  registry.push_back(chemotaxis_term_factory());
   return registry;
 }
 

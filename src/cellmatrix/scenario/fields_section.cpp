@@ -1,0 +1,74 @@
+#include "cellmatrix/scenario/fields_section.hpp"
+
+#include "cellmatrix/cpm/terms/kind_params.hpp"
+
+namespace cellmatrix {
+
+const ObjectSpec& field_spec() {
+  static const ObjectSpec s{
+      "fields",
+      "a chemical field: ∂c/∂t = D∇²c + α·1[σ>0] − ε·c·1[region] (eq. 6.4/6.10)",
+      {make_param("diffusion", ParamType::kReal, "m²/s", 0.0, std::nullopt, "1.5e-12",
+                  "D (table 6.1: 1.5e-12 m²/s)"),
+       make_param("secretion", ParamType::kRealPerKind, "concentration/s", 0.0, std::nullopt, "0",
+                  "α, secretion by cells of each kind (table 6.1: 5e-4)"),
+       make_param("decay", ParamType::kReal, "1/s", 0.0, std::nullopt, "0",
+                  "ε, first-order decay (table 6.1: 5e-3)"),
+       make_param("decay_region", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"medium\"",
+                  "where the field decays (ch. 6: the medium)", {"medium", "cells", "everywhere"}),
+       make_param("boundary", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"sink\"",
+                  "at walls: sink (c = 0 beyond the lattice, ch. 6) or no flux",
+                  {"sink", "no_flux"}),
+       make_param("scheme", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"explicit\"",
+                  "forward Euler (ch. 6) or backward Euler solved by CG", {"explicit", "implicit"}),
+       make_param("on_unstable", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"error\"",
+                  "an explicit step beyond the stability limit: refuse, or split into sub-steps",
+                  {"error", "substep"}),
+       make_param("time_step", ParamType::kReal, "s", 1e-12, std::nullopt, "0.2",
+                  "dt of one field step (table 6.1: 0.2 s)"),
+       make_param("steps_per_mcs", ParamType::kInteger, "1", 0.0, std::nullopt, "15",
+                  "field steps per MCS (table 6.1: 15)"),
+       make_param("start_mcs", ParamType::kInteger, "MCS", 0.0, std::nullopt, "0",
+                  "the field runs from this MCS on (ch. 6: 100)")}};
+  return s;
+}
+
+std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValues& v,
+                                        const CpmState& state, double spacing_um,
+                                        FieldRegistry& fields) {
+  if (fields.has(name)) throw v.error("diffusion", "a field named '" + name + "' exists already");
+  SiteField<double>& field = fields.add<double>(name, LatticeGeometry(state.lattice()), 0.0);
+  ReactionDiffusionParams p;
+  p.diffusion = v.real("diffusion");
+  p.spacing = spacing_um * 1e-6;
+  p.secretion = per_kind_values(v, "secretion", state.cells());
+  p.decay = v.real("decay");
+  const std::string region = v.text("decay_region");
+  p.decay_region = region == "cells"        ? DecayRegion::kCells
+                   : region == "everywhere" ? DecayRegion::kEverywhere
+                                            : DecayRegion::kMedium;
+  p.walls = v.text("boundary") == "no_flux" ? WallBoundary::kNoFlux : WallBoundary::kSink;
+  p.scheme = v.text("scheme") == "implicit" ? TimeScheme::kImplicit : TimeScheme::kExplicit;
+  p.on_unstable =
+      v.text("on_unstable") == "substep" ? UnstablePolicy::kSubstep : UnstablePolicy::kError;
+  std::unique_ptr<ReactionDiffusion> rd;
+  try {
+    rd = std::make_unique<ReactionDiffusion>(p, state.lattice(), field);
+    // Refuse an unstable explicit step at load time, naming the key.
+    if (p.scheme == TimeScheme::kExplicit && p.on_unstable == UnstablePolicy::kError &&
+        rd->substeps_for(v.real("time_step")) > 1) {
+      throw v.error("time_step", "'" + v.path() +
+                                     ".time_step' = " + std::to_string(v.real("time_step")) +
+                                     " s is beyond the explicit stability limit " +
+                                     std::to_string(rd->stable_dt()) +
+                                     " s (set on_unstable = \"substep\" or scheme = \"implicit\")");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw v.error("diffusion", e.what());
+  }
+  return std::make_unique<FieldPhase>(name, std::move(rd), v.real("time_step"),
+                                      static_cast<int>(v.integer("steps_per_mcs")),
+                                      v.integer("start_mcs"));
+}
+
+}  // namespace cellmatrix
