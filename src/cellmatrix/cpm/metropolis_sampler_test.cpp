@@ -13,20 +13,9 @@
 namespace cellmatrix {
 namespace {
 
+using testing::ConstantCostTerm;
 using testing::make_random_state;
 using testing::TestLatticeOptions;
-
-// A term with the same ΔH for every attempt: isolates the acceptance rule.
-class ConstantCostTerm final : public EnergyTerm {
- public:
-  explicit ConstantCostTerm(double cost) : cost_(cost) {}
-  std::string_view name() const override { return "constant"; }
-  double delta_energy(const CopyAttempt&, const CpmState&) const override { return cost_; }
-  double total_energy(const CpmState&) const override { return 0.0; }
-
- private:
-  double cost_;
-};
 
 class ConstantYield final : public YieldEnergy {
  public:

@@ -7,8 +7,21 @@
 #include "cellmatrix/core/random.hpp"
 #include "cellmatrix/core/stream_ids.hpp"
 #include "cellmatrix/cpm/cpm_state.hpp"
+#include "cellmatrix/cpm/energy_term.hpp"
 
 namespace cellmatrix::testing {
+
+// A term with the same ΔH for every attempt: isolates the acceptance rule in tests.
+class ConstantCostTerm final : public EnergyTerm {
+ public:
+  explicit ConstantCostTerm(double cost) : cost_(cost) {}
+  std::string_view name() const override { return "constant"; }
+  double delta_energy(const CopyAttempt&, const CpmState&) const override { return cost_; }
+  double total_energy(const CpmState&) const override { return 0.0; }
+
+ private:
+  double cost_;
+};
 
 struct TestLatticeOptions {
   int width = 24;

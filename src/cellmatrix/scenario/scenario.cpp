@@ -23,32 +23,21 @@ namespace {
 // Every stencil a scenario can ask for fits this halo (discs up to r = 10).
 constexpr int kLatticeHalo = 10;
 
+// Short forms of make_param for the fixed sections.
 ParamSpec real(std::string key, std::string unit, std::optional<double> min,
                std::optional<double> max, std::string def, std::string doc) {
-  return {std::move(key),
-          ParamType::kReal,
-          std::move(unit),
-          min,
-          max,
-          std::move(def),
-          std::move(doc),
-          {}};
+  return make_param(std::move(key), ParamType::kReal, std::move(unit), min, max, std::move(def),
+                    std::move(doc));
 }
 ParamSpec integer(std::string key, std::string unit, std::optional<double> min,
                   std::optional<double> max, std::string def, std::string doc) {
-  return {std::move(key),
-          ParamType::kInteger,
-          std::move(unit),
-          min,
-          max,
-          std::move(def),
-          std::move(doc),
-          {}};
+  return make_param(std::move(key), ParamType::kInteger, std::move(unit), min, max, std::move(def),
+                    std::move(doc));
 }
 ParamSpec choice(std::string key, std::vector<std::string> choices, std::string def,
                  std::string doc) {
-  return {std::move(key), ParamType::kChoice, "", std::nullopt, std::nullopt, "\"" + def + "\"",
-          std::move(doc), std::move(choices)};
+  return make_param(std::move(key), ParamType::kChoice, "", std::nullopt, std::nullopt,
+                    "\"" + def + "\"", std::move(doc), std::move(choices));
 }
 
 const std::map<std::string, ObjectSpec>& sections() {

@@ -129,28 +129,23 @@ Enum choice_of(const ParamValues& values, const std::string& key,
   throw values.error(key, "'" + full_key(values, key) + "': unknown choice \"" + text + "\"");
 }
 
+// Short forms of make_param for this term's many parameters (no upper bounds; quoted
+// string and choice defaults).
 ParamSpec real_spec(std::string key, std::string unit, std::optional<double> min,
                     std::string default_toml, std::string doc) {
-  return {std::move(key), ParamType::kReal,        std::move(unit), min,
-          std::nullopt,   std::move(default_toml), std::move(doc),  {}};
+  return make_param(std::move(key), ParamType::kReal, std::move(unit), min, std::nullopt,
+                    std::move(default_toml), std::move(doc));
 }
 
 ParamSpec choice_spec(std::string key, std::string default_choice, std::string doc,
                       std::vector<std::string> choices) {
-  return {std::move(key), ParamType::kChoice, "",
-          std::nullopt,   std::nullopt,       "\"" + default_choice + "\"",
-          std::move(doc), std::move(choices)};
+  return make_param(std::move(key), ParamType::kChoice, "", std::nullopt, std::nullopt,
+                    "\"" + default_choice + "\"", std::move(doc), std::move(choices));
 }
 
 ParamSpec string_spec(std::string key, std::string default_text, std::string doc) {
-  return {std::move(key),
-          ParamType::kString,
-          "",
-          std::nullopt,
-          std::nullopt,
-          "\"" + default_text + "\"",
-          std::move(doc),
-          {}};
+  return make_param(std::move(key), ParamType::kString, "", std::nullopt, std::nullopt,
+                    "\"" + default_text + "\"", std::move(doc));
 }
 
 constexpr double kPascalPerKilopascal = 1e3;

@@ -62,58 +62,28 @@ double FocalAdhesionYield::yield_energy(const CopyAttempt& attempt, const CpmSta
   return yield_of(adhesion_[site], stress_ != nullptr ? (*stress_)[site] : 0.0);
 }
 
-namespace {
-
-// "yield.adhesion_field": the dotted key, so that the message names it.
-ParamSpec real_spec(std::string key, std::string unit, std::optional<double> min,
-                    std::optional<double> max, std::string default_toml, std::string doc) {
-  return {std::move(key),
-          ParamType::kReal,
-          std::move(unit),
-          min,
-          max,
-          std::move(default_toml),
-          std::move(doc),
-          {}};
-}
-
-ParamSpec string_spec(std::string key, std::string default_text, std::string doc) {
-  return {std::move(key),
-          ParamType::kString,
-          "",
-          std::nullopt,
-          std::nullopt,
-          "\"" + default_text + "\"",
-          std::move(doc),
-          {}};
-}
-
-}  // namespace
-
 YieldFactory focal_adhesion_yield_factory() {
   std::vector<ParamSpec> params = {
-      real_spec("lambda", "energy", 0.0, std::nullopt, "4", "λ_N, focal adhesion strength"),
-      real_spec("nascent_size", "integrins", 0.0, std::nullopt, "50",
-                "N₀, size of a nascent adhesion (original units of 100; thesis 5000)"),
-      real_spec("half_size", "integrins", 0.0, std::nullopt, "200",
-                "N_h, saturation size of the adhesion strength (units of N₀; thesis 20000)"),
-      real_spec("stress_half", "Pa", 1e-9, std::nullopt, "5000",
-                "σ_h, hydrostatic stress of half the reinforcement"),
-      real_spec("reinforcement", "1", 0.0, 1.0, "1",
-                "p: matrix-stress reinforcement, 0 = model M1, 1 = M2 (eq. 4.13)"),
-      {"denominator",
-       ParamType::kChoice,
-       "",
-       std::nullopt,
-       std::nullopt,
-       "\"original\"",
-       "D = N_h − 2N₀ + N (\"original\", the FA code) or N_h + N (\"thesis\", eq. 4.3)",
-       {"original", "thesis"}},
-      string_spec("adhesion_field", "adhesion_size",
-                  "SiteField<double> of focal-adhesion cluster sizes N per site"),
-      string_spec("stress_field", "hydrostatic_stress",
-                  "SiteField<double> of the hydrostatic stress in Pa (eq. 4.12); read only "
-                  "when reinforcement > 0"),
+      make_param("lambda", ParamType::kReal, "energy", 0.0, std::nullopt, "4",
+                 "λ_N, focal adhesion strength"),
+      make_param("nascent_size", ParamType::kReal, "integrins", 0.0, std::nullopt, "50",
+                 "N₀, size of a nascent adhesion (original units of 100; thesis 5000)"),
+      make_param("half_size", ParamType::kReal, "integrins", 0.0, std::nullopt, "200",
+                 "N_h, saturation size of the adhesion strength (units of N₀; thesis 20000)"),
+      make_param("stress_half", ParamType::kReal, "Pa", 1e-9, std::nullopt, "5000",
+                 "σ_h, hydrostatic stress of half the reinforcement"),
+      make_param("reinforcement", ParamType::kReal, "1", 0.0, 1.0, "1",
+                 "p: matrix-stress reinforcement, 0 = model M1, 1 = M2 (eq. 4.13)"),
+      make_param("denominator", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"original\"",
+                 "D = N_h − 2N₀ + N (\"original\", the FA code) or N_h + N (\"thesis\", eq. 4.3)",
+                 {"original", "thesis"}),
+      make_param("adhesion_field", ParamType::kString, "", std::nullopt, std::nullopt,
+                 "\"adhesion_size\"",
+                 "SiteField<double> of focal-adhesion cluster sizes N per site"),
+      make_param("stress_field", ParamType::kString, "", std::nullopt, std::nullopt,
+                 "\"hydrostatic_stress\"",
+                 "SiteField<double> of the hydrostatic stress in Pa (eq. 4.12); read only "
+                 "when reinforcement > 0"),
   };
   return {{"focal_adhesion",
            "yield λ_N(N−N₀)/D·(1 + p·g/(σ_h+g)) on retracting a cell site into the matrix "

@@ -23,6 +23,7 @@
 namespace cellmatrix {
 namespace {
 
+using testing::ConstantCostTerm;
 using testing::make_random_state;
 using testing::TestLatticeOptions;
 
@@ -361,18 +362,6 @@ TEST(FocalAdhesionYield, ConstructorChecks) {
 }
 
 // ---- Acceptance (eq. 4.1 with the corrected sign): exp(−(ΔH + Y)/T) ----
-
-// The same ΔH for every attempt.
-class ConstantCostTerm final : public EnergyTerm {
- public:
-  explicit ConstantCostTerm(double cost) : cost_(cost) {}
-  std::string_view name() const override { return "constant"; }
-  double delta_energy(const CopyAttempt&, const CpmState&) const override { return cost_; }
-  double total_energy(const CpmState&) const override { return 0.0; }
-
- private:
-  double cost_;
-};
 
 enum class CopyKind { kRetraction, kExtension, kCellCell };
 
