@@ -3,13 +3,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "cellmatrix/analysis/observers.hpp"
-#include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/validate.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
+#include "run_observers.hpp"
 
 namespace cellmatrix::cli {
 namespace {
@@ -35,66 +34,6 @@ toml::table provenance(const Simulation& simulation, const std::string& file) {
   for (const std::string& name : simulation.phase_names()) phases.push_back(name);
   p.insert("phases", std::move(phases));
   return p;
-}
-
-void add_observers(Simulation& simulation, const Scenario& s, const fs::path& out) {
-  const double spacing = s.lattice.real("spacing");
-  const Trigger cells_trigger{std::max<std::int64_t>(s.output.integer("cells_every"), 0)};
-  simulation.add_observer(std::make_unique<CellTableObserver>(out / "cells.csv"), cells_trigger);
-  if (const FocalAdhesionModel* adhesions = simulation.adhesions()) {
-    simulation.add_observer(
-        std::make_unique<AdhesionTableObserver>(out / "adhesions.csv", *adhesions), cells_trigger);
-  }
-  if (const auto every = s.output.integer("frame_every"); every > 0) {
-    FrameStyle style;
-    style.pixels_per_site = static_cast<int>(s.output.integer("pixels_per_site"));
-    style.scale_bar_um = s.output.real("scale_bar_um");
-    StrainOverlay overlay;
-    if (simulation.substrate() != nullptr) {
-      overlay.every = static_cast<int>(s.output.integer("strain_line_every"));
-      if (s.output.boolean("strain_lines")) {
-        overlay.strain = &simulation.fields().get<Principal>("strain");
-      }
-      const std::string background = s.output.text("frame_background");
-      if (background == "principal_strain") {
-        overlay.background = FrameBackground::kPrincipalStrain;
-        overlay.background_strain = &simulation.fields().get<Principal>("strain");
-      } else if (background == "hydrostatic_stress") {
-        overlay.background = FrameBackground::kHydrostaticStress;
-        overlay.background_scalar = &simulation.fields().get<double>("hydrostatic_stress");
-        simulation.substrate()->set_stress_needed(true);
-      } else if (background == "youngs_modulus") {
-        overlay.background = FrameBackground::kYoungsModulus;
-        overlay.background_scalar = &simulation.fields().get<double>("youngs_modulus");
-      }
-      if (const FocalAdhesionModel* adhesions = simulation.adhesions()) {
-        overlay.adhesion_size = &simulation.fields().get<double>("adhesion_size");
-        overlay.adhesion_max = adhesions->params().max_size;
-      }
-      if (s.output.boolean("traction_arrows")) {
-        if (const auto* traction = simulation.phase<TractionPhase>()) {
-          overlay.nodal_force = &traction->nodal_force();
-        }
-      }
-    }
-    simulation.add_observer(
-        std::make_unique<FrameObserver>(out / "frames", style, spacing, overlay), Trigger{every});
-  }
-  if (const auto every = s.output.integer("substrate_vti_every");
-      every > 0 && simulation.substrate() != nullptr) {
-    simulation.substrate()->set_stress_needed(true);
-    simulation.add_observer(
-        std::make_unique<SubstrateVtiObserver>(out / "substrate", spacing, simulation.fields(),
-                                               simulation.substrate()->displacement()),
-        Trigger{every});
-  }
-  if (const auto every = s.output.integer("vti_every"); every > 0) {
-    const SiteField<double>* adhesion_size =
-        simulation.adhesions() ? &simulation.fields().get<double>("adhesion_size") : nullptr;
-    simulation.add_observer(
-        std::make_unique<LatticeVtiObserver>(out / "lattice", spacing, adhesion_size),
-        Trigger{every});
-  }
 }
 
 nlohmann::json summary(const Simulation& simulation, const Scenario& s, double setup_seconds,
