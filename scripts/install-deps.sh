@@ -8,6 +8,8 @@ packages=(
   libsuitesparse-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  python3-matplotlib python3-numpy
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do
