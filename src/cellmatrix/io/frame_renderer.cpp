@@ -141,6 +141,61 @@ void draw_scale_bar(RgbImage& image, const FrameInput& input, const FrameStyle& 
   draw_text(image, margin, label_top, label, kTextColour, scale);
 }
 
+// Straight-line mix of two colours: u = 0 gives a, u = 1 gives b.
+Rgb mix(Rgb a, Rgb b, double u) {
+  auto channel = [u](int x, int y) { return to_channel(x + (y - x) * u); };
+  return {channel(a.r, b.r), channel(a.g, b.g), channel(a.b, b.b)};
+}
+
+// Anchors of the viridis-like map at t = 0, 1/8, ..., 1 (sampled from the published viridis
+// colours); linear interpolation between them keeps it monotonic in lightness.
+constexpr std::array<Rgb, 9> kColourMapAnchors = {{
+    {68, 1, 84},
+    {71, 45, 123},
+    {59, 82, 139},
+    {44, 114, 142},
+    {33, 145, 140},
+    {39, 173, 129},
+    {94, 201, 98},
+    {170, 220, 50},
+    {253, 231, 37},
+}};
+
+// The legend of an underlay at the top right: the map from 0 to max_value as a framed bar,
+// "0" under its left end and the maximum under its right end.
+void draw_colour_bar(RgbImage& image, const ColourBar& bar, const FrameStyle& style, int scale) {
+  const std::string high = fmt::format("{:.3g}", bar.max_value);
+  const int margin = 4 * scale;
+  const int pad = 2 * scale;
+  const int thickness = 4 * scale;
+  const int bar_width = std::max(
+      40 * scale, text_width(high, scale) + text_width("0", scale) + kGlyphAdvance * scale);
+  const int bar_x0 = image.width - margin - bar_width;
+  const int bar_y0 = margin;
+  const int label_top = bar_y0 + thickness + pad;
+  const int box_x0 = bar_x0 - pad;
+  const int box_y0 = bar_y0 - pad;
+  const int box_x1 = image.width - margin + pad;
+  const int box_y1 = label_top + text_height(scale) + pad;
+  // Keep clear of the MCS label at the top left: the bar only goes in the right half.
+  if (!fits(image, box_x0, box_y0, box_x1, box_y1) || box_x0 < image.width / 2) return;
+  if (style.label_background) {
+    image.fill_rect(box_x0, box_y0, box_x1 - box_x0, box_y1 - box_y0, kMediumColour);
+  }
+  for (int i = 0; i < bar_width; ++i) {
+    const double t = bar_width > 1 ? static_cast<double>(i) / (bar_width - 1) : 0.0;
+    image.fill_rect(bar_x0 + i, bar_y0, 1, thickness, field_colour(t, bar.map));
+  }
+  // A frame, so the white end of the grey map stays visible against the box.
+  image.fill_rect(bar_x0 - 1, bar_y0 - 1, bar_width + 2, 1, kTextColour);
+  image.fill_rect(bar_x0 - 1, bar_y0 + thickness, bar_width + 2, 1, kTextColour);
+  image.fill_rect(bar_x0 - 1, bar_y0, 1, thickness, kTextColour);
+  image.fill_rect(bar_x0 + bar_width, bar_y0, 1, thickness, kTextColour);
+  draw_text(image, bar_x0, label_top, "0", kTextColour, scale);
+  draw_text(image, bar_x0 + bar_width - text_width(high, scale), label_top, high, kTextColour,
+            scale);
+}
+
 void draw_mcs_label(RgbImage& image, std::int64_t mcs, const FrameStyle& style, int scale) {
   const std::string label = fmt::format("MCS {}", mcs);
   const int margin = 4 * scale;
@@ -169,6 +224,38 @@ Rgb cell_colour(CellId cell, KindId kind) {
   // Uniform in [-0.15, 0.15] in 256 steps.
   const double t = ((mix_id(cell) & 0xFFu) / 255.0 - 0.5) * 0.3;
   return shade(kind_colour(kind), t);
+}
+
+Rgb field_colour(double t, FieldColourMap map) {
+  if (!(t > 0)) t = 0;  // also NaN
+  t = std::min(t, 1.0);
+  if (map == FieldColourMap::kGrey) {
+    const std::uint8_t v = to_channel(255.0 * (1.0 - t));
+    return {v, v, v};
+  }
+  const double position = t * (kColourMapAnchors.size() - 1);
+  const auto below = std::min(static_cast<std::size_t>(position), kColourMapAnchors.size() - 2);
+  return mix(kColourMapAnchors[below], kColourMapAnchors[below + 1],
+             position - static_cast<double>(below));
+}
+
+double field_scale_max(std::span<const double> values) {
+  double largest = 0;
+  for (const double v : values) {
+    if (std::isfinite(v)) largest = std::max(largest, v);
+  }
+  return largest;
+}
+
+std::vector<Rgb> field_colours(std::span<const double> values, FieldColourMap map,
+                               double scale_max) {
+  if (!(scale_max > 0) || !std::isfinite(scale_max)) scale_max = field_scale_max(values);
+  std::vector<Rgb> colours;
+  colours.reserve(values.size());
+  for (const double v : values) {
+    colours.push_back(field_colour(scale_max > 0 ? v / scale_max : 0.0, map));
+  }
+  return colours;
 }
 
 double auto_scale_bar_um(double lattice_width_um) {
@@ -205,6 +292,13 @@ RgbImage render_frame(const FrameInput& input, const FrameStyle& style,
   if (!input.medium_colour.empty() && input.medium_colour.size() != input.cells.size()) {
     throw std::invalid_argument("render_frame: medium_colour must have one colour per site");
   }
+  if (!input.underlay.empty() && input.underlay.size() != input.cells.size()) {
+    throw std::invalid_argument("render_frame: underlay must have one colour per site");
+  }
+  if (!input.underlay.empty() && !input.medium_colour.empty()) {
+    throw std::invalid_argument("render_frame: underlay and medium_colour are exclusive");
+  }
+  const double opacity = std::clamp(style.cell_opacity, 0.0, 1.0);
   RgbImage image(w * pps, h * pps, kMediumColour);
   auto cell_at = [&](int x, int y) { return input.cells[static_cast<std::size_t>(y) * w + x]; };
 
@@ -224,6 +318,10 @@ RgbImage render_frame(const FrameInput& input, const FrameStyle& style,
       Rgb colour = cell == kOutsideLattice ? kOutsideColour : cell_colour(cell, kind);
       if (cell == kMediumCell && !input.medium_colour.empty()) {
         colour = input.medium_colour[static_cast<std::size_t>(y) * w + x];
+      }
+      if (!input.underlay.empty() && cell != kOutsideLattice) {
+        const Rgb under = input.underlay[static_cast<std::size_t>(y) * w + x];
+        colour = cell == kMediumCell ? under : mix(under, colour, opacity);
       }
       const int px0 = x * pps;
 
@@ -254,6 +352,7 @@ RgbImage render_frame(const FrameInput& input, const FrameStyle& style,
   if (overlay) overlay(image);
   const int scale = style.text_scale > 0 ? style.text_scale : auto_text_scale(image);
   if (style.draw_scale_bar) draw_scale_bar(image, input, style, scale);
+  if (input.colour_bar) draw_colour_bar(image, *input.colour_bar, style, scale);
   if (input.mcs >= 0) draw_mcs_label(image, input.mcs, style, scale);
   return image;
 }

@@ -14,6 +14,14 @@
 // Each cell's colour is lightened or darkened by up to 15 % by a hash of its id, so that
 // neighbouring cells of one kind stay distinguishable; the same id always gets the same shade.
 //
+// Chemical field maps (FrameInput::underlay) lie under everything: medium sites show the map,
+// cell sites blend their colour over it with FrameStyle::cell_opacity and cell boundaries are
+// drawn on top, so the tissue and its outline stay visible over the field (thesis fig. 6.2A).
+//   grey map    t = 0 white (255, 255, 255) → t = 1 black (0, 0, 0): darker = more, as in
+//               the thesis's greyscale figures
+//   colour map  viridis-like: dark purple (68, 1, 84) → blue → teal → green → yellow
+//               (253, 231, 37), nearly uniform in perceived lightness steps, readable in grey
+//
 // Geometry: site (i, j) of the lattice is the square [i, i + 1) × [j, j + 1) in lattice
 // coordinates (its centre is (i + 0.5, j + 0.5)), y up. It is drawn as a block of
 // pixels_per_site² pixels; the image has y down, so lattice row 0 is the bottom block row.
@@ -21,13 +29,24 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "cellmatrix/core/ids.hpp"
 #include "cellmatrix/io/png_writer.hpp"
 
 namespace cellmatrix {
+
+enum class FieldColourMap { kGrey, kColour };
+
+// A legend for an underlay: a bar of the colour map from 0 to `max_value`, labelled at both
+// ends, at the top right of the frame.
+struct ColourBar {
+  FieldColourMap map = FieldColourMap::kGrey;
+  double max_value = 0;
+};
 
 struct FrameInput {
   int width = 0;   // lattice sites along x
@@ -42,6 +61,11 @@ struct FrameInput {
   // Optional colour per site for medium sites (a colour map of a substrate field), in the
   // order of `cells`; empty: kMediumColour.
   std::span<const Rgb> medium_colour = {};
+  // Optional colour per site under the cells (a chemical field map, see field_colours), in
+  // the order of `cells`: medium sites show it, cell sites blend their own colour over it with
+  // FrameStyle::cell_opacity. Exclusive with medium_colour (both: std::invalid_argument).
+  std::span<const Rgb> underlay = {};
+  std::optional<ColourBar> colour_bar = {};  // drawn when set
 };
 
 struct FrameStyle {
@@ -56,6 +80,9 @@ struct FrameStyle {
   // Put the scale bar and the MCS label on a small box of medium colour, so they stay
   // readable over cells (at the cost of hiding the few sites beneath).
   bool label_background = true;
+  // Opacity of cell colours over an underlay (1: cells hide it; 0: only their boundaries
+  // show). 0.45 keeps both the tissue and the field under it readable.
+  double cell_opacity = 0.45;
 };
 
 inline constexpr Rgb kMediumColour{245, 245, 245};
@@ -74,10 +101,24 @@ Rgb cell_colour(CellId cell, KindId kind);
 // 1 pixel per site, a site of a cell (not the medium) next to a different id is drawn darker.
 // Edges on the lattice border get no boundary. Throws std::invalid_argument for a bad size,
 // a `cells` span of the wrong length or an id without a kind.
-// `overlay` (optional) draws on the image after the cells and before the scale bar and labels,
-// so that the labels stay readable (strain lines, traction arrows).
+// `overlay` (optional) draws on the image after the cells and before the scale bar, colour bar
+// and labels, so that the labels stay readable (strain lines, traction arrows).
 RgbImage render_frame(const FrameInput& input, const FrameStyle& style = {},
                       const std::function<void(RgbImage&)>& overlay = {});
+
+// The colour of t ∈ [0, 1] in a field colour map (see the table above); t is clamped, NaN
+// gives the colour of 0.
+Rgb field_colour(double t, FieldColourMap map);
+
+// The largest finite value, 0 if there is none (or none is positive): the top of an
+// automatically scaled field map.
+double field_scale_max(std::span<const double> values);
+
+// One colour per value: field_colour(value / scale_max). scale_max <= 0 (or not finite) takes
+// field_scale_max(values); a field that is zero everywhere maps to the colour of 0. Values above
+// the scale saturate, negative ones map to 0.
+std::vector<Rgb> field_colours(std::span<const double> values, FieldColourMap map,
+                               double scale_max);
 
 // The scale-bar length chosen when FrameStyle::scale_bar_um is 0: the largest 1, 2 or 5 × 10^k
 // not above lattice_width_um / 5 (0 if lattice_width_um is not positive).

@@ -539,6 +539,136 @@ TEST(FrameRendererTest, RejectsBadInput) {
   EXPECT_THROW(render_frame(input, style), std::invalid_argument);
 }
 
+// ---- chemical field maps ----
+
+TEST(FieldColourMapTest, EndsAndMidpoints) {
+  EXPECT_EQ(field_colour(0.0, FieldColourMap::kGrey), (Rgb{255, 255, 255}));
+  EXPECT_EQ(field_colour(1.0, FieldColourMap::kGrey), (Rgb{0, 0, 0}));
+  EXPECT_EQ(field_colour(0.5, FieldColourMap::kGrey), (Rgb{128, 128, 128}));  // 127.5 rounds up
+  EXPECT_EQ(field_colour(0.0, FieldColourMap::kColour), (Rgb{68, 1, 84}));
+  EXPECT_EQ(field_colour(0.5, FieldColourMap::kColour), (Rgb{33, 145, 140}));
+  EXPECT_EQ(field_colour(1.0, FieldColourMap::kColour), (Rgb{253, 231, 37}));
+  // Half-way between the anchors at 0 and 1/8.
+  EXPECT_EQ(field_colour(1.0 / 16, FieldColourMap::kColour), (Rgb{70, 23, 104}));
+  for (const FieldColourMap map : {FieldColourMap::kGrey, FieldColourMap::kColour}) {
+    EXPECT_EQ(field_colour(-3.0, map), field_colour(0.0, map));
+    EXPECT_EQ(field_colour(std::nan(""), map), field_colour(0.0, map));
+    EXPECT_EQ(field_colour(7.0, map), field_colour(1.0, map));
+  }
+}
+
+TEST(FieldColourMapTest, LightnessIsMonotonic) {
+  // Grey gets darker with concentration; the colour map lighter (readable when printed grey).
+  for (int i = 1; i <= 64; ++i) {
+    const double t0 = (i - 1) / 64.0, t1 = i / 64.0;
+    EXPECT_LT(brightness(field_colour(t1, FieldColourMap::kGrey)),
+              brightness(field_colour(t0, FieldColourMap::kGrey)))
+        << t1;
+    EXPECT_GT(brightness(field_colour(t1, FieldColourMap::kColour)),
+              brightness(field_colour(t0, FieldColourMap::kColour)))
+        << t1;
+  }
+}
+
+TEST(FieldColourMapTest, AutoAndFixedScale) {
+  const std::vector<double> values = {
+      0.0, 1.0, 2.0, 4.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()};
+  EXPECT_EQ(field_scale_max(values), 4.0);  // non-finite values are not the maximum
+  const std::vector<Rgb> automatic = field_colours(values, FieldColourMap::kGrey, 0.0);
+  ASSERT_EQ(automatic.size(), values.size());
+  EXPECT_EQ(automatic[0], (Rgb{255, 255, 255}));
+  EXPECT_EQ(automatic[2], (Rgb{128, 128, 128}));
+  EXPECT_EQ(automatic[3], (Rgb{0, 0, 0}));
+  EXPECT_EQ(automatic[4], (Rgb{255, 255, 255}));  // negative: the colour of 0
+  EXPECT_EQ(automatic[5], (Rgb{255, 255, 255}));  // NaN: the colour of 0
+  EXPECT_EQ(automatic[6], (Rgb{0, 0, 0}));        // +inf saturates
+  const std::vector<Rgb> fixed = field_colours(values, FieldColourMap::kGrey, 8.0);
+  EXPECT_EQ(fixed[3], (Rgb{128, 128, 128}));
+  EXPECT_EQ(fixed[1], field_colour(1.0 / 8, FieldColourMap::kGrey));
+  const std::vector<Rgb> saturated = field_colours(values, FieldColourMap::kColour, 2.0);
+  EXPECT_EQ(saturated[2], field_colour(1.0, FieldColourMap::kColour));
+  EXPECT_EQ(saturated[3], field_colour(1.0, FieldColourMap::kColour));
+  // A field that is zero everywhere takes the colour of 0, not a division by zero.
+  const std::vector<double> zeros(5, 0.0);
+  for (const Rgb& c : field_colours(zeros, FieldColourMap::kColour, 0.0)) {
+    EXPECT_EQ(c, field_colour(0.0, FieldColourMap::kColour));
+  }
+}
+
+Rgb blend(Rgb under, Rgb over, double opacity) {
+  auto channel = [&](int u, int o) {
+    return static_cast<std::uint8_t>(std::lround(u + (o - u) * opacity));
+  };
+  return {channel(under.r, over.r), channel(under.g, over.g), channel(under.b, over.b)};
+}
+
+TEST(FrameRendererTest, UnderlayUnderMediumAndThroughCells) {
+  const SmallLattice lattice;
+  std::vector<Rgb> underlay;
+  for (int i = 0; i < lattice.width * lattice.height; ++i) {
+    underlay.push_back(field_colour(i / 11.0, FieldColourMap::kColour));
+  }
+  FrameInput input = lattice.input();
+  input.underlay = underlay;
+  FrameStyle style;
+  style.draw_scale_bar = false;
+  style.cell_opacity = 0.4;
+  const RgbImage image = render_frame(input, style);
+  // Medium sites show the map as it is; site (3, 1) is index 7, (2, 2) index 10.
+  EXPECT_EQ(site_centre(image, 3, 1, 3), underlay[7]);
+  EXPECT_EQ(site_centre(image, 2, 2, 3), underlay[10]);
+  // Cell sites blend their colour over it: site (0, 0) of cell 1, site (2, 1) of cell 2.
+  EXPECT_EQ(site_centre(image, 0, 0, 3), blend(underlay[0], cell_colour(1, 1), 0.4));
+  EXPECT_EQ(site_centre(image, 2, 1, 3), blend(underlay[6], cell_colour(2, 2), 0.4));
+  // Boundaries stay on top.
+  EXPECT_EQ(image.get(3 * 1 + 2, 3 * 2 + 1), kBoundaryColour);
+
+  style.cell_opacity = 1.0;
+  EXPECT_EQ(site_centre(render_frame(input, style), 0, 0, 3), cell_colour(1, 1));
+  style.cell_opacity = 0.0;
+  EXPECT_EQ(site_centre(render_frame(input, style), 0, 0, 3), underlay[0]);
+
+  input.medium_colour = underlay;
+  EXPECT_THROW(render_frame(input, style), std::invalid_argument);
+  input.medium_colour = {};
+  input.underlay = std::span<const Rgb>(underlay).first(5);
+  EXPECT_THROW(render_frame(input, style), std::invalid_argument);
+}
+
+TEST(FrameRendererTest, ColourBarAtTopRight) {
+  const int w = 100, h = 60;
+  const std::vector<CellId> cells(w * h, kMediumCell);
+  const std::vector<KindId> kinds = {0};
+  const std::vector<Rgb> underlay(cells.size(), Rgb{10, 200, 10});
+  FrameInput input;
+  input.width = w;
+  input.height = h;
+  input.cells = cells;
+  input.kind_of_cell = kinds;
+  input.underlay = underlay;
+  input.colour_bar = ColourBar{FieldColourMap::kGrey, 0.25};
+  FrameStyle style;
+  style.draw_scale_bar = false;
+  style.text_scale = 1;
+  const RgbImage image = render_frame(input, style);
+  // 300 px wide: the bar is 40 px, its right end 4 px from the edge, rows 4..7.
+  EXPECT_EQ(image.get(300 - 4 - 40, 5), field_colour(0.0, FieldColourMap::kGrey));
+  EXPECT_EQ(image.get(300 - 4 - 1, 5), field_colour(1.0, FieldColourMap::kGrey));
+  EXPECT_EQ(image.get(300 - 4, 5), kTextColour);  // its frame
+  // The labels "0" and "0.25" sit under the bar on the medium-coloured box; the rest of the
+  // image keeps the underlay.
+  int text_pixels = 0;
+  for (int y = 10; y < 17; ++y)
+    for (int x = 300 - 4 - 40; x < 300 - 4; ++x) text_pixels += image.get(x, y) == kTextColour;
+  EXPECT_GT(text_pixels, 10);
+  EXPECT_EQ(image.get(150, 30), (Rgb{10, 200, 10}));
+  EXPECT_EQ(image.get(300 - 4 - 40 - 5, 5), (Rgb{10, 200, 10}));
+
+  // No colour bar: the corner keeps the underlay.
+  input.colour_bar.reset();
+  EXPECT_EQ(render_frame(input, style).get(300 - 4 - 1, 5), (Rgb{10, 200, 10}));
+}
+
 TEST(FrameRendererTest, SiteToPixelAndDrawLine) {
   const PixelPoint corner = site_to_pixel(0, 0, 10, 3);
   EXPECT_DOUBLE_EQ(corner.x, 0);
