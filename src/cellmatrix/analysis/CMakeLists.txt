@@ -1,2 +1,3 @@
 add_library(cellmatrix_analysis STATIC observers.cpp)
 target_link_libraries(cellmatrix_analysis PUBLIC cellmatrix_cpm cellmatrix_io cellmatrix_adhesions)
+cellmatrix_add_test(observers_test LABEL fast SOURCES observers_test.cpp LIBS cellmatrix_analysis)

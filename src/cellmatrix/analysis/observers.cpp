@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "cellmatrix/io/png_writer.hpp"
@@ -47,8 +48,15 @@ void CellTableObserver::finish() {
 }
 
 FrameObserver::FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
-                             StrainOverlay overlay)
-    : directory_(std::move(directory)), style_(style), spacing_um_(spacing_um), overlay_(overlay) {
+                             StrainOverlay overlay, FieldMap field_map)
+    : directory_(std::move(directory)),
+      style_(style),
+      spacing_um_(spacing_um),
+      overlay_(overlay),
+      field_map_(field_map) {
+  if (field_map_.field != nullptr && overlay_.background != FrameBackground::kNone) {
+    throw std::invalid_argument("frames: a field map and a substrate background are exclusive");
+  }
   std::filesystem::create_directories(directory_);
 }
 
@@ -63,6 +71,14 @@ void FrameObserver::observe(const Observation& observation) {
   if (overlay_.background != FrameBackground::kNone) {
     background = background_colours(lattice);
     input.medium_colour = background;
+  }
+  std::vector<Rgb> underlay;
+  if (field_map_.field != nullptr) {
+    const std::vector<double> values = field_map_.field->snapshot();
+    const double top = field_map_.scale_max > 0 ? field_map_.scale_max : field_scale_max(values);
+    underlay = field_colours(values, field_map_.colour_map, top);
+    input.underlay = underlay;
+    input.colour_bar = ColourBar{field_map_.colour_map, top};
   }
   const RgbImage image = render_frame(input, style_, [&](RgbImage& picture) {
     if (overlay_.strain != nullptr) draw_strain(picture, lattice);
@@ -192,6 +208,37 @@ void LatticeVtiObserver::observe(const Observation& observation) {
 }  // namespace cellmatrix
 
 namespace cellmatrix {
+
+FieldVtiObserver::FieldVtiObserver(std::filesystem::path directory, double spacing_um,
+                                   std::vector<NamedField> fields)
+    : directory_(std::move(directory)), spacing_um_(spacing_um), fields_(std::move(fields)) {
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    const NamedField& f = fields_[i];
+    if (f.field == nullptr || f.name.empty() || f.name == "cell_id") {
+      throw std::invalid_argument("field_vti: bad field '" + f.name + "'");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (fields_[j].name == f.name) {
+        throw std::invalid_argument("field_vti: field '" + f.name + "' given twice");
+      }
+    }
+  }
+  std::filesystem::create_directories(directory_);
+}
+
+void FieldVtiObserver::observe(const Observation& observation) {
+  const Lattice& lattice = observation.state.lattice();
+  const std::vector<CellId> cells = lattice.snapshot();
+  std::vector<std::vector<double>> values;
+  values.reserve(fields_.size());
+  std::vector<VtiField> arrays = {VtiField{"cell_id", std::span<const std::uint32_t>(cells)}};
+  for (const NamedField& f : fields_) {
+    values.push_back(f.field->snapshot());
+    arrays.push_back(VtiField{f.name, std::span<const double>(values.back())});
+  }
+  write_vti_atomically(directory_ / mcs_file_name(observation.mcs, "vti"), lattice.width(),
+                       lattice.height(), spacing_um_, arrays, VtiEncoding::kBase64);
+}
 
 SubstrateVtiObserver::SubstrateVtiObserver(std::filesystem::path directory, double spacing_um,
                                            const FieldRegistry& fields,

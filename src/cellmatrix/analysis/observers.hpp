@@ -3,11 +3,13 @@
 //                      tensor, thesis §2.4.4)
 //   FrameObserver      frames/mcs_NNNNNN.png: cells coloured by kind, boundaries, scale bar
 //   LatticeVtiObserver lattice/mcs_NNNNNN.vti: cell id and kind per site (ParaView)
+//   FieldVtiObserver   fields/mcs_NNNNNN.vti: every chemical field and the cell id per site
 #pragma once
 
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/analysis/observer.hpp"
@@ -55,10 +57,24 @@ struct StrainOverlay {
   double adhesion_max = 1.0;
 };
 
+// A chemical field drawn under the cells of frames (thesis fig. 6.2A: the inhibitor with the
+// tissue on top): every site takes the map's colour of c / scale_max, cells are blended over
+// it semi-transparently with their boundaries on top (FrameStyle::cell_opacity), and a colour
+// bar at the top right gives the scale.
+struct FieldMap {
+  const SiteField<double>* field = nullptr;  // nullptr: none
+  FieldColourMap colour_map = FieldColourMap::kGrey;
+  // Concentration at the dark (grey) or yellow (colour) end. 0: the frame's own maximum; a
+  // fixed value makes the frames of a movie comparable.
+  double scale_max = 0;
+};
+
 class FrameObserver final : public Observer {
  public:
+  // A field map and a substrate background (overlay.background) are exclusive: one map under
+  // the cells (std::invalid_argument otherwise).
   FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
-                StrainOverlay overlay = {});
+                StrainOverlay overlay = {}, FieldMap field_map = {});
   std::string_view name() const override { return "frames"; }
   void observe(const Observation& observation) override;
   void finish() override {}
@@ -73,6 +89,7 @@ class FrameObserver final : public Observer {
   FrameStyle style_;
   double spacing_um_;
   StrainOverlay overlay_;
+  FieldMap field_map_;
 };
 
 class LatticeVtiObserver final : public Observer {
@@ -88,6 +105,30 @@ class LatticeVtiObserver final : public Observer {
   std::filesystem::path directory_;
   double spacing_um_;
   const SiteField<double>* adhesion_size_;
+};
+
+// A chemical field as the VTI writer names it.
+struct NamedField {
+  std::string name;
+  const SiteField<double>* field = nullptr;
+};
+
+// fields/mcs_NNNNNN.vti: per site the cell id ("cell_id", so ParaView can draw the cells over
+// a field) and every given field under its own name (Float64, base64).
+class FieldVtiObserver final : public Observer {
+ public:
+  // Throws std::invalid_argument for a null field or a name that is empty, repeated or
+  // "cell_id".
+  FieldVtiObserver(std::filesystem::path directory, double spacing_um,
+                   std::vector<NamedField> fields);
+  std::string_view name() const override { return "field_vti"; }
+  void observe(const Observation& observation) override;
+  void finish() override {}
+
+ private:
+  std::filesystem::path directory_;
+  double spacing_um_;
+  std::vector<NamedField> fields_;
 };
 
 // substrate/mcs_NNNNNN.vti: per site (= element) strain tensor, principal strains, stress
