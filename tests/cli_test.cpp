@@ -745,6 +745,95 @@ TEST(CliOptions, NegativeMcsIsRejected) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Chemical field outputs: frame_field, field_colour_map, field_scale_max, field_vti_every
+
+// The base scenario with a secreted field 'signal' and line 22 ("frame_every = 0") replaced by
+// `output_lines`.
+std::string field_scenario(const std::string& output_lines) {
+  return base_with(22, output_lines) +
+         "[fields.signal]\n"
+         "secretion = 0.01\n"
+         "decay = 0.005\n"
+         "steps_per_mcs = 2\n";
+}
+
+TEST(CliFieldOutputs, UnknownFrameFieldNamesTheKey) {
+  expect_file_error(field_scenario("frame_field = \"signl\""), 22, "output.frame_field",
+                    {"'signl'", "did you mean 'signal'"});
+  expect_file_error(base_with(22, "frame_field = \"signal\""), 22, "output.frame_field",
+                    {"'signal'", "no [fields.NAME]"});
+}
+
+TEST(CliFieldOutputs, UnknownFrameFieldWithSet) {
+  const fs::path dir = test_dir();
+  write_file(dir / "field.toml", field_scenario("frame_every = 0"));
+  const fs::path out = dir / "out";
+  expect_input_error({"run", (dir / "field.toml").string(), "--set", "output.frame_field=nope",
+                      "--quiet", "--out", out.string()},
+                     dir, "error: --set: ", {"output.frame_field", "'nope'"}, out);
+}
+
+TEST(CliFieldOutputs, BadColourMapAndScale) {
+  expect_file_error(field_scenario("field_colour_map = \"rainbow\""), 22, "output.field_colour_map",
+                    {"rainbow"});
+  expect_file_error(field_scenario("field_scale_max = -1"), 22, "output.field_scale_max",
+                    {"out of range"});
+  expect_file_error(field_scenario("field_vti_every = -5"), 22, "output.field_vti_every",
+                    {"out of range"});
+}
+
+TEST(CliFieldOutputs, FrameFieldAndFrameBackgroundAreExclusive) {
+  expect_file_error(
+      field_scenario("frame_field = \"signal\"\nframe_background = \"youngs_modulus\""), 22,
+      "output.frame_field", {"frame_background"});
+}
+
+TEST(CliFieldOutputs, FramesAndVtiAreWrittenAndChangeNothing) {
+  const fs::path dir = test_dir();
+  const fs::path with_outputs = dir / "with.toml";
+  const fs::path plain_frames = dir / "plain.toml";
+  const fs::path without_outputs = dir / "without.toml";
+  write_file(with_outputs, field_scenario("frame_every = 2\nframe_field = \"signal\"\n"
+                                          "field_colour_map = \"colour\"\nfield_vti_every = 2\n"
+                                          "vti_every = 5"));
+  write_file(plain_frames, field_scenario("frame_every = 2\nvti_every = 5"));
+  write_file(without_outputs, field_scenario("frame_every = 0\nvti_every = 5"));
+  for (const fs::path& file : {with_outputs, plain_frames, without_outputs}) {
+    const std::vector<std::string> args = {"run", file.string(), "--quiet", "--out",
+                                           (dir / file.stem()).string()};
+    const Result r = run_cli(args, dir);
+    ASSERT_EQ(r.status, 0) << describe(args, r);
+  }
+  const fs::path run = dir / "with";
+  for (const char* mcs : {"000000", "000002", "000004", "000005"}) {
+    SCOPED_TRACE(mcs);
+    EXPECT_TRUE(fs::is_regular_file(run / "frames" / ("mcs_" + std::string(mcs) + ".png")));
+    const fs::path vti = run / "fields" / ("mcs_" + std::string(mcs) + ".vti");
+    ASSERT_TRUE(fs::is_regular_file(vti));
+    const std::string doc = read_file(vti);
+    EXPECT_NE(doc.find("type=\"UInt32\" Name=\"cell_id\""), std::string::npos);
+    EXPECT_NE(doc.find("type=\"Float64\" Name=\"signal\""), std::string::npos);
+    EXPECT_NE(doc.find("WholeExtent=\"0 40 0 40 0 0\""), std::string::npos);
+  }
+  EXPECT_FALSE(fs::exists(dir / "plain" / "fields"));
+  const toml::table resolved = toml::parse_file((run / "scenario.toml").string());
+  EXPECT_EQ(resolved["output"]["frame_field"].value_or(std::string()), "signal");
+  EXPECT_EQ(resolved["output"]["field_colour_map"].value_or(std::string()), "colour");
+  EXPECT_EQ(resolved["output"]["field_vti_every"].value_or(std::int64_t{0}), 2);
+  // The field map is drawn: the frames differ from those of the same run without it...
+  EXPECT_NE(read_file(run / "frames" / "mcs_000005.png"),
+            read_file(dir / "plain" / "frames" / "mcs_000005.png"));
+  // ...and observing changes nothing: same cells, same final lattice, bit for bit.
+  for (const char* other : {"plain", "without"}) {
+    SCOPED_TRACE(other);
+    EXPECT_EQ(read_file(run / "cells.csv"), read_file(dir / other / "cells.csv"));
+    EXPECT_EQ(read_file(run / "lattice" / "mcs_000005.vti"),
+              read_file(dir / other / "lattice" / "mcs_000005.vti"));
+  }
+  EXPECT_EQ(leftover_temp_files(run), std::vector<std::string>{});
+}
+
+// ---------------------------------------------------------------------------------------------
 // describe
 
 TEST(CliDescribe, ListsEveryTypeWithUnits) {

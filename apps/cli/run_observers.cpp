@@ -2,6 +2,8 @@
 #include "run_observers.hpp"
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 #include "cellmatrix/analysis/observers.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
@@ -48,8 +50,27 @@ void add_observers(Simulation& simulation, const Scenario& s, const std::filesys
         }
       }
     }
+    // build_simulation has checked that frame_field names a chemical field and that no
+    // substrate background is asked for as well.
+    FieldMap field_map;
+    if (const std::string name = s.output.text("frame_field"); !name.empty()) {
+      field_map.field = &simulation.fields().get<double>(name);
+      field_map.colour_map = s.output.text("field_colour_map") == "colour" ? FieldColourMap::kColour
+                                                                           : FieldColourMap::kGrey;
+      field_map.scale_max = s.output.real("field_scale_max");
+    }
     simulation.add_observer(
-        std::make_unique<FrameObserver>(out / "frames", style, spacing, overlay), Trigger{every});
+        std::make_unique<FrameObserver>(out / "frames", style, spacing, overlay, field_map),
+        Trigger{every});
+  }
+  if (const auto every = s.output.integer("field_vti_every"); every > 0 && !s.fields.empty()) {
+    std::vector<NamedField> fields;
+    for (const NamedObject& f : s.fields) {
+      fields.push_back({f.name, &simulation.fields().get<double>(f.name)});
+    }
+    simulation.add_observer(
+        std::make_unique<FieldVtiObserver>(out / "fields", spacing, std::move(fields)),
+        Trigger{every});
   }
   if (const auto every = s.output.integer("substrate_vti_every");
       every > 0 && simulation.substrate() != nullptr) {

@@ -1,5 +1,5 @@
 // Adds the observers the scenario's [output] section asks for (cells.csv, adhesions.csv,
-// frames, lattice/substrate VTI) to a simulation writing into the run folder `out`.
+// frames, lattice/substrate/field VTI) to a simulation writing into the run folder `out`.
 #pragma once
 
 #include <filesystem>

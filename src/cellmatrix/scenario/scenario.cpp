@@ -101,9 +101,54 @@ const std::map<std::string, ObjectSpec>& sections() {
           "draw the nodal traction forces as arrows in frames",
           {}},
          integer("substrate_vti_every", "MCS", 0, std::nullopt, "0",
-                 "VTK substrate fields interval: strain, stress, E, displacement (0 = none)")}}},
+                 "VTK substrate fields interval: strain, stress, E, displacement (0 = none)"),
+         make_param("frame_field", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
+                    "chemical field ([fields.NAME]) drawn under the cells in frames, cells "
+                    "semi-transparent on top (\"\" = none; not with frame_background)"),
+         choice("field_colour_map", {"grey", "colour"}, "grey",
+                "frame_field map: grey (white = 0 → black = max, as fig. 6.2) or colour "
+                "(viridis-like, purple → yellow)"),
+         real("field_scale_max", "concentration", 0, std::nullopt, "0",
+              "concentration at the top of the frame_field map (0 = each frame's maximum; a "
+              "fixed value makes the frames of a movie comparable)"),
+         integer("field_vti_every", "MCS", 0, std::nullopt, "0",
+                 "VTK chemical fields interval: every [fields.NAME] and cell_id per site "
+                 "(0 = none)")}}},
   };
   return specs;
+}
+
+// The [output] keys that refer to chemical fields, checked where the simulation is built so
+// that a typo fails before the run folder exists.
+void check_output_fields(const Scenario& s) {
+  const std::string frame_field = s.output.text("frame_field");
+  if (!frame_field.empty()) {
+    std::vector<std::string> names;
+    for (const NamedObject& f : s.fields) names.push_back(f.name);
+    if (std::find(names.begin(), names.end(), frame_field) == names.end()) {
+      std::string message = "unknown chemical field '" + frame_field + "' in 'output.frame_field'";
+      if (names.empty()) {
+        message += " (the scenario has no [fields.NAME] table)";
+      } else if (auto near = closest_match(frame_field, names)) {
+        message += " (did you mean '" + *near + "'?)";
+      }
+      throw s.output.error("frame_field", message);
+    }
+    if (s.output.text("frame_background") != "none") {
+      throw s.output.error("frame_field",
+                           "'output.frame_field' and 'output.frame_background' are both set: a "
+                           "frame has one map under the cells");
+    }
+  }
+  if (s.output.integer("field_vti_every") > 0) {
+    for (const NamedObject& f : s.fields) {
+      if (f.name == "cell_id") {
+        throw s.output.error("field_vti_every",
+                             "'output.field_vti_every': a field named 'cell_id' clashes with "
+                             "the cell id array of fields/*.vti");
+      }
+    }
+  }
 }
 
 const ObjectSpec& kind_spec() {
@@ -460,6 +505,7 @@ Simulation build_simulation(const Scenario& s) {
     field_phases.push_back(
         build_field(f.name, f.values, state, s.lattice.real("spacing"), *fields));
   }
+  check_output_fields(s);
   Hamiltonian hamiltonian;
   if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
   for (const NamedObject& e : s.energy) {
