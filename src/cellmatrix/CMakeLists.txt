@@ -14,6 +14,7 @@ add_subdirectory(init)
 add_subdirectory(analysis)
 add_subdirectory(coupling)
 add_subdirectory(scenario)
+add_subdirectory(ensemble)
 
 add_library(cellmatrix INTERFACE)
 add_library(cellmatrix::cellmatrix ALIAS cellmatrix)
