@@ -3,3 +3,6 @@ set_target_properties(cellmatrix_cli PROPERTIES OUTPUT_NAME cellmatrix
                                                 RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(cellmatrix_cli PRIVATE cellmatrix::cellmatrix CLI11::CLI11
                                              nlohmann_json::nlohmann_json)
+# One scenario into one run folder (run_folder.cpp) serves `run` and every run of `sweep`; a
+# sweep uses threads always and MPI ranks when MPI was found (sweep_mpi.cpp).
+target_sources(cellmatrix_cli PRIVATE run_folder.cpp)

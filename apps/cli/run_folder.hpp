@@ -1,0 +1,31 @@
+// One scenario run into a run folder: the sequence shared by `cellmatrix run` and every run of
+// `cellmatrix sweep`:
+//   scenario.toml (resolved, with [provenance]) → observers (run_observers.hpp) → run →
+//   finish (tables renamed from .partial) → summary.json
+// summary.json is written last, so a folder holding a summary.json is complete. Nothing here
+// touches process-wide state, so several runs may go at once on different threads, each into
+// its own folder.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cellmatrix/scenario/scenario.hpp"
+
+namespace cellmatrix::cli {
+
+struct RunFolderOptions {
+  bool quiet = true;  // false: the run header and a progress bar on stderr
+  // Where the setup time of summary.json starts (the caller loads and builds before).
+  std::chrono::steady_clock::time_point setup_start = std::chrono::steady_clock::now();
+};
+
+// Runs the built `simulation` of `scenario` for scenario.mcs() MCS, writing the run folder
+// `out` (created if missing). Returns the summary.json contents. Throws InputError for
+// semantic input problems found while wiring the observers and std::exception for I/O
+// failures.
+nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
+                               const std::filesystem::path& out, const RunFolderOptions& options);
+
+}  // namespace cellmatrix::cli
