@@ -10,3 +10,6 @@ cellmatrix_add_test(solver_agreement_test LABEL fast SOURCES solver_agreement_te
                     LIBS cellmatrix::cellmatrix)
 cellmatrix_add_test(fa_stiffness_test LABEL slow SOURCES fa_stiffness_test.cpp
                     LIBS cellmatrix::cellmatrix)
+cellmatrix_add_test(nodal_cli_test LABEL fast SOURCES nodal_cli_test.cpp
+                    LIBS cellmatrix::cellmatrix nlohmann_json::nlohmann_json)
+add_dependencies(nodal_cli_test cellmatrix_cli)

@@ -1,4 +1,5 @@
-add_executable(cellmatrix_cli main.cpp run_command.cpp run_observers.cpp describe_command.cpp progress.cpp)
+add_executable(cellmatrix_cli main.cpp run_command.cpp run_observers.cpp describe_command.cpp progress.cpp
+                              nodal_command.cpp)
 set_target_properties(cellmatrix_cli PROPERTIES OUTPUT_NAME cellmatrix
                                                 RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(cellmatrix_cli PRIVATE cellmatrix::cellmatrix CLI11::CLI11

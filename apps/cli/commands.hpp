@@ -22,4 +22,10 @@ int run_command(const RunOptions& options);
 int validate_command(const std::string& scenario, const std::vector<std::string>& overrides);
 int describe_command(const std::string& type);
 
+// Nodal scenarios (a [nodal] table, thesis ch. 5; nodal_command.cpp). --seed and --mcs are
+// refused (exit 2): the model is deterministic and runs for nodal.t_end_min.
+bool is_nodal_scenario(const std::string& file);  // false for "" (the built-in default)
+int nodal_run_command(const RunOptions& options);
+int nodal_validate_command(const std::string& scenario, const std::vector<std::string>& overrides);
+
 }  // namespace cellmatrix::cli

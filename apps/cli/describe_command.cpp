@@ -4,6 +4,7 @@
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
+#include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
@@ -52,6 +53,10 @@ int describe_command(const std::string& type) {
   }
   if (type.empty() || type == "substrate") {
     print_object("[substrate]", substrate_spec());
+    found = true;
+  }
+  if (type.empty() || type == "nodal") {
+    print_object("[nodal] (a Nodal/FurinA scenario, ch. 5: no other section)", nodal_spec());
     found = true;
   }
   for (const TractionFactory& f : traction_registry()) {

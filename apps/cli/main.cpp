@@ -43,6 +43,13 @@ int main(int argc, char** argv) {
   if (*seed_option) run.seed = seed;
   if (*mcs_option) run.mcs = mcs;
 
+  // A scenario file with a [nodal] table is the 1D Nodal/FurinA model (ch. 5), not a CPM run.
+  if (run_app->parsed() && cellmatrix::cli::is_nodal_scenario(run.scenario)) {
+    return cellmatrix::cli::nodal_run_command(run);
+  }
+  if (validate_app->parsed() && cellmatrix::cli::is_nodal_scenario(validate_scenario)) {
+    return cellmatrix::cli::nodal_validate_command(validate_scenario, validate_overrides);
+  }
   if (run_app->parsed()) return cellmatrix::cli::run_command(run);
   if (validate_app->parsed()) {
     return cellmatrix::cli::validate_command(validate_scenario, validate_overrides);
