@@ -46,3 +46,9 @@ format-check:
 
 clean:
 	rm -rf $(BUILD) build-asan $(BUILD).configure.log build-asan.configure.log
+
+# Thesis fig. 5.2E: x_signal(t) of the Nodal/FurinA model for F = 0 ... 5e-6 mol/L
+# (scripts/nodal_furin_sweep.sh); writes runs/figure_nodal/x_signal.png.
+.PHONY: figure-nodal
+figure-nodal: build
+	@bash scripts/nodal_furin_sweep.sh $(BUILD) runs/figure_nodal
