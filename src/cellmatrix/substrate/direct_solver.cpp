@@ -6,6 +6,7 @@
 #include <cholmod.h>
 
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -13,6 +14,17 @@
 
 namespace cellmatrix {
 namespace {
+
+// METIS, which computes the ordering inside cholmod_analyze, draws from the C library's rand():
+// one generator per process, reseeded at every call. Two orderings computed at once (runs of a
+// sweep on different threads) interleave their draws and get different permutations — measured:
+// every one of 40 concurrent orderings of a 120 × 120 grid differed from the serial one — hence
+// factors with different round-off and runs that depend on the thread count. One ordering at a
+// time keeps every run bit-identical; it costs nothing, since it happens once per run.
+std::mutex& ordering_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 class DirectSolver final : public LinearSolver {
  public:
@@ -64,7 +76,10 @@ class DirectSolver final : public LinearSolver {
       }
     }
     col_start[k.rows] = static_cast<int>(n);
-    factor_ = cholmod_analyze(a, &common_);
+    {
+      const std::lock_guard<std::mutex> lock(ordering_mutex());
+      factor_ = cholmod_analyze(a, &common_);
+    }
     const bool ok = factor_ != nullptr && cholmod_factorize(a, factor_, &common_) &&
                     common_.status == CHOLMOD_OK;
     cholmod_free_sparse(&a, &common_);
