@@ -113,6 +113,23 @@ void fa_figure2() {
   }
 }
 
+// The fig. 4.5 durotaxis set-up (500×200, gradient 20 Pa/µm, multigrid): ms per MCS once the
+// cell has spread (MCS 300-400), and the 10000-MCS run time this projects (issue 4 target: under
+// 15 minutes). The cell's area stays near its plateau (≈ 800-1000 sites) for the whole run, so
+// the per-MCS cost after spreading is representative.
+void durotaxis() {
+  Simulation simulation =
+      build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch4/durotaxis.toml"));
+  const BlockTiming t = time_blocks(simulation, 300, 20, 5);
+  std::fprintf(stderr, "durotaxis: median of 5 × 20 MCS after 300:");
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::fprintf(stderr, " %s %.2f ms", phase.c_str(), 1e3 * seconds);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("bench: durotaxis_ms_per_mcs %.4g ms\n", 1e3 * t.seconds_per_mcs);
+  std::printf("bench: durotaxis10000_projected_min %.3g min\n", 1e4 * t.seconds_per_mcs / 60);
+}
+
 // One MCS of the chapter 6 branching set-up: 450×450, ≈1000 cells, 15 field steps of 0.2 s and
 // one CPM sweep (timed after the 100 settling MCS, when the field runs).
 void branching450() {
@@ -143,6 +160,7 @@ int main(int argc, char** argv) {
     coupled("coupled_network300_multigrid", 300, "multigrid", 1e-5, 100, 20, 5);
   }
   if (wanted("fa_figure2")) fa_figure2();
+  if (wanted("durotaxis")) durotaxis();
   if (wanted("branching450")) branching450();
   if (wanted("coupled_network1000")) {
     coupled("coupled_network1000", 1000, "multigrid", 1e-5, 20, 5, 3);
