@@ -6,6 +6,7 @@
 
 #include "cellmatrix/core/stream_ids.hpp"
 #include "cellmatrix/fields/reaction_diffusion.hpp"
+#include "cellmatrix/nodal/nodal_model.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 
@@ -135,6 +136,23 @@ void BM_ReactionDiffusion450(benchmark::State& bench_state) {
   for (auto _ : bench_state) rd.advance(0.2, 15, state);
 }
 BENCHMARK(BM_ReactionDiffusion450)->Unit(benchmark::kMillisecond);
+
+// The whole ch. 5 Nodal/FurinA run at scenarios/ch5/nodal.toml's values: 1001 nodes, 1440
+// backward-Euler steps of 15 s to 360 min (table 5.1), Newton on the reduced S_e system,
+// readouts every step, profiles every 30 min. bench/run_benchmarks.sh reports its median as
+// `bench: nodal360_ms`.
+void BM_NodalRun360min(benchmark::State& bench_state) {
+  nodal::NodalParameters params;
+  params.influx_mol_per_m2_s = nodal::kCalibratedInfluxMolPerM2S;
+  int newton_iterations = 0;
+  for (auto _ : bench_state) {
+    const nodal::NodalRun run = nodal::simulate(params, nodal::Production::kMichaelisMenten, 120);
+    newton_iterations = run.max_newton_iterations;
+    benchmark::DoNotOptimize(run.x_signal_um.data());
+  }
+  bench_state.counters["newton_iterations_max"] = newton_iterations;
+}
+BENCHMARK(BM_NodalRun360min)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,4 +5,9 @@
 set -euo pipefail
 build=${1:-build}
 "$build/bench/cellmatrix_micro_bench" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+# The whole ch. 5 Nodal/FurinA run (BM_NodalRun360min): median of 5 repetitions, in ms.
+nodal_ms=$("$build/bench/cellmatrix_micro_bench" --benchmark_filter='^BM_NodalRun360min$' \
+  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_format=csv \
+  2> /dev/null | awk -F, '$1 == "\"BM_NodalRun360min_median\"" { print $3 }')
+printf 'bench: nodal360_ms %.4g ms\n' "$nodal_ms"
 "$build/bench/cellmatrix_scenario_bench"
