@@ -460,7 +460,9 @@ TEST(NodalCli, FailedRunLeavesNoHalfWrittenFiles) {
   const fs::path dir = test_dir();
   const fs::path run = dir / "run";
   // A non-empty folder where profiles.csv should go: its rename fails after the rows are written.
+  // The summary.json of an earlier run into the same folder must not survive the failure.
   fs::create_directories(run / "profiles.csv");
+  write_file(run / "summary.json", "{}\n");
   write_file(run / "profiles.csv" / "keep.txt", "in the way\n");
   const std::vector<std::string> args = {"run", kScenario, "--quiet", "--out", run.string()};
   const Result r = run_cli(args, dir);

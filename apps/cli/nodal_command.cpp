@@ -185,6 +185,9 @@ int nodal_run_command(const RunOptions& options) {
     // The solver throws std::invalid_argument only for inputs the validation already refused.
     const nodal::NodalRun run = nodal::simulate(p, scenario->production, scenario->record_every);
     fs::create_directories(out);
+    // summary.json marks a complete run: a stale one from an earlier run into this folder goes
+    // first, so that a failure below does not leave a folder that looks complete.
+    fs::remove(out / "summary.json");
     toml::table resolved = scenario->resolved();
     resolved.insert("provenance", provenance(options.scenario));
     write_file_atomically(out / "scenario.toml", format_toml(resolved));
