@@ -13,10 +13,11 @@ add_subdirectory(nodal)
 add_subdirectory(init)
 add_subdirectory(analysis)
 add_subdirectory(coupling)
+add_subdirectory(morphometry)
 add_subdirectory(scenario)
 add_subdirectory(ensemble)
 
 add_library(cellmatrix INTERFACE)
 add_library(cellmatrix::cellmatrix ALIAS cellmatrix)
 target_link_libraries(cellmatrix INTERFACE cellmatrix_scenario cellmatrix_coupling cellmatrix_cpm
-                                           cellmatrix_io)
+                                           cellmatrix_io cellmatrix_morphometry)

@@ -1,0 +1,119 @@
+#include "cellmatrix/morphometry/measures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "cellmatrix/adhesions/focal_adhesion_model.hpp"
+#include "cellmatrix/cpm/terms/adhesion_term.hpp"
+#include "cellmatrix/cpm/terms/area_terms.hpp"
+#include "cellmatrix/cpm/testing.hpp"
+#include "cellmatrix/morphometry/adhesion_histogram.hpp"
+#include "cellmatrix/morphometry/compactness.hpp"
+#include "cellmatrix/morphometry/energy_ledger.hpp"
+#include "cellmatrix/morphometry/test_images.hpp"
+
+namespace cellmatrix::morphometry {
+namespace {
+
+TEST(Measures, RegistryNamesAreUniqueAndFound) {
+  std::set<std::string> names;
+  for (const ScalarMeasure& m : scalar_measures()) {
+    EXPECT_TRUE(names.insert(std::string(m.name)).second) << m.name;
+    EXPECT_FALSE(m.unit.empty()) << m.name;
+    EXPECT_FALSE(m.definition.empty()) << m.name;
+    EXPECT_EQ(find_scalar_measure(m.name), &m);
+  }
+  EXPECT_EQ(find_scalar_measure("no_such_measure"), nullptr);
+}
+
+TEST(Measures, EveryMeasureEvaluatesOnAConfiguration) {
+  cellmatrix::testing::TestLatticeOptions o;
+  o.width = o.height = 60;
+  o.cells = 30;
+  o.kinds = 1;
+  const CpmState state = cellmatrix::testing::make_random_state(o, 4);
+  const MeasureContext context{state};
+  for (const ScalarMeasure& m : scalar_measures()) {
+    const double value = m.evaluate(context);
+    if (m.name == "mean_adhesion_size") {
+      EXPECT_TRUE(std::isnan(value));  // no adhesion field in the context
+    } else if (m.name == "aggregate_orientation") {
+      // Undefined exactly when there is no aggregate.
+      EXPECT_EQ(std::isnan(value), find_scalar_measure("aggregate_count")->evaluate(context) == 0);
+    } else {
+      EXPECT_TRUE(std::isfinite(value)) << m.name;
+    }
+  }
+  EXPECT_DOUBLE_EQ(find_scalar_measure("compactness")->evaluate(context),
+                   tissue_compactness(state.lattice()));
+  EXPECT_GT(find_scalar_measure("cell_count")->evaluate(context), 10.0);
+}
+
+TEST(Measures, UndefinedWithoutCells) {
+  const CpmState state = testing::make_state(20, 20);
+  const MeasureContext context{state};
+  EXPECT_TRUE(std::isnan(find_scalar_measure("compactness")->evaluate(context)));
+  EXPECT_TRUE(std::isnan(find_scalar_measure("order_parameter")->evaluate(context)));
+  EXPECT_EQ(find_scalar_measure("cell_count")->evaluate(context), 0.0);
+}
+
+// A 10 × 10 cell with N = 0, 10, 20, … across its columns; bins of 39 units.
+TEST(AdhesionHistogram, CountsCellSitesBySize) {
+  CpmState state = testing::make_state(20, 20);
+  const CellId a = state.add_cell(1);
+  testing::paint_cell(state, a, [](double x, double y) { return x < 10 && y < 10; });
+  FieldRegistry fields;
+  SiteField<double>& size = add_adhesion_fields(fields, LatticeGeometry(state.lattice()));
+  for (int y = 0; y < 10; ++y) {
+    for (int x = 0; x < 10; ++x) size.at(x, y) = 10.0 * x * (x < 9 ? 1.0 : 100.0);
+  }
+  const SizeHistogram h = adhesion_size_histogram(state.lattice(), size);
+  EXPECT_EQ(h.sites, 100);
+  // N = 0, 10, 20, 30 → bin 0; 40, 50, 60, 70 → bin 1; 80 → bin 2; 9000 → the last bin.
+  EXPECT_EQ(h.counts[0], 40);
+  EXPECT_EQ(h.counts[1], 40);
+  EXPECT_EQ(h.counts[2], 10);
+  EXPECT_EQ(h.counts[9], 10);
+  EXPECT_NEAR(h.mean, (10.0 * 36 + 9000.0) / 10.0, 1e-9);
+  HistogramOptions no_empty;
+  no_empty.include_empty = false;
+  EXPECT_EQ(adhesion_size_histogram(state.lattice(), size, no_empty).sites, 90);
+  const MeasureContext context{state, &fields};
+  EXPECT_NEAR(find_scalar_measure("mean_adhesion_size")->evaluate(context), h.mean, 1e-12);
+}
+
+// The accumulated ΔH of the accepted copies equals H(t) − H(0) for terms with an energy.
+TEST(CumulativeEnergy, MatchesTheChangeOfTheTotalEnergy) {
+  cellmatrix::testing::TestLatticeOptions o;
+  o.width = o.height = 40;
+  o.cells = 12;
+  o.kinds = 1;
+  CpmState state = cellmatrix::testing::make_random_state(o, 8);
+  Hamiltonian h;
+  std::vector<double> j{0.0, 2.0, 2.0, 4.0};  // medium–medium, medium–cell, cell–cell
+  h.add_term(std::make_unique<AdhesionTerm>(AdhesionParams{j, Neighbourhood::of_order(2)},
+                                            state.lattice(), state.cells().kind_count()));
+  h.add_term(std::make_unique<CellAreaTerm<RelativeAreaLaw>>(
+      RelativeAreaLaw{std::vector<double>(2, 20.0)}));
+  PlainSampler sampler(state.lattice(), Neighbourhood::of_order(2));
+  const double start = h.total_energy(state);
+  CumulativeEnergy ledger;
+  SweepStatistics totals;
+  ledger.record(0, totals);
+  for (int mcs = 1; mcs <= 20; ++mcs) {
+    RandomStream random(3, 1, static_cast<std::uint64_t>(mcs));
+    totals += sampler.sweep(state, h, 4.0, random);
+    ledger.record(mcs, totals);
+  }
+  const double change = h.total_energy(state) - start;
+  ASSERT_EQ(ledger.series().size(), 21u);
+  EXPECT_EQ(ledger.series()[0].cumulative, 0.0);
+  EXPECT_NEAR(ledger.current(), change, 1e-9 * std::abs(start));
+  EXPECT_NE(change, 0.0);
+}
+
+}  // namespace
+}  // namespace cellmatrix::morphometry
