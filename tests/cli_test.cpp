@@ -476,6 +476,9 @@ TEST(CliScenarios, EveryScenarioRunsThreeMcs) {
   int index = 0;
   for (const fs::path& file : scenario_files()) {
     SCOPED_TRACE(file.string());
+    // A Nodal scenario (ch. 5, a [nodal] table) has no Monte Carlo steps and refuses --mcs;
+    // tests/nodal_cli_test.cpp runs it end to end.
+    if (toml::parse_file(file.string()).contains("nodal")) continue;
     const fs::path run = dir / ("run" + std::to_string(index++) + "_" + file.stem().string());
     const std::vector<std::string> args = {"run",     file.string(), "--mcs",     "3",
                                            "--quiet", "--out",       run.string()};
