@@ -13,3 +13,5 @@ cellmatrix_add_test(fa_stiffness_test LABEL slow SOURCES fa_stiffness_test.cpp
 cellmatrix_add_test(nodal_cli_test LABEL fast SOURCES nodal_cli_test.cpp
                     LIBS cellmatrix::cellmatrix nlohmann_json::nlohmann_json)
 add_dependencies(nodal_cli_test cellmatrix_cli)
+cellmatrix_add_test(branching_compactness_test LABEL slow SOURCES branching_compactness_test.cpp
+                    LIBS cellmatrix::cellmatrix)
