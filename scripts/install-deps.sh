@@ -10,6 +10,7 @@ packages=(
   clang-format
   python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
+  libboost-dev
 )
 missing=()
 for p in "${packages[@]}"; do
