@@ -30,7 +30,7 @@ const std::string kBinary = CELLMATRIX_BINARY_DIR "/cellmatrix";
 const fs::path kScenarioDir = fs::path(CELLMATRIX_SOURCE_DIR) / "scenarios";
 const std::string kCellsHeader =
     "mcs,cell,kind,area_px,perimeter_px,centroid_x_px,centroid_y_px,length_px,eccentricity,"
-    "orientation_deg";
+    "orientation_deg,time_s";
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -525,7 +525,27 @@ TEST(CliScenarios, EveryScenarioRunsThreeMcs) {
     }
 
     ASSERT_TRUE(fs::is_regular_file(run / "cells.csv"));
-    EXPECT_EQ(first_line(read_file(run / "cells.csv")), kCellsHeader);
+    const std::string cells = read_file(run / "cells.csv");
+    EXPECT_EQ(first_line(cells), kCellsHeader);
+    // time_s of the last row (MCS 3): 3·t_FA with focal adhesions, 3·steps·dt with fields,
+    // empty without a physical time scale.
+    double seconds_per_mcs = 0.0;
+    if (const auto* adhesions = resolved["adhesions"].as_table()) {
+      seconds_per_mcs = (*adhesions)["fa_time"].value_or(-1.0);
+    } else if (const auto* fields = resolved["fields"].as_table()) {
+      for (const auto& [name, field] : *fields) {
+        const toml::table& f = *field.as_table();
+        seconds_per_mcs = std::max(
+            seconds_per_mcs, f["time_step"].value_or(-1.0) * f["steps_per_mcs"].value_or(-1.0));
+      }
+    }
+    const std::string last_row = cells.substr(cells.rfind('\n', cells.size() - 2) + 1);
+    const std::string time = last_row.substr(last_row.rfind(',') + 1);
+    if (seconds_per_mcs > 0) {
+      EXPECT_DOUBLE_EQ(std::stod(time), 3 * seconds_per_mcs) << file;
+    } else {
+      EXPECT_EQ(time, "\n") << file;
+    }
 
     const std::int64_t frame_every = resolved["output"]["frame_every"].value_or<std::int64_t>(-1);
     if (frame_every > 0) {

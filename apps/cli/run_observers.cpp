@@ -13,7 +13,8 @@ namespace cellmatrix::cli {
 void add_observers(Simulation& simulation, const Scenario& s, const std::filesystem::path& out) {
   const double spacing = s.lattice.real("spacing");
   const Trigger cells_trigger{std::max<std::int64_t>(s.output.integer("cells_every"), 0)};
-  simulation.add_observer(std::make_unique<CellTableObserver>(out / "cells.csv"), cells_trigger);
+  simulation.add_observer(
+      std::make_unique<CellTableObserver>(out / "cells.csv", seconds_per_mcs(s)), cells_trigger);
   if (const FocalAdhesionModel* adhesions = simulation.adhesions()) {
     simulation.add_observer(
         std::make_unique<AdhesionTableObserver>(out / "adhesions.csv", *adhesions), cells_trigger);

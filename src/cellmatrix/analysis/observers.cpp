@@ -28,17 +28,19 @@ std::string mcs_file_name(std::int64_t mcs, const std::string& extension) {
   return fmt::format("mcs_{:06d}.{}", mcs, extension);
 }
 
-CellTableObserver::CellTableObserver(const std::filesystem::path& path)
-    : writer_(path, split_header(kCellTableHeader)) {}
+CellTableObserver::CellTableObserver(const std::filesystem::path& path, double seconds_per_mcs)
+    : writer_(path, split_header(kCellTableHeader)), seconds_per_mcs_(seconds_per_mcs) {}
 
 void CellTableObserver::observe(const Observation& observation) {
   const CellRegistry& cells = observation.state.cells();
+  const double time_s = static_cast<double>(observation.mcs) * seconds_per_mcs_;
   for (CellId c = 1; c < cells.cell_count(); ++c) {
     const CellMoments& m = cells.moments(c);
     if (m.area == 0) continue;
     const CellShape s = cells.shape(c);
+    const CsvValue time = seconds_per_mcs_ > 0 ? CsvValue(time_s) : CsvValue(std::string_view());
     writer_.row({observation.mcs, c, cells.kinds()[cells.kind(c)].name, m.area, m.perimeter,
-                 s.centroid_x, s.centroid_y, s.length, s.eccentricity, s.orientation_deg});
+                 s.centroid_x, s.centroid_y, s.length, s.eccentricity, s.orientation_deg, time});
   }
   writer_.flush();
 }

@@ -22,17 +22,19 @@ namespace cellmatrix {
 
 inline constexpr const char* kCellTableHeader =
     "mcs,cell,kind,area_px,perimeter_px,centroid_x_px,centroid_y_px,length_px,eccentricity,"
-    "orientation_deg";
+    "orientation_deg,time_s";
 
 class CellTableObserver final : public Observer {
  public:
-  explicit CellTableObserver(const std::filesystem::path& path);
+  // seconds_per_mcs > 0: time_s = MCS·seconds_per_mcs; 0: the time_s column is left empty.
+  explicit CellTableObserver(const std::filesystem::path& path, double seconds_per_mcs = 0.0);
   std::string_view name() const override { return "cells_csv"; }
   void observe(const Observation& observation) override;
   void finish() override;
 
  private:
   CsvWriter writer_;
+  double seconds_per_mcs_;
 };
 
 // Optional substrate overlays of frames (thesis figures):

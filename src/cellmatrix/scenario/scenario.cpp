@@ -48,7 +48,11 @@ const std::map<std::string, ObjectSpec>& sections() {
         {integer("seed", "1", 0, std::nullopt, "1", "random seed (every stream derives from it)"),
          integer("mcs", "MCS", 0, std::nullopt, "1000", "Monte Carlo steps to run"),
          choice("sampler", {"boundary", "plain"}, "boundary",
-                "Metropolis sampler: boundary (fast, same dynamics) or plain (reference)")}}},
+                "Metropolis sampler: boundary (fast, same dynamics) or plain (reference)"),
+         real("seconds_per_mcs", "s", 0, std::nullopt, "0",
+              "physical time of one MCS for the time_s columns; 0 = derived: t_FA with focal "
+              "adhesions (ch. 4: 10 s), else steps_per_mcs·time_step of the fields (ch. 6: 3 s), "
+              "else none (time_s left empty)")}}},
       {"lattice",
        {"lattice",
         "the 2D square lattice",
@@ -445,6 +449,17 @@ toml::table Scenario::resolved() const {
   }
   root.insert("output", output.table());
   return root;
+}
+
+double seconds_per_mcs(const Scenario& scenario) {
+  if (const double given = scenario.simulation.real("seconds_per_mcs"); given > 0) return given;
+  if (scenario.adhesions) return scenario.adhesions->real("fa_time");
+  double field_time = 0.0;
+  for (const NamedObject& f : scenario.fields) {
+    field_time = std::max(field_time, f.values.real("time_step") *
+                                          static_cast<double>(f.values.integer("steps_per_mcs")));
+  }
+  return field_time;
 }
 
 Simulation build_simulation(const Scenario& s) {

@@ -75,6 +75,12 @@ const std::string& default_scenario_text();
 // (an unknown kind name, a neighbourhood longer than a periodic axis) are InputErrors too.
 Simulation build_simulation(const Scenario& scenario);
 
+// Physical time of one MCS in seconds (the time_s column of cells.csv, metrics.csv): the
+// scenario's simulation.seconds_per_mcs if set, else t_FA when it has focal adhesions (ch. 4:
+// 1 MCS = t_FA = 10 s), else the longest steps_per_mcs·time_step of its fields (ch. 6: 3 s),
+// else 0 (no physical time scale; time_s is left empty).
+double seconds_per_mcs(const Scenario& scenario);
+
 // The specs of the fixed sections, for `describe`.
 const ObjectSpec& section_spec(const std::string& section);
 std::vector<std::string> section_names();
