@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cellmatrix/core/random.hpp"
@@ -77,14 +78,20 @@ std::vector<Track> random_walks(int cells, int steps, double jitter, std::uint64
   return tracks;
 }
 
-// Fraction of `replicates` data sets whose interval covers d_true·scale.
-double coverage(const DispersionOptions& options, double jitter, double scale, int replicates) {
-  int covered = 0;
+// The intervals of `replicates` data sets of 40 walks of 100 steps (seeds 1000, 1001, …).
+std::vector<Interval> intervals(const DispersionOptions& options, double jitter, int replicates) {
+  std::vector<Interval> out;
   for (int r = 0; r < replicates; ++r) {
-    const std::vector<Track> tracks = random_walks(40, 100, jitter, 1000 + r);
-    covered += fit_dispersion(tracks, options).interval.contains(0.25 * scale) ? 1 : 0;
+    out.push_back(fit_dispersion(random_walks(40, 100, jitter, 1000 + r), options).interval);
   }
-  return static_cast<double>(covered) / replicates;
+  return out;
+}
+
+// Fraction of the intervals that cover `value`.
+double coverage(const std::vector<Interval>& intervals, double value) {
+  const auto covered = std::count_if(intervals.begin(), intervals.end(),
+                                     [&](const Interval& i) { return i.contains(value); });
+  return static_cast<double>(covered) / static_cast<double>(intervals.size());
 }
 
 DispersionOptions lags_1_to_10() {
@@ -97,33 +104,35 @@ DispersionOptions lags_1_to_10() {
 // 200 replicate data sets of 40 walks (fixed seeds 1000 … 1199). A correct 95 % interval
 // covers the true D = 1/4 in a binomial(200, 0.95) number of them: sd 1.5 %, so coverage
 // below 0.90 (3.2 sd low, p ≈ 1e-3) or above 0.99 (2.6 sd high, p ≈ 5e-3) means a wrong
-// interval. The same intervals cover a value 15 % off in well under half of the replicates
-// (the interval's half-width is ≈ 8 % of D), so the test sees a biased estimator.
+// interval. The same intervals cover a value 15 % off (what a biased estimator would centre
+// on) in well under half of the replicates, so the test has the power to see such a bias.
+// Measured: 0.970 for D, 0.110 for 1.15·D, 0.165 for D/1.15.
 TEST(Dispersion, IntervalAcrossCellsCoversTheTrueD) {
-  const DispersionOptions o = lags_1_to_10();
-  const double c = coverage(o, 0.0, 1.0, 200);
+  const std::vector<Interval> across = intervals(lags_1_to_10(), 0.0, 200);
+  const double c = coverage(across, 0.25);
   EXPECT_GE(c, 0.90);
   EXPECT_LE(c, 0.99);
-  EXPECT_LT(coverage(o, 0.0, 1.15, 200), 0.5);
-  EXPECT_LT(coverage(o, 0.0, 1.0 / 1.15, 200), 0.5);
+  EXPECT_LT(coverage(across, 0.25 * 1.15), 0.5);
+  EXPECT_LT(coverage(across, 0.25 / 1.15), 0.5);
 }
 
 // With position noise the MSD has an intercept: the default line with an intercept still
-// covers D, a line through the origin is biased (its slope absorbs the offset) and does not.
+// covers D, a line through the origin is biased (its slope absorbs the offset: 1 + c·Στ/Στ²
+// = 1.19 times the true one for c = 4/3 over lags 1 … 10) and does not. Measured: 0.95, 0.00.
 TEST(Dispersion, InterceptAbsorbsPositionNoise) {
   DispersionOptions o = lags_1_to_10();
-  const double free = coverage(o, 1.0, 1.0, 100);
-  EXPECT_GE(free, 0.88);  // binomial(100, 0.95): 3 sd low
+  EXPECT_GE(coverage(intervals(o, 1.0, 100), 0.25), 0.88);  // binomial(100, 0.95): 3 sd low
   o.intercept = FitIntercept::kThroughOrigin;
-  EXPECT_LT(coverage(o, 1.0, 1.0, 100), 0.5);
+  EXPECT_LT(coverage(intervals(o, 1.0, 100), 0.25), 0.5);
 }
 
 // The thesis's interval from the residuals of one fit to the pooled MSD ignores that the
-// points of an MSD curve are correlated; it is far too narrow to cover D 95 % of the time.
+// points of an MSD curve are correlated; it is far too narrow to cover D 95 % of the time
+// (measured: 0.11).
 TEST(Dispersion, ResidualIntervalIsTooNarrow) {
   DispersionOptions o = lags_1_to_10();
   o.interval = CiMethod::kFitResiduals;
-  EXPECT_LT(coverage(o, 0.0, 1.0, 200), 0.8);
+  EXPECT_LT(coverage(intervals(o, 0.0, 200), 0.25), 0.8);
   const DispersionFit fit = fit_dispersion(random_walks(40, 100, 0.0, 7), o);
   EXPECT_NEAR(fit.d, 0.25, 0.05);
   EXPECT_EQ(fit.degrees_of_freedom, 8);
