@@ -1,7 +1,7 @@
 #include "cellmatrix/morphometry/motility.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -14,24 +14,37 @@ struct LagSums {
   std::int64_t count = 0;
 };
 
-void add_track(const Track& track, std::int64_t max_lag, std::map<std::int64_t, LagSums>& lags) {
+// Sums per lag, indexed by the lag in MCS (lags never exceed the tracks' time span).
+void add_track(const Track& track, std::int64_t max_lag, std::vector<LagSums>& lags) {
   for (std::size_t i = 0; i < track.size(); ++i) {
     for (std::size_t j = i + 1; j < track.size(); ++j) {
       const std::int64_t lag = track[j].mcs - track[i].mcs;
       if (lag > max_lag) break;
       const double dx = track[j].x - track[i].x;
       const double dy = track[j].y - track[i].y;
-      LagSums& s = lags[lag];
+      LagSums& s = lags[static_cast<std::size_t>(lag)];
       s.sum += dx * dx + dy * dy;
       ++s.count;
     }
   }
 }
 
-std::vector<MsdPoint> to_points(const std::map<std::int64_t, LagSums>& lags) {
+std::int64_t time_span(std::span<const Track> tracks) {
+  std::int64_t span = 0;
+  for (const Track& t : tracks) {
+    if (!t.empty()) span = std::max(span, t.back().mcs - t.front().mcs);
+  }
+  return span;
+}
+
+std::vector<MsdPoint> to_points(const std::vector<LagSums>& lags) {
   std::vector<MsdPoint> out;
-  for (const auto& [lag, s] : lags) {
-    if (lag > 0) out.push_back({lag, s.sum / static_cast<double>(s.count), s.count});
+  for (std::size_t lag = 1; lag < lags.size(); ++lag) {
+    const LagSums& s = lags[lag];
+    if (s.count > 0) {
+      out.push_back(
+          {static_cast<std::int64_t>(lag), s.sum / static_cast<double>(s.count), s.count});
+    }
   }
   return out;
 }
@@ -94,8 +107,9 @@ Track unwrap_track(const Track& track, int period_x, int period_y) {
 
 std::vector<MsdPoint> mean_square_displacement(std::span<const Track> tracks,
                                                std::int64_t max_lag_mcs) {
-  std::map<std::int64_t, LagSums> lags;
-  for (const Track& t : tracks) add_track(t, max_lag_mcs, lags);
+  const std::int64_t max_lag = std::min(max_lag_mcs, time_span(tracks));
+  std::vector<LagSums> lags(static_cast<std::size_t>(std::max<std::int64_t>(max_lag, 0)) + 1);
+  for (const Track& t : tracks) add_track(t, max_lag, lags);
   return to_points(lags);
 }
 
