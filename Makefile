@@ -52,3 +52,15 @@ clean:
 .PHONY: figure-nodal
 figure-nodal: build
 	@bash scripts/nodal_furin_sweep.sh $(BUILD) runs/figure_nodal
+
+# Thesis figures (scripts/figures/reproduce.py, docs/validation.md):
+#   make figure FIG=4.2 [SIZE=quick|full]   one figure: ensemble, CSV, plot, PASS/FAIL
+#   make validate [SIZE=quick|full]         every figure, then writes docs/validation.md
+SIZE ?= quick
+.PHONY: figure validate
+figure: build
+	/usr/bin/python3 scripts/figures/reproduce.py $(FIG) --size $(SIZE) --build $(BUILD)
+
+validate: build
+	/usr/bin/python3 scripts/figures/reproduce.py --all --size $(SIZE) --build $(BUILD) \
+	  --validation docs/validation.md

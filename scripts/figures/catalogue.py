@@ -1,0 +1,243 @@
+"""The thesis figures cellmatrix reproduces: ensemble, measure, plot and expectation each.
+
+Sizes: "full" is the thesis's ensemble (replicates, MCS, parameter values); "quick" a smaller
+one that shows the same trend in minutes (CI runs the figures marked ci=True at quick size).
+Pass criteria compare ensemble means with Welch's z (difference > 2 standard errors) or with
+ratios whose bounds are stated next to each check; they encode the expectation of
+docs/validation.md, never a recorded result.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from figlib import (Context, Figure, Stat, Sweep, Verdict, cell_rows, column, group,
+                    last_sample, plot_errorbars, read_csv, run_single, run_sweep,
+                    scenario_spacing, stat, welch_greater, write_table)
+
+
+def final_mean(run_dir, name: str) -> float:
+    return float(np.nanmean(column(last_sample(cell_rows(run_dir)), name)))
+
+
+def final_area_um2(run_dir) -> float:
+    return final_mean(run_dir, "area_px") * scenario_spacing(run_dir) ** 2
+
+
+def x_speed_um_per_h(run_dir) -> float:
+    """Durotaxis speed: slope of the cell's centroid x (µm) against time (h), least squares."""
+    rows = cell_rows(run_dir)
+    t_h = column(rows, "time_s") / 3600.0
+    x_um = column(rows, "centroid_x_px") * scenario_spacing(run_dir)
+    return float(np.polyfit(t_h, x_um, 1)[0])
+
+
+def per_value_table(ctx: Context, rows, key: str, measures: dict) -> dict[str, dict[str, Stat]]:
+    """Aggregates every measure per value of `key`, writes figure.csv, returns the stats."""
+    stats = {name: group(rows, key, fn) for name, fn in measures.items()}
+    values = list(next(iter(stats.values())).keys())
+    header = [key]
+    for name in measures:
+        header += [f"{name}_mean", f"{name}_sd", f"{name}_n"]
+    table = []
+    for v in values:
+        line = [v]
+        for name in measures:
+            s = stats[name][v]
+            line += [s.mean, s.sd, s.n]
+        table.append(line)
+    write_table(ctx.out / "figure.csv", header, table)
+    return stats
+
+
+def xs(values) -> list[float]:
+    return [float(v) for v in values]
+
+
+# ---- chapter 4 -----------------------------------------------------------------------------
+
+def fig_4_2(ctx: Context) -> Verdict:
+    moduli = ["1000", "5000", "50000", "100000"] if ctx.quick else [
+        "1000", "5000", "10000", "20000", "50000", "100000", "1e11"]
+    sweep = Sweep("scenarios/ch4/m1_spreading.toml", {"substrate.youngs_modulus": moduli},
+                  replicates=2 if ctx.quick else 25, mcs=400 if ctx.quick else 2000)
+    rows = run_sweep(ctx, "sweep", sweep)
+    s = per_value_table(ctx, rows, "substrate.youngs_modulus",
+                        {"area_um2": lambda r: final_area_um2(r["dir"])})["area_um2"]
+    finite = [m for m in moduli if m != "1e11"]
+    plot_errorbars(ctx.out / "plot.png",
+                   {"M1": ([float(m) / 1e3 for m in finite], [s[m] for m in finite])},
+                   "E (kPa)", "cell area (µm²)", "Fig. 4.2B: area vs stiffness (M1)", logx=True)
+    soft, stiff, stiffer = s["1000"], s["50000"], s["100000"]
+    ratio = stiff.mean / soft.mean
+    # The thesis: ≈ 2.5× from 1 to 50 kPa and a plateau from 50 kPa. Accept a clear rise
+    # (Welch z > 2 and ratio ≥ 1.8) and a plateau (100 kPa within ±20 % of 50 kPa).
+    plateau = abs(stiffer.mean / stiff.mean - 1) <= 0.2
+    passed = welch_greater(stiff, soft) and ratio >= 1.8 and plateau
+    return Verdict(passed, f"area 1 kPa {soft.text()} µm², 50 kPa {stiff.text()}, "
+                           f"100 kPa {stiffer.text()}; ratio 50/1 kPa {ratio:.2f}")
+
+
+def fig_4_3(ctx: Context) -> Verdict:
+    moduli = ["1000", "50000", "1e11"] if ctx.quick else [
+        "1000", "5000", "10000", "20000", "50000", "100000", "1e11"]
+    sweep = Sweep("scenarios/ch4/m2_elongation.toml", {"substrate.youngs_modulus": moduli},
+                  replicates=3 if ctx.quick else 25, mcs=1000 if ctx.quick else 2000)
+    rows = run_sweep(ctx, "sweep", sweep)
+    s = per_value_table(ctx, rows, "substrate.youngs_modulus",
+                        {"eccentricity": lambda r: final_mean(r["dir"], "eccentricity")})
+    e = s["eccentricity"]
+    labels = [m for m in moduli]
+    plot_errorbars(ctx.out / "plot.png",
+                   {"M2": (list(range(len(labels))), [e[m] for m in labels])},
+                   "E (index: " + ", ".join(labels) + " Pa)", "eccentricity",
+                   "Fig. 4.3B: eccentricity vs stiffness (M2)")
+    mid = max((m for m in moduli if m not in ("1000", "1e11")), key=lambda m: e[m].mean)
+    passed = welch_greater(e[mid], e["1000"]) and welch_greater(e[mid], e["1e11"])
+    return Verdict(passed, f"eccentricity 1 kPa {e['1000'].text()}, {mid} Pa {e[mid].text()}, "
+                           f"glass {e['1e11'].text()} (biphasic: peak inside)")
+
+
+def fig_4_4(ctx: Context) -> Verdict:
+    velocities = ["10", "1000"] if ctx.quick else ["10", "100", "1000"]
+    moduli = ["5000"] if ctx.quick else ["1000", "5000", "10000", "50000", "100000"]
+    sweep = Sweep("scenarios/ch4/motor_velocity.toml",
+                  {"adhesions.motor_velocity": velocities, "substrate.youngs_modulus": moduli},
+                  replicates=3 if ctx.quick else 25, mcs=600 if ctx.quick else 2000)
+    rows = run_sweep(ctx, "sweep", sweep)
+    at5 = [r for r in rows if r["substrate.youngs_modulus"] == "5000"]
+    area = group(at5, "adhesions.motor_velocity", lambda r: final_area_um2(r["dir"]))
+    ecc = group(at5, "adhesions.motor_velocity", lambda r: final_mean(r["dir"], "eccentricity"))
+    write_table(ctx.out / "figure.csv", ["motor_velocity_nm_s", "area_mean", "area_sd",
+                                         "eccentricity_mean", "eccentricity_sd", "n"],
+                [[v, area[v].mean, area[v].sd, ecc[v].mean, ecc[v].sd, area[v].n]
+                 for v in velocities])
+    plot_errorbars(ctx.out / "plot.png", {"5 kPa": (xs(velocities), [area[v] for v in velocities])},
+                   "motor velocity v₀ (nm/s)", "cell area (µm²)", "Fig. 4.4C: area vs v₀",
+                   logx=True)
+    passed = welch_greater(area["1000"], area["10"])
+    return Verdict(passed, f"on 5 kPa: area v₀=10 {area['10'].text()} µm², v₀=1000 "
+                           f"{area['1000'].text()}; eccentricity {ecc['10'].text()} → "
+                           f"{ecc['1000'].text()}")
+
+
+def fig_4_5(ctx: Context) -> Verdict:
+    slopes = ["5", "20"] if ctx.quick else ["5", "10", "20", "30", "50"]
+    sweep = Sweep("scenarios/ch4/durotaxis.toml", {"substrate.gradient_slope": slopes},
+                  replicates=2 if ctx.quick else 25, mcs=1500 if ctx.quick else 10000)
+    rows = run_sweep(ctx, "sweep", sweep)
+    s = per_value_table(ctx, rows, "substrate.gradient_slope",
+                        {"speed_um_per_h": lambda r: x_speed_um_per_h(r["dir"])})["speed_um_per_h"]
+    plot_errorbars(ctx.out / "plot.png", {"durotaxis": (xs(slopes), [s[v] for v in slopes])},
+                   "gradient slope (Pa/µm)", "speed up the gradient (µm/h)",
+                   "Fig. 4.5B: durotaxis speed vs slope")
+    # "a few µm/h up a 20 Pa/µm gradient" (thesis 4.3 µm/h): mean speed > 0 by 2 standard
+    # errors; steeper is faster: the steepest slope's mean above the shallowest one's.
+    v20 = s["20"]
+    passed = v20.mean > 2 * (v20.sem if v20.n > 1 else math.inf) and \
+        s[slopes[-1]].mean > s[slopes[0]].mean
+    return Verdict(passed, "speed " + ", ".join(f"{v} Pa/µm: {s[v].text()} µm/h" for v in slopes))
+
+
+# ---- chapter 5 -----------------------------------------------------------------------------
+
+def fig_5_3(ctx: Context) -> Verdict:
+    furin = ["0", "0.5e-6", "1e-6", "2e-6", "3e-6", "5e-6"]
+    x180 = []
+    for f in furin:
+        run = run_single(ctx, f"F_{f}", "scenarios/ch5/nodal.toml", [f"nodal.furin={f}"])
+        rows = read_csv(run / "signal.csv")
+        at = [r for r in rows if abs(float(r["time_min"]) - 180.0) < 1e-9][0]
+        x180.append(float(at["x_signal_um"]) if at["x_signal_um"] != "" else 0.0)
+    write_table(ctx.out / "figure.csv", ["furin_mol_per_l", "x_signal_180min_um"],
+                list(zip(furin, x180)))
+    plot_errorbars(ctx.out / "plot.png",
+                   {"180 min": ([float(f) * 1e6 for f in furin], [Stat(x, 0, 1) for x in x180])},
+                   "FurinA F (µmol/L)", "x_signal at 180 min (µm)", "Fig. 5.3: signal range vs F")
+    increments = np.diff(x180[1:])
+    # No FurinA ⇒ no signal; range increases with F; and saturates: the last increment per
+    # unit F is less than half the first.
+    per_f = increments / np.diff([float(f) for f in furin[1:]])
+    passed = x180[0] == 0.0 and bool(np.all(increments > 0)) and per_f[-1] < 0.5 * per_f[0]
+    return Verdict(passed, "x_signal(180 min) = " + ", ".join(
+        f"{x:.0f} µm (F={f})" for f, x in zip(furin, x180)))
+
+
+# ---- chapter 6 -----------------------------------------------------------------------------
+
+BRANCHING_QUICK = ["lattice.width=200", "lattice.height=200", "init.0.count=200"]
+BRANCHING_METRICS = ["output.metrics_every=250", 'output.metrics=["compactness"]',
+                     "output.frame_every=0", "output.field_vti_every=0"]
+
+
+def last_metric(run_dir, name: str) -> float:
+    rows = read_csv(run_dir / "metrics.csv")
+    return float(rows[-1][name])
+
+
+def branching_sweep(ctx: Context, key: str, values: list[str]) -> list[dict]:
+    sets = BRANCHING_METRICS + (BRANCHING_QUICK if ctx.quick else [])
+    sweep = Sweep("scenarios/ch6/branching.toml", {key: values} if key else {},
+                  replicates=3 if ctx.quick else 25, mcs=2000 if ctx.quick else 20000, sets=sets)
+    return run_sweep(ctx, "sweep", sweep)
+
+
+def fig_6_2(ctx: Context) -> Verdict:
+    rows = branching_sweep(ctx, "", [])
+    series = [read_csv(r["dir"] / "metrics.csv") for r in rows]
+    mcs = column(series[0], "mcs")
+    c = np.array([column(s, "compactness") for s in series])
+    stats = [stat(c[:, i]) for i in range(c.shape[1])]
+    write_table(ctx.out / "figure.csv", ["mcs", "compactness_mean", "compactness_sd", "n"],
+                [[int(m), s.mean, s.sd, s.n] for m, s in zip(mcs, stats)])
+    plot_errorbars(ctx.out / "plot.png", {"χ = 250": (list(mcs), stats)}, "MCS", "compactness",
+                   "Fig. 6.2B: compactness over time")
+    start, end = stats[0], stats[-1]
+    passed = welch_greater(start, end)
+    return Verdict(passed, f"compactness MCS 0 {start.text()} → MCS {int(mcs[-1])} {end.text()}")
+
+
+def branching_parameter(ctx: Context, key: str, values: list[str], label: str):
+    rows = branching_sweep(ctx, key, values)
+    s = per_value_table(ctx, rows, key,
+                        {"compactness": lambda r: last_metric(r["dir"], "compactness")})
+    c = s["compactness"]
+    plot_errorbars(ctx.out / "plot.png", {"final": (xs(values), [c[v] for v in values])}, label,
+                   "compactness at the end", f"compactness vs {label}")
+    return c
+
+
+def fig_6_3(ctx: Context) -> Verdict:
+    values = ["5", "50"] if ctx.quick else ["1", "5", "10", "25", "50", "75", "100"]
+    c = branching_parameter(ctx, "cpm.temperature", values, "T")
+    # No branching at low T: the tissue stays compact (higher compactness) at the lowest T.
+    passed = welch_greater(c[values[0]], c["50"])
+    return Verdict(passed, "compactness " + ", ".join(f"T={v}: {c[v].text()}" for v in values))
+
+
+def fig_6_4(ctx: Context) -> Verdict:
+    values = ["0", "250", "2000"] if ctx.quick else ["0", "50", "100", "250", "500", "1000",
+                                                     "2000"]
+    c = branching_parameter(ctx, "energy.inhibition.chi", values, "χ")
+    inner = min((v for v in values[1:-1]), key=lambda v: c[v].mean)
+    # Biphasic in χ: an intermediate χ branches most (lowest compactness) against both ends.
+    passed = welch_greater(c[values[0]], c[inner]) and welch_greater(c[values[-1]], c[inner])
+    return Verdict(passed, "compactness " + ", ".join(f"χ={v}: {c[v].text()}" for v in values))
+
+
+FIGURES = [
+    Figure("4.2", "FA model M1: area vs stiffness",
+           "area rises with E and plateaus (≈2.5× from 1 kPa to 50 kPa)", fig_4_2, ci=True),
+    Figure("4.3", "FA model M2: eccentricity vs stiffness", "eccentricity biphasic in E", fig_4_3),
+    Figure("4.4", "motor velocity", "faster motors spread and elongate on softer substrates",
+           fig_4_4),
+    Figure("4.5", "durotaxis", "cells move up a 20 Pa/µm gradient at a few µm/h; faster with "
+           "steeper slope", fig_4_5),
+    Figure("5.3", "Nodal gradient vs FurinA", "signal range and speed increase with FurinA and "
+           "saturate; no FurinA ⇒ no signal", fig_5_3, ci=True),
+    Figure("6.2", "branching over time", "compactness falls over time", fig_6_2, ci=True),
+    Figure("6.3", "branching vs T", "no branching at low T", fig_6_3),
+    Figure("6.4", "branching vs χ", "biphasic in χ", fig_6_4),
+]

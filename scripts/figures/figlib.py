@@ -1,0 +1,210 @@
+"""Shared machinery of the thesis-figure reproductions (scripts/figures/reproduce.py).
+
+A figure runs one or more ensembles through `cellmatrix sweep` (or `cellmatrix run` for the
+deterministic Nodal model), reduces every run folder to a few numbers, aggregates them per
+parameter value (mean, standard deviation, n), writes the figure's CSV and plot, and checks
+the expectation of docs/validation.md. Nothing here knows a result in advance: every number
+in a verdict comes from the run folders of this invocation.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@dataclass
+class Context:
+    """Where a reproduction runs and how large it is."""
+
+    binary: Path
+    out: Path  # this figure's output folder
+    size: str  # "quick" or "full"
+    jobs: int
+
+    @property
+    def quick(self) -> bool:
+        return self.size == "quick"
+
+
+@dataclass
+class Verdict:
+    passed: bool
+    measured: str  # the measured values with error bars, one line of text
+
+
+@dataclass
+class Figure:
+    key: str  # "4.2"
+    title: str
+    expectation: str  # the row of docs/validation.md
+    reproduce: Callable[[Context], Verdict]
+    ci: bool = False  # part of the quick set run in CI
+
+
+@dataclass
+class Sweep:
+    """One ensemble: the scenario × the Cartesian product of `vary` × replicates."""
+
+    scenario: str
+    vary: dict[str, list[str]]
+    replicates: int
+    mcs: int
+    sets: list[str] = field(default_factory=list)
+
+
+def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
+    """Runs (or resumes) a sweep into ctx.out/name; returns runs.csv rows with a `dir` key."""
+    out = ctx.out / name
+    cmd = [str(ctx.binary), "sweep", str(REPO / sweep.scenario), "--replicates",
+           str(sweep.replicates), "--mcs", str(sweep.mcs), "--jobs", str(ctx.jobs), "--out",
+           str(out), "--quiet"]
+    for key, values in sweep.vary.items():
+        cmd += ["--vary", f"{key}={','.join(values)}"]
+    for s in sweep.sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True)
+    rows = read_csv(out / "runs.csv")
+    for row in rows:
+        row["dir"] = out / "runs" / f"run_{int(row['run']):06d}"
+        if row["status"] != "done":
+            raise RuntimeError(f"{out}: run {row['run']} is {row['status']}")
+    return rows
+
+
+def run_single(ctx: Context, name: str, scenario: str, sets: list[str]) -> Path:
+    out = ctx.out / name
+    cmd = [str(ctx.binary), "run", str(REPO / scenario), "--out", str(out), "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return out
+
+
+def read_csv(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def column(rows: list[dict], name: str) -> np.ndarray:
+    return np.array([float(r[name]) if r[name] != "" else math.nan for r in rows])
+
+
+def cell_rows(run_dir: Path) -> list[dict]:
+    return read_csv(Path(run_dir) / "cells.csv")
+
+
+def last_sample(rows: list[dict]) -> list[dict]:
+    last = max(int(r["mcs"]) for r in rows)
+    return [r for r in rows if int(r["mcs"]) == last]
+
+
+def scenario_spacing(run_dir: Path) -> float:
+    """Lattice spacing (µm) from the run folder's resolved scenario.toml."""
+    import tomllib  # Python 3.11 (Debian 12)
+
+    with open(Path(run_dir) / "scenario.toml", "rb") as f:
+        return float(tomllib.load(f)["lattice"]["spacing"])
+
+
+@dataclass
+class Stat:
+    mean: float
+    sd: float
+    n: int
+
+    @property
+    def sem(self) -> float:
+        return self.sd / math.sqrt(self.n) if self.n > 1 else math.nan
+
+    def text(self, fmt: str = "{:.3g}") -> str:
+        return f"{fmt.format(self.mean)} ± {fmt.format(self.sd)} (n={self.n})"
+
+
+def stat(values) -> Stat:
+    v = np.asarray([x for x in values if not math.isnan(x)], dtype=float)
+    if v.size == 0:
+        return Stat(math.nan, math.nan, 0)
+    return Stat(float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0, int(v.size))
+
+
+def group(rows: list[dict], key: str, value: Callable[[dict], float]) -> dict[str, Stat]:
+    """Per distinct value of runs.csv column `key` (in first-seen order): Stat of value(row)."""
+    out: dict[str, list[float]] = {}
+    for r in rows:
+        out.setdefault(r[key], []).append(value(r))
+    return {k: stat(v) for k, v in out.items()}
+
+
+def welch_greater(a: Stat, b: Stat, z: float = 2.0) -> bool:
+    """a > b by more than z standard errors of the difference (Welch)."""
+    se = math.sqrt((a.sd**2 / max(a.n, 1)) + (b.sd**2 / max(b.n, 1)))
+    return a.mean - b.mean > z * se
+
+
+def write_table(path: Path, header: list[str], rows: list[list]) -> None:
+    tmp = path.with_suffix(path.suffix + ".partial")
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+    os.replace(tmp, path)
+
+
+def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]], xlabel: str,
+                   ylabel: str, title: str, logx: bool = False) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(4.5, 3.4), dpi=120)
+    for label, (xs, stats) in series.items():
+        m = np.array([s.mean for s in stats])
+        sd = np.array([s.sd for s in stats])
+        ax.plot(xs, m, "o-", label=label)
+        ax.fill_between(xs, m - sd, m + sd, alpha=0.25)
+    if logx:
+        ax.set_xscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    if len(series) > 1:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".partial.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
+    result = {
+        "figure": fig.key,
+        "title": fig.title,
+        "expectation": fig.expectation,
+        "measured": verdict.measured,
+        "passed": bool(verdict.passed),
+        "size": ctx.size,
+        "wall_time_s": round(time.time() - started, 1),
+        "plot": str(ctx.out / "plot.png"),
+    }
+    tmp = ctx.out / "result.json.partial"
+    tmp.write_text(json.dumps(result, indent=2) + "\n")
+    os.replace(tmp, ctx.out / "result.json")
+    status = "PASS" if verdict.passed else "FAIL"
+    print(f"fig {fig.key}: {status} — {verdict.measured} ({result['wall_time_s']} s)")
+    sys.stdout.flush()
+    return result
