@@ -56,6 +56,115 @@ def xs(values) -> list[float]:
     return [float(v) for v in values]
 
 
+# ---- chapter 2 -----------------------------------------------------------------------------
+
+def axial_mean_deg(angles_deg) -> tuple[float, float]:
+    """Mean axis (deg, [0, 180)) and resultant length R of axial data (doubled angles)."""
+    a = np.radians(2.0 * np.asarray(angles_deg, dtype=float))
+    c, s = np.mean(np.cos(a)), np.mean(np.sin(a))
+    return float(np.degrees(np.arctan2(s, c)) / 2.0 % 180.0), float(np.hypot(c, s))
+
+
+def axial_difference_deg(a: float, b: float) -> float:
+    d = abs(a - b) % 180.0
+    return min(d, 180.0 - d)
+
+
+def fig_2_1(ctx: Context) -> Verdict:
+    lambdas = ["0", "10", "20"] if ctx.quick else ["0", "2", "5", "10", "15", "20"]
+    reps, mcs = (3, 300) if ctx.quick else (25, 1000)
+    rows = run_sweep(ctx, "sweep_lambda", Sweep("scenarios/ch2/static_strain.toml",
+                                                {"energy.durotaxis.lambda": lambdas}, reps, mcs))
+    length = per_value_table(ctx, rows, "energy.durotaxis.lambda",
+                             {"length_px": lambda r: final_mean(r["dir"], "length_px")})["length_px"]
+    angles = ["0", "45", "90", "135"] if ctx.quick else [str(a) for a in range(0, 180, 15)]
+    rows_b = run_sweep(ctx, "sweep_angle", Sweep("scenarios/ch2/static_strain.toml",
+                                                 {"substrate.stretch_angle_deg": angles}, reps,
+                                                 mcs))
+    # stretch_angle_deg 0 pulls along y: the stretch axis is 90° + angle from +x.
+    worst, lines = 0.0, []
+    for a in angles:
+        runs = [r for r in rows_b if r["substrate.stretch_angle_deg"] == a]
+        mean, resultant = axial_mean_deg([final_mean(r["dir"], "orientation_deg") for r in runs])
+        error = axial_difference_deg(mean, 90.0 + float(a))
+        worst = max(worst, error)
+        lines.append(f"{a}°: cell axis {mean:.0f}° (R={resultant:.2f})")
+    plot_errorbars(ctx.out / "plot.png", {"length": (xs(lambdas), [length[v] for v in lambdas])},
+                   "λ_durotaxis", "cell length (sites)", "Fig. 2.1A: length vs λ_durotaxis")
+    # A: longer cells with stronger guidance (Welch z > 2 between the ends). B: the mean cell
+    # axis follows the stretch axis within 20° at every angle (lattice effects in fig. 2.1B are
+    # within ≈ 10°; 20° leaves room for the small quick ensembles).
+    passed = welch_greater(length[lambdas[-1]], length[lambdas[0]]) and worst <= 20.0
+    return Verdict(passed, f"length λ=0 {length[lambdas[0]].text()}, λ={lambdas[-1]} "
+                           f"{length[lambdas[-1]].text()}; stretch axis → " + "; ".join(lines) +
+                   f" (worst {worst:.0f}°)")
+
+
+def msd_dispersion(run_dir) -> float:
+    """D (sites²/MCS) from MSD = 4Dτ fitted over lags up to a quarter of the track (ch. 2)."""
+    rows = cell_rows(run_dir)
+    cell = [r for r in rows if r["cell"] == "1"]
+    t = column(cell, "mcs")
+    x, y = column(cell, "centroid_x_px"), column(cell, "centroid_y_px")
+    lags = range(1, max(2, len(t) // 4))
+    msd = [np.mean((x[k:] - x[:-k]) ** 2 + (y[k:] - y[:-k]) ** 2) for k in lags]
+    tau = [t[k] - t[0] for k in lags]
+    return float(np.polyfit(tau, msd, 1)[0] / 4.0)
+
+
+def fig_2_3(ctx: Context) -> Verdict:
+    moduli = ["500", "4000", "12000", "32000"] if ctx.quick else [
+        "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
+    sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
+                  replicates=3 if ctx.quick else 25, mcs=300 if ctx.quick else 1000,
+                  sets=["output.cells_every=10"])
+    rows = run_sweep(ctx, "sweep", sweep)
+    s = per_value_table(ctx, rows, "substrate.youngs_modulus", {
+        "area_px": lambda r: final_mean(r["dir"], "area_px"),
+        "length_px": lambda r: final_mean(r["dir"], "length_px"),
+        "eccentricity": lambda r: final_mean(r["dir"], "eccentricity"),
+        "dispersion": lambda r: msd_dispersion(r["dir"])})
+    area, length, ecc = s["area_px"], s["length_px"], s["eccentricity"]
+    kpa = [float(m) / 1e3 for m in moduli]
+    plot_errorbars(ctx.out / "plot.png", {"length (sites)": (kpa, [length[m] for m in moduli]),
+                                          "area/10 (sites)": (kpa, [Stat(area[m].mean / 10,
+                                                                         area[m].sd / 10,
+                                                                         area[m].n)
+                                                                    for m in moduli])},
+                   "E (kPa)", "sites", "Fig. 2.3: single cells vs stiffness", logx=True)
+    peak = max(moduli, key=lambda m: length[m].mean)
+    # Area rises with E; length peaks at intermediate stiffness (8–16 kPa) above both ends;
+    # the softest substrate gives the roundest cells (lowest eccentricity).
+    passed = (welch_greater(area[moduli[-1]], area[moduli[0]]) and
+              8000 <= float(peak) <= 16000 and
+              welch_greater(length[peak], length[moduli[0]]) and
+              welch_greater(length[peak], length[moduli[-1]]) and
+              min(moduli, key=lambda m: ecc[m].mean) == moduli[0])
+    return Verdict(passed, f"area 0.5 kPa {area[moduli[0]].text()}, 32 kPa "
+                           f"{area[moduli[-1]].text()}; length peak at {peak} Pa "
+                           f"{length[peak].text()} (0.5 kPa {length[moduli[0]].text()}, 32 kPa "
+                           f"{length[moduli[-1]].text()}); eccentricity 0.5 kPa "
+                           f"{ecc[moduli[0]].text()}")
+
+
+def fig_2_8(ctx: Context) -> Verdict:
+    moduli = ["500", "12000", "32000"] if ctx.quick else [
+        "500", "1000", "2000", "4000", "8000", "12000", "16000", "32000"]
+    sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
+                  replicates=4 if ctx.quick else 25, mcs=600 if ctx.quick else 2000,
+                  sets=["output.cells_every=5", "output.frame_every=0"])
+    rows = run_sweep(ctx, "sweep", sweep)
+    d = per_value_table(ctx, rows, "substrate.youngs_modulus",
+                        {"dispersion_px2_per_mcs": lambda r: msd_dispersion(r["dir"])})
+    d = d["dispersion_px2_per_mcs"]
+    plot_errorbars(ctx.out / "plot.png", {"D": ([float(m) / 1e3 for m in moduli],
+                                                [d[m] for m in moduli])},
+                   "E (kPa)", "D (sites²/MCS)", "Fig. 2.3E/2.8: dispersion vs stiffness", logx=True)
+    passed = welch_greater(d["12000"], d["500"]) and welch_greater(d["12000"], d["32000"])
+    return Verdict(passed, "D " + ", ".join(f"{m} Pa: {d[m].text()}" for m in moduli) +
+                   " sites²/MCS (biphasic: highest near 12 kPa)")
+
+
 # ---- chapter 4 -----------------------------------------------------------------------------
 
 def fig_4_2(ctx: Context) -> Verdict:
@@ -228,6 +337,12 @@ def fig_6_4(ctx: Context) -> Verdict:
 
 
 FIGURES = [
+    Figure("2.1", "static strain, no traction", "cell length grows with λ_durotaxis; mean "
+           "orientation follows stretch angle 0–180°", fig_2_1),
+    Figure("2.3", "single cell vs stiffness", "area rises with E; length and eccentricity peak "
+           "near 12 kPa; round at 0.5 kPa", fig_2_3),
+    Figure("2.8", "single-cell MSD (fig. 2.3E, 2.8)", "dispersion coefficient biphasic in E, "
+           "highest near 12 kPa", fig_2_8),
     Figure("4.2", "FA model M1: area vs stiffness",
            "area rises with E and plateaus (≈2.5× from 1 kPa to 50 kPa)", fig_4_2, ci=True),
     Figure("4.3", "FA model M2: eccentricity vs stiffness", "eccentricity biphasic in E", fig_4_3),
