@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 
 namespace {
@@ -658,6 +660,51 @@ void FocalAdhesionModel::initialise(const CpmState& state, RandomStream& random)
   params_.reseed = ReseedRule::kThesis;  // every (empty) cell site gets N₀
   reseed(state, random);
   params_.reseed = rule;
+}
+
+void FocalAdhesionModel::save_state(CheckpointWriter& out) const {
+  out.write(std::int32_t{nx_});
+  out.write(std::int32_t{ny_});
+  out.write_array(force_);
+  out.write_array(stall_);
+  out.write_array(carried_);
+  out.write_array(total_);
+  out.write_array(pool_);
+  out.write_array(node_slot_);
+  out.write_array(previous_nodes_);
+  for (const auto* list : {&site_index_, &corner_, &segment_begin_, &node_id_}) {
+    out.write_array(*list);
+  }
+  out.write_array(segment_cell_);
+  for (const auto* list : {&n_, &free_capacity_, &fx_, &fy_, &fsx_, &fsy_, &decay_, &last_fx_,
+                           &last_fy_, &phi_, &trial_, &slope_, &start_decay_, &start_slope_}) {
+    out.write_array(*list);
+  }
+}
+
+void FocalAdhesionModel::load_state(CheckpointReader& in) {
+  const auto nx = in.read<std::int32_t>();
+  const auto ny = in.read<std::int32_t>();
+  if (nx != nx_ || ny != ny_) in.fail("focal adhesions of another lattice size");
+  in.read_array_into(std::span<Vec2>(force_));
+  in.read_array_into(std::span<Vec2>(stall_));
+  in.read_array_into(std::span<Vec2>(carried_));
+  in.read_array(total_);
+  in.read_array(pool_);
+  in.read_array_into(std::span<std::int32_t>(node_slot_));
+  in.read_array(previous_nodes_);
+  for (auto* list : {&site_index_, &corner_, &segment_begin_, &node_id_}) in.read_array(*list);
+  in.read_array(segment_cell_);
+  for (auto* list : {&n_, &free_capacity_, &fx_, &fy_, &fsx_, &fsy_, &decay_, &last_fx_, &last_fy_,
+                     &phi_, &trial_, &slope_, &start_decay_, &start_slope_}) {
+    in.read_array(*list);
+  }
+  const std::size_t nodes = force_.size();
+  if (total_.size() != pool_.size() ||
+      std::any_of(previous_nodes_.begin(), previous_nodes_.end(),
+                  [&](std::int32_t k) { return k < 0 || static_cast<std::size_t>(k) >= nodes; })) {
+    in.fail("inconsistent focal-adhesion tables");
+  }
 }
 
 std::vector<CellAdhesionSummary> FocalAdhesionModel::summarise(const CpmState& state,

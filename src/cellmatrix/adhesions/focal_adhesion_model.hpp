@@ -85,6 +85,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 inline constexpr std::string_view kAdhesionSizeField = "adhesion_size";
 
 // Creates the adhesion fields in `registry`: "adhesion_size" (SiteField<double>, N per site
@@ -196,6 +199,13 @@ class FocalAdhesionModel {
   // Sizes of the compact lists of the last advance_mcs (for tests and benchmarks).
   std::size_t active_sites() const { return site_index_.size(); }
   std::size_t active_nodes() const { return node_id_.size(); }
+
+  // Checkpoints: the node forces, the per-cell totals and pools (kept incrementally by
+  // on_copy_accepted, so a recount could differ in the last bits), the nodes to clear next
+  // MCS and the compact lists of the last MCS. N itself is the "adhesion_size" field, saved
+  // with the other fields. Only the scan scratch is left out (cleared before every use).
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
 
  private:
   void ensure_cell(CellId cell);

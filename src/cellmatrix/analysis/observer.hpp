@@ -10,6 +10,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct Observation {
   const CpmState& state;
   const Hamiltonian& hamiltonian;
@@ -23,6 +26,10 @@ class Observer {
   virtual void observe(const Observation& observation) = 0;
   // Completes the output (e.g. renames cells.csv.partial to cells.csv).
   virtual void finish() = 0;
+  // Checkpoints: what a resumed run needs to continue this observer's output (e.g. the size
+  // of a .partial file to truncate back to). None by default.
+  virtual void save_state(CheckpointWriter&) const {}
+  virtual void load_state(CheckpointReader&) {}
 };
 
 // When an observer fires: at MCS 0, every `every` MCS, and at the last MCS. every = 0: never.

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 
 CellRegistry::CellRegistry(std::vector<CellKind> kinds, int period_x, int period_y)
@@ -68,6 +70,45 @@ void CellRegistry::remove_site(CellId c, int x, int y) {
 
 void CellRegistry::reset_moments() {
   for (CellMoments& m : moments_) m = CellMoments{};
+}
+
+void CellRegistry::save_state(CheckpointWriter& out) const {
+  out.write(static_cast<std::uint32_t>(kinds_.size()));
+  for (const CellKind& k : kinds_) {
+    out.write_string(k.name);
+    out.write(k.target_area);
+  }
+  out.write(std::int32_t{period_x_});
+  out.write(std::int32_t{period_y_});
+  out.write_array(kind_);
+  out.write_array(target_area_);
+  out.write_array(moments_);
+}
+
+void CellRegistry::load_state(CheckpointReader& in) {
+  const auto kinds = in.read<std::uint32_t>();
+  if (kinds != kinds_.size()) {
+    in.fail(std::to_string(kinds) + " cell kinds, this simulation has " +
+            std::to_string(kinds_.size()));
+  }
+  for (const CellKind& k : kinds_) {
+    const std::string name = in.read_string();
+    const auto target_area = in.read<double>();
+    if (name != k.name || target_area != k.target_area) {
+      in.fail("cell kind '" + name + "' (target area " + std::to_string(target_area) +
+              ") where this simulation has '" + k.name + "' (target area " +
+              std::to_string(k.target_area) + ")");
+    }
+  }
+  const auto period_x = in.read<std::int32_t>();
+  const auto period_y = in.read<std::int32_t>();
+  if (period_x != period_x_ || period_y != period_y_) in.fail("other periodic axes");
+  in.read_array(kind_);
+  in.read_array(target_area_);
+  in.read_array(moments_);
+  if (kind_.size() != target_area_.size() || kind_.size() != moments_.size() || kind_.empty()) {
+    in.fail("inconsistent cell tables");
+  }
 }
 
 CellShape CellRegistry::shape(CellId c) const {

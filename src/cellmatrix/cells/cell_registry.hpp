@@ -18,6 +18,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct CellKind {
   std::string name;
   double target_area = 0.0;  // sites; the default A(σ) of new cells of this kind
@@ -71,6 +74,11 @@ class CellRegistry {
   void reset_moments();
 
   CellShape shape(CellId c) const;
+
+  // Checkpoints: per cell kind, target area and the (unwrapped) moments, which a recount
+  // could not reproduce on a periodic lattice. load_state() requires the same kinds.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
 
  private:
   int unwrapped(int coordinate, std::int64_t sum, std::int64_t area, int period) const;

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 namespace {
 
@@ -70,6 +72,18 @@ void CpmState::recount() {
     }
   }
   ++version_;
+}
+
+void CpmState::save_state(CheckpointWriter& out) const {
+  lattice_.save_state(out);
+  cells_.save_state(out);
+  out.write(version_);
+}
+
+void CpmState::load_state(CheckpointReader& in) {
+  lattice_.load_state(in);
+  cells_.load_state(in);
+  version_ = in.read<std::uint64_t>();
 }
 
 std::vector<CellMoments> count_moments(const Lattice& lattice, const CellRegistry& cells,

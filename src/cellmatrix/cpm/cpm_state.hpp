@@ -34,6 +34,11 @@ class CpmState {
   // Recomputes every cell's geometry from the lattice (after bulk edits, and in tests).
   void recount();
 
+  // Checkpoints: lattice, cells and the version counter (samplers compare their own copy of
+  // it, so it is restored rather than bumped).
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
+
  private:
   Lattice lattice_;
   CellRegistry cells_;

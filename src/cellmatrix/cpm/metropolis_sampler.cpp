@@ -3,6 +3,9 @@
 #include <bit>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "cellmatrix/core/checkpoint_archive.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -223,6 +226,32 @@ SweepStatistics BoundarySampler::sweep(CpmState& state, const Hamiltonian& hamil
   }
   stats.attempts += remaining;
   return stats;
+}
+
+void BoundarySampler::save_state(CheckpointWriter& out) const {
+  out.write(synced_version_);
+  out.write(unlike_pairs_);
+  out.write_array(unlike_count_);
+  out.write_array(position_);
+  out.write(static_cast<std::uint64_t>(sites_with_.size()));
+  for (const std::vector<SiteIndex>& list : sites_with_) out.write_array(list);
+}
+
+void BoundarySampler::load_state(CheckpointReader& in) {
+  synced_version_ = in.read<std::uint64_t>();
+  unlike_pairs_ = in.read<std::int64_t>();
+  in.read_array(unlike_count_);
+  in.read_array(position_);
+  const auto lists = in.read<std::uint64_t>();
+  // Never synced (a checkpoint before the first sweep): the lists are empty and rebuilt.
+  const bool synced = !unlike_count_.empty();
+  if (synced && lists != offsets_.size() + 1) {
+    in.fail("boundary sampler lists for " + std::to_string(lists) +
+            " unlike counts, this copy neighbourhood has " + std::to_string(offsets_.size() + 1));
+  }
+  sites_with_.assign(static_cast<std::size_t>(lists), {});
+  for (std::vector<SiteIndex>& list : sites_with_) in.read_array(list);
+  if (unlike_count_.size() != position_.size()) in.fail("inconsistent boundary sampler tables");
 }
 
 std::unique_ptr<MetropolisSampler> make_sampler(SamplerKind kind, const Lattice& lattice,

@@ -31,6 +31,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct SweepStatistics {
   std::uint64_t attempts = 0;   // all attempts, including those rejected early
   std::uint64_t evaluated = 0;  // attempts between different cells
@@ -48,6 +51,9 @@ class MetropolisSampler {
   // One MCS at temperature T.
   virtual SweepStatistics sweep(CpmState& state, const Hamiltonian& hamiltonian, double temperature,
                                 RandomStream& random) = 0;
+  // Checkpoints: whatever the sampler keeps from one MCS to the next (none by default).
+  virtual void save_state(CheckpointWriter&) const {}
+  virtual void load_state(CheckpointReader&) {}
 };
 
 class PlainSampler final : public MetropolisSampler {
@@ -72,6 +78,12 @@ class BoundarySampler final : public MetropolisSampler {
   // Number of unlike ordered (target, source) pairs; exposed for tests.
   std::int64_t unlike_pairs() const { return unlike_pairs_; }
   std::size_t boundary_size() const;
+
+  // The site lists are kept by swap-removal, so their order depends on the history and
+  // decides which site a random number picks: a continuation is bit-identical only if they
+  // are restored as they were, not rebuilt.
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
  private:
   void rebuild(const CpmState& state);

@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 namespace {
 
@@ -332,6 +334,22 @@ void ReactionDiffusion::advance(double dt, int steps, const CpmState& state) {
   }
   // An odd number of steps leaves the result in the scratch buffer.
   if (current != &field_[0]) std::copy(scratch_.begin(), scratch_.end(), &field_[0]);
+}
+
+void ReactionDiffusion::save_state(CheckpointWriter& out) const {
+  out.write(ledger_);
+  out.write(last_cg_iterations_);
+  for (const auto* buffer : {&scratch_, &cg_b_, &cg_r_, &cg_z_, &cg_p_, &cg_q_}) {
+    out.write_array(*buffer);
+  }
+}
+
+void ReactionDiffusion::load_state(CheckpointReader& in) {
+  ledger_ = in.read<MassLedger>();
+  last_cg_iterations_ = in.read<int>();
+  for (auto* buffer : {&scratch_, &cg_b_, &cg_r_, &cg_z_, &cg_p_, &cg_q_}) {
+    in.read_array_into(std::span<double>(*buffer));
+  }
 }
 
 double ReactionDiffusion::total() const {

@@ -36,6 +36,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 enum class DecayRegion { kMedium, kCells, kEverywhere };
 enum class WallBoundary { kSink, kNoFlux };
 enum class UnstablePolicy { kError, kSubstep };
@@ -89,6 +92,13 @@ class ReactionDiffusion {
   int last_cg_iterations() const { return last_cg_iterations_; }
   const ReactionDiffusionParams& params() const { return params_; }
   const SiteField<double>& field() const { return field_; }
+
+  // Checkpoints: the ledger, the CG iteration count and the work buffers (an odd number of
+  // forward-Euler steps copies the scratch buffer's halo into the field). The concentration
+  // itself is the field, saved with the other fields; the source and rate caches are a pure
+  // function of the configuration and are rebuilt at the next advance().
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
 
  private:
   void rebuild_rates(const CpmState& state);

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 namespace {
 
@@ -78,6 +80,32 @@ std::vector<SiteIndex> Lattice::padded_offsets(const Neighbourhood& stencil) con
   offsets.reserve(stencil.offsets().size());
   for (const Offset& o : stencil.offsets()) offsets.push_back(padded_offset(o));
   return offsets;
+}
+
+void Lattice::save_state(CheckpointWriter& out) const {
+  out.write(std::int32_t{width_});
+  out.write(std::int32_t{height_});
+  out.write(std::int32_t{halo_});
+  out.write(static_cast<std::int32_t>(boundary_x_));
+  out.write(static_cast<std::int32_t>(boundary_y_));
+  out.write_array(cells_);
+}
+
+void Lattice::load_state(CheckpointReader& in) {
+  const auto width = in.read<std::int32_t>();
+  const auto height = in.read<std::int32_t>();
+  const auto halo = in.read<std::int32_t>();
+  const auto boundary_x = in.read<std::int32_t>();
+  const auto boundary_y = in.read<std::int32_t>();
+  if (width != width_ || height != height_ || halo != halo_ ||
+      boundary_x != static_cast<std::int32_t>(boundary_x_) ||
+      boundary_y != static_cast<std::int32_t>(boundary_y_)) {
+    in.fail("the lattice is " + std::to_string(width) + " x " + std::to_string(height) + " (halo " +
+            std::to_string(halo) + ", boundaries " + std::to_string(boundary_x) + "/" +
+            std::to_string(boundary_y) + "), this simulation's " + std::to_string(width_) + " x " +
+            std::to_string(height_) + " (halo " + std::to_string(halo_) + ")");
+  }
+  in.read_array_into(std::span<CellId>(cells_));
 }
 
 std::vector<CellId> Lattice::snapshot() const {

@@ -16,6 +16,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 enum class Boundary { kWall, kPeriodic };
 
 class Lattice {
@@ -53,6 +56,11 @@ class Lattice {
 
   // Row-major copy of the real sites (x + y·width), for output and tests.
   std::vector<CellId> snapshot() const;
+
+  // Checkpoints: the cell id of every padded site (halo images included). load_state()
+  // requires a lattice of the same extents, halo and boundaries.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
 
  private:
   void build_real_site_map();

@@ -7,10 +7,13 @@
 // name with stable addresses (terms keep references to the fields they read).
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <typeinfo>
 #include <vector>
 
@@ -37,20 +40,32 @@ class FieldBase {
  public:
   virtual ~FieldBase() = default;
   virtual const std::type_info& value_type() const = 0;
+  // The values as raw bytes (padded storage, halo included), for checkpoints: a field of any
+  // element type is saved and restored without knowing the type.
+  virtual std::size_t value_size() const = 0;
+  virtual std::span<const std::byte> raw_bytes() const = 0;
+  virtual std::span<std::byte> raw_bytes() = 0;
 };
 
 template <class T>
 class SiteField final : public FieldBase {
+  static_assert(std::is_trivially_copyable_v<T>, "field values are saved as raw bytes");
+
  public:
   SiteField(const LatticeGeometry& geometry, T initial)
       : geometry_(geometry), values_(geometry.padded_size(), initial) {}
   const std::type_info& value_type() const override { return typeid(T); }
+  std::size_t value_size() const override { return sizeof(T); }
+  std::span<const std::byte> raw_bytes() const override { return std::as_bytes(values()); }
+  std::span<std::byte> raw_bytes() override { return std::as_writable_bytes(values()); }
 
   T& operator[](SiteIndex i) { return values_[static_cast<std::size_t>(i)]; }
   const T& operator[](SiteIndex i) const { return values_[static_cast<std::size_t>(i)]; }
   T& at(int x, int y) { return (*this)[geometry_.index(x, y)]; }
   const T& at(int x, int y) const { return (*this)[geometry_.index(x, y)]; }
   const LatticeGeometry& geometry() const { return geometry_; }
+  std::span<const T> values() const { return values_; }
+  std::span<T> values() { return values_; }
 
   // Row-major copy of the real sites (x + y·width), for output.
   std::vector<T> snapshot() const {
@@ -85,6 +100,8 @@ class FieldRegistry {
     return *typed;
   }
   bool has(const std::string& name) const { return fields_.count(name) > 0; }
+  // Every field by name, in name order (for checkpoints).
+  const std::map<std::string, std::unique_ptr<FieldBase>>& entries() const { return fields_; }
 
  private:
   std::map<std::string, std::unique_ptr<FieldBase>> fields_;

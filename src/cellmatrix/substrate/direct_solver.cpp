@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 
 namespace cellmatrix {
@@ -109,6 +110,16 @@ class DirectSolver final : public LinearSolver {
     }
     report.relative_residual = residual_;
     return report;
+  }
+
+  // The residual measured at the first solve is reported for every later one.
+  void save_state(CheckpointWriter& out) const override {
+    out.write(static_cast<std::uint8_t>(residual_known_));
+    out.write(residual_);
+  }
+  void load_state(CheckpointReader& in) override {
+    residual_known_ = in.read<std::uint8_t>() != 0;
+    residual_ = in.read<double>();
   }
 
  private:

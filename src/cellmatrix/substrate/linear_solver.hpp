@@ -17,6 +17,9 @@
 
 namespace cellmatrix {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct SolveReport {
   int iterations = 0;              // 0 for a direct solve
   double relative_residual = 0.0;  // ‖f − K u‖₂ / ‖f‖₂ over the free DOFs
@@ -31,6 +34,11 @@ class LinearSolver {
   virtual void setup(const ElasticProblem& problem) = 0;
   // On entry `displacement` holds the warm start (iterative solvers), on exit the solution.
   virtual SolveReport solve(std::span<const double> load, std::span<double> displacement) = 0;
+  // Checkpoints: what a solver keeps from one solve to the next beyond the factorisation and
+  // work buffers that setup() rebuilds (none by default: the iterative solvers' warm start is
+  // the displacement, which the Substrate saves).
+  virtual void save_state(CheckpointWriter&) const {}
+  virtual void load_state(CheckpointReader&) {}
 };
 
 struct IterativeSolverParams {

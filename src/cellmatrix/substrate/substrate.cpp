@@ -4,6 +4,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 
 SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeometry& geometry) {
@@ -55,6 +57,42 @@ const SolveReport& Substrate::solve() {
   max_residual_ = std::max(max_residual_, last_report_.relative_residual);
   ++solves_;
   return last_report_;
+}
+
+void Substrate::save_state(CheckpointWriter& out) const {
+  out.write_string(solver_->name());
+  out.write_array(boundary_load_);
+  out.write_array(cell_load_);
+  out.write_array(total_load_);
+  out.write_array(displacement_);
+  out.write(last_report_);
+  out.write(total_iterations_);
+  out.write(total_seconds_);
+  out.write(max_residual_);
+  out.write(solves_);
+  out.write(static_cast<std::uint8_t>(stress_needed_));
+  out.write(uniform_stress_modulus_);
+  solver_->save_state(out);
+}
+
+void Substrate::load_state(CheckpointReader& in) {
+  const std::string solver = in.read_string();
+  if (solver != solver_->name()) {
+    in.fail("the substrate solver is '" + solver + "', this simulation's '" +
+            std::string(solver_->name()) + "'");
+  }
+  in.read_array_into(std::span<double>(boundary_load_));
+  in.read_array_into(std::span<double>(cell_load_));
+  in.read_array_into(std::span<double>(total_load_));
+  in.read_array_into(std::span<double>(displacement_));
+  last_report_ = in.read<SolveReport>();
+  total_iterations_ = in.read<int>();
+  total_seconds_ = in.read<double>();
+  max_residual_ = in.read<double>();
+  solves_ = in.read<int>();
+  stress_needed_ = in.read<std::uint8_t>() != 0;
+  uniform_stress_modulus_ = in.read<double>();
+  solver_->load_state(in);
 }
 
 void Substrate::update_fields() {

@@ -66,6 +66,12 @@ class Substrate {
   int solves() const { return solves_; }
   double setup_seconds() const { return setup_seconds_; }  // assembly + factorisation
 
+  // Checkpoints: loads, the displacement (the iterative solvers' warm start), the counters
+  // and the solver's own state. The factorisation is not saved: a restored substrate sets its
+  // solver up again at the next solve.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
+
  private:
   ElasticProblem problem_;
   std::unique_ptr<LinearSolver> solver_;
