@@ -1,5 +1,6 @@
 #include "cellmatrix/coupling/adhesion_phases.hpp"
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/stream_ids.hpp"
 
 namespace cellmatrix {
@@ -24,6 +25,14 @@ void StallForcePhase::apply(SimulationContext& context) {
       f = factor * f;
     }
   }
+}
+
+void StallForcePhase::save_state(CheckpointWriter& out) const {
+  out.write_array(stall_force_);
+}
+
+void StallForcePhase::load_state(CheckpointReader& in) {
+  in.read_array_into(std::span<Vec2>(stall_force_));
 }
 
 void AdhesionGrowthPhase::apply(SimulationContext& context) {

@@ -44,6 +44,9 @@ class StallForcePhase final : public Operation {
       : model_(std::move(model)), stall_force_(stall_force), reinforcement_(reinforcement) {}
   std::string_view name() const override { return "stall_forces"; }
   void apply(SimulationContext& context) override;
+  // The stall-force buffer (shared with the growth phase) is saved here.
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
  private:
   std::unique_ptr<TractionModel> model_;

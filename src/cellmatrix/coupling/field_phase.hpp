@@ -25,6 +25,8 @@ class FieldPhase final : public Operation {
     if (context.mcs >= start_mcs_) field_->advance(time_step_s_, steps_per_mcs_, context.state);
   }
   const ReactionDiffusion& field() const { return *field_; }
+  void save_state(CheckpointWriter& out) const override { field_->save_state(out); }
+  void load_state(CheckpointReader& in) override { field_->load_state(in); }
 
  private:
   std::string name_;

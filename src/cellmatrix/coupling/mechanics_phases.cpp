@@ -1,5 +1,7 @@
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 
 TractionPhase::TractionPhase(std::unique_ptr<TractionModel> model, Substrate& substrate)
@@ -14,6 +16,14 @@ void TractionPhase::apply(SimulationContext& context) {
     load[2 * node] = force_[node].x;
     load[2 * node + 1] = force_[node].y;
   }
+}
+
+void TractionPhase::save_state(CheckpointWriter& out) const {
+  out.write_array(force_);
+}
+
+void TractionPhase::load_state(CheckpointReader& in) {
+  in.read_array_into(std::span<Vec2>(force_));
 }
 
 }  // namespace cellmatrix

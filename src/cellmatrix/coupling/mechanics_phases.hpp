@@ -22,6 +22,9 @@ class TractionPhase final : public Operation {
   void apply(SimulationContext& context) override;
   const TractionModel& model() const { return *model_; }
   const std::vector<Vec2>& nodal_force() const { return force_; }
+  // The traction models keep only memoised scratch; the last nodal forces are saved.
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
  private:
   std::unique_ptr<TractionModel> model_;

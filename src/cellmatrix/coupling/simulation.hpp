@@ -3,10 +3,29 @@
 // Each phase is an Operation (issue 2 has one, the CPM sweep; the substrate issue adds
 // traction → solve → strain before it, thesis §2.4.3). The phase list is printed at start and
 // written to the run folder, and each phase's wall time is accumulated for summary.json.
+//
+// Checkpoints (ARCHITECTURE.md, "Checkpoints"). write_checkpoint() saves, atomically (temp
+// file + rename), every piece of state that persists from one MCS to the next: the lattice,
+// the cells (with their unwrapped moments), every field, the phases' state (sampler site
+// lists, sweep totals, traction buffers, reaction–diffusion ledgers), the substrate (loads,
+// displacement = warm start, counters), the focal adhesions, the observers' own state, the
+// MCS count and the observation bookkeeping. Random numbers are keyed by (seed, stream, MCS)
+// and no stream is kept across MCS, so the MCS is the whole RNG state. A resumed run is
+// bit-identical to an uninterrupted one. To resume, the caller must:
+//   1. build a Simulation from the same scenario (the run folder's scenario.toml with the
+//      same overrides, through build_simulation) and add the same observers in the same order;
+//   2. call set_scenario_hash() with the value the writer had (e.g. content_hash() of the
+//      resolved scenario text);
+//   3. read_checkpoint(path), then continue with run(total_mcs − mcs()), calling finish() at
+//      the end as usual.
+// Write checkpoints between MCS from run()'s on_step callback (after the observers of that
+// MCS): ending a run(n) at MCS n fires every observer at n, as the run's last MCS, which an
+// uninterrupted longer run would not do.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -15,6 +34,7 @@
 
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/analysis/observer.hpp"
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/cpm/metropolis_sampler.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
 #include "cellmatrix/substrate/substrate.hpp"
@@ -35,6 +55,10 @@ class Operation {
   virtual ~Operation() = default;
   virtual std::string_view name() const = 0;
   virtual void apply(SimulationContext& context) = 0;
+  // Checkpoints: state the phase keeps from one MCS to the next (none by default). State of
+  // components the Simulation owns (substrate, focal adhesions, fields) is saved by it.
+  virtual void save_state(CheckpointWriter&) const {}
+  virtual void load_state(CheckpointReader&) {}
 };
 
 // One Metropolis MCS with the kMetropolis random stream of this MCS.
@@ -45,6 +69,10 @@ class CpmSweep final : public Operation {
   void apply(SimulationContext& context) override;
   const SweepStatistics& totals() const { return totals_; }
   double temperature() const { return temperature_; }
+  const MetropolisSampler& sampler() const { return *sampler_; }
+  // The totals and the sampler's state.
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
  private:
   std::unique_ptr<MetropolisSampler> sampler_;
@@ -71,6 +99,21 @@ class Simulation {
   void run(std::int64_t mcs, const std::function<void(std::int64_t done)>& on_step = {});
   void step();
   void finish();  // completes every observer's output
+
+  // Checkpoints (see the top of this file). write_checkpoint throws std::runtime_error naming
+  // the path if it cannot be written (an existing file is then left untouched).
+  void write_checkpoint(const std::filesystem::path& path) const;
+  // Restores the state saved by write_checkpoint into this simulation, built from the same
+  // scenario. A checkpoint of another format version, cellmatrix version, build (git hash,
+  // unless kAnyBuild), scenario hash, seed, lattice, phase or observer list, or a truncated or
+  // corrupt file, is a std::runtime_error naming the file. After an error the simulation may
+  // be partly overwritten and must be discarded. Returns the checkpoint's header.
+  enum class BuildCheck { kSameBuild, kAnyBuild };
+  CheckpointHeader read_checkpoint(const std::filesystem::path& path,
+                                   BuildCheck build = BuildCheck::kSameBuild);
+  // Written into checkpoints and compared on reading; supplied by the caller.
+  void set_scenario_hash(std::string hash) { scenario_hash_ = std::move(hash); }
+  const std::string& scenario_hash() const { return scenario_hash_; }
 
   const CpmState& state() const { return state_; }
   CpmState& state() { return state_; }
@@ -113,6 +156,13 @@ class Simulation {
 
  private:
   void observe(std::int64_t last_mcs);
+  CheckpointHeader checkpoint_header() const;
+  void check_header(const CheckpointHeader& header, const std::string& source,
+                    BuildCheck build) const;
+  void save_bookkeeping(CheckpointWriter& out) const;
+  void load_bookkeeping(CheckpointReader& in);
+  void save_components(CheckpointWriter& out) const;
+  void load_components(CheckpointReader& in);
 
   CpmState state_;
   std::unique_ptr<FieldRegistry> fields_;
@@ -127,6 +177,7 @@ class Simulation {
   std::vector<std::pair<std::unique_ptr<Observer>, Trigger>> observers_;
   std::int64_t last_observed_ = -1;
   double observer_seconds_ = 0.0;
+  std::string scenario_hash_;
 };
 
 }  // namespace cellmatrix
