@@ -34,6 +34,22 @@ find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: `cellmatrix sweep` over MPI ranks (apps/cli/sweep_mpi.cpp); without MPI the sweep
+# runs on threads only.
+option(CELLMATRIX_MPI "Distribute sweeps over MPI ranks when MPI is found" ON)
+if(CELLMATRIX_MPI)
+  # FindMPI's C component needs the C language (only its wrapper is probed; no C sources).
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)
+    find_package(MPI COMPONENTS C)
+  endif()
+endif()
+set(CELLMATRIX_HAVE_MPI 0)
+if(MPI_C_FOUND)
+  set(CELLMATRIX_HAVE_MPI 1)
+endif()
 
 # Version and git hash end up in every run folder (provenance).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -6,4 +6,10 @@ target_link_libraries(cellmatrix_cli PRIVATE cellmatrix::cellmatrix CLI11::CLI11
                                              nlohmann_json::nlohmann_json)
 # One scenario into one run folder (run_folder.cpp) serves `run` and every run of `sweep`; a
 # sweep uses threads always and MPI ranks when MPI was found (sweep_mpi.cpp).
-target_sources(cellmatrix_cli PRIVATE run_folder.cpp)
+target_sources(cellmatrix_cli PRIVATE run_folder.cpp sweep_command.cpp sweep_setup.cpp sweep_runs.cpp
+                                      sweep_mpi.cpp)
+target_link_libraries(cellmatrix_cli PRIVATE cellmatrix_ensemble Threads::Threads)
+target_compile_definitions(cellmatrix_cli PRIVATE CELLMATRIX_HAVE_MPI=${CELLMATRIX_HAVE_MPI})
+if(CELLMATRIX_HAVE_MPI)
+  target_link_libraries(cellmatrix_cli PRIVATE MPI::MPI_C)
+endif()

@@ -1,8 +1,9 @@
-// cellmatrix — command-line interface: run | validate | describe.
+// cellmatrix — command-line interface: run | sweep | validate | describe.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "commands.hpp"
+#include "sweep_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"cellmatrix: cell–ECM mechanics with the Cellular Potts Model"};
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
       app.add_subcommand("describe", "list registered types and their parameters");
   describe_app->add_option("type", describe_type, "a section or type name (default: all)");
 
+  cellmatrix::cli::SweepOptions sweep;
+  CLI::App* sweep_app = cellmatrix::cli::add_sweep_subcommand(app, sweep);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +55,7 @@ int main(int argc, char** argv) {
     return cellmatrix::cli::nodal_validate_command(validate_scenario, validate_overrides);
   }
   if (run_app->parsed()) return cellmatrix::cli::run_command(run);
+  if (sweep_app->parsed()) return cellmatrix::cli::sweep_command(sweep);
   if (validate_app->parsed()) {
     return cellmatrix::cli::validate_command(validate_scenario, validate_overrides);
   }

@@ -1,0 +1,35 @@
+// `cellmatrix sweep SCENARIO --vary KEY=v1,v2,... [--vary ...] --replicates N [--jobs J]
+//  --out DIR [--set KEY=VALUE ...] [--mcs M] [--quiet]`
+//
+// Every combination of the varied values × N replicates is one ordinary run folder,
+// DIR/runs/run_NNNNNN/ (what `cellmatrix run` writes), run on J threads and, when launched by
+// mpirun or srun, over the MPI ranks (sweep_mpi.hpp). DIR/runs.csv tracks every run and
+// DIR/summary.csv holds the final measures of the finished ones; DIR/sweep.json records what
+// was asked, so that the same command resumes a killed sweep and a different one is refused.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cellmatrix::cli {
+
+struct SweepOptions {
+  std::string scenario;
+  std::vector<std::string> vary;  // "KEY=v1,v2,..." texts, in order
+  int replicates = 1;
+  int jobs = 0;  // worker threads per process; 0: the CPUs this process may run on
+  std::string out;
+  std::vector<std::string> overrides;  // --set texts
+  std::int64_t mcs = -1;               // -1: simulation.mcs of the scenario
+  bool quiet = false;
+};
+
+// Registers the `sweep` subcommand, parsing into `options` (which must outlive the parse).
+CLI::App* add_sweep_subcommand(CLI::App& app, SweepOptions& options);
+
+// Exit status: 0 every run done, 1 some run failed (or another failure), 2 bad input.
+int sweep_command(const SweepOptions& options);
+
+}  // namespace cellmatrix::cli
