@@ -15,3 +15,9 @@ cellmatrix_add_test(nodal_cli_test LABEL fast SOURCES nodal_cli_test.cpp
 add_dependencies(nodal_cli_test cellmatrix_cli)
 cellmatrix_add_test(branching_compactness_test LABEL slow SOURCES branching_compactness_test.cpp
                     LIBS cellmatrix::cellmatrix)
+# cellmatrix sweep end to end (threads, resume, and mpirun when MPI was found).
+cellmatrix_add_test(sweep_test LABEL fast SOURCES sweep_test.cpp
+                    LIBS cellmatrix_ensemble nlohmann_json::nlohmann_json)
+add_dependencies(sweep_test cellmatrix_cli)
+target_compile_definitions(sweep_test PRIVATE CELLMATRIX_HAVE_MPI=${CELLMATRIX_HAVE_MPI}
+                                              CELLMATRIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -1,0 +1,503 @@
+// End-to-end tests of `cellmatrix sweep`: the real binary in a child process (and under
+// mpirun when the build has MPI). What they pin down: the runs.csv / summary.csv layout, that
+// every run folder is what `cellmatrix run` writes for the run's seed and values, that the
+// files do not depend on the thread or rank count, that a killed sweep resumes to the same
+// files without touching the finished runs, and that bad input runs nothing.
+//
+// Comparing two sweep folders: every file byte for byte, except the timing values, which are
+// the only things that differ between two runs of the same binary on a loaded machine:
+// wall_time_s, copy_attempts_per_s, time_per_phase[].seconds and substrate.{setup,solve}_seconds
+// in each summary.json, and the wall_time_s column of runs.csv. summary.csv holds no timing
+// and is compared byte for byte.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cellmatrix/ensemble/sweep_plan.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = CELLMATRIX_BINARY_DIR "/cellmatrix";
+const std::string kScenario = CELLMATRIX_SOURCE_DIR "/scenarios/cpm/cell_sorting.toml";
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot read " << path;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+// The folder of this test process; removed at the end unless a test failed.
+fs::path process_dir() {
+  return fs::path(::testing::TempDir()) / ("cellmatrix_sweep_" + std::to_string(::getpid()));
+}
+
+class TempDirCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) {
+      std::error_code ignored;
+      fs::remove_all(process_dir(), ignored);
+    }
+  }
+};
+
+[[maybe_unused]] ::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
+
+fs::path test_dir() {
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path dir = process_dir() / (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Result {
+  int status = -1;  // exit status; -1 if the process did not exit normally
+  std::string out;
+  std::string err;
+};
+
+// The environment of this process with `extra` ("NAME=value") set, replacing any value of
+// the same name (getenv would find the first one).
+std::vector<std::string> environment_with(const std::vector<std::string>& extra) {
+  auto name_of = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
+  std::vector<std::string> env = extra;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const bool replaced = std::any_of(extra.begin(), extra.end(), [&](const std::string& x) {
+      return name_of(x) == name_of(entry);
+    });
+    if (!replaced) env.push_back(entry);
+  }
+  return env;
+}
+
+std::vector<char*> pointers(std::vector<std::string>& texts) {
+  std::vector<char*> p;
+  for (std::string& t : texts) p.push_back(t.data());
+  p.push_back(nullptr);
+  return p;
+}
+
+// Starts `argv` (argv[0]: the program path) with stdout/stderr into files under `dir`.
+pid_t start(std::vector<std::string> argv, const fs::path& dir, const std::string& tag,
+            const std::vector<std::string>& extra_env = {}) {
+  std::vector<std::string> env = environment_with(extra_env);
+  std::vector<char*> argv_p = pointers(argv);
+  std::vector<char*> env_p = pointers(env);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, (dir / (tag + ".out")).c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, (dir / (tag + ".err")).c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, argv_p.data(), env_p.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    ADD_FAILURE() << "cannot start " << argv[0] << ": " << std::strerror(spawned);
+    return -1;
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int wait_status = 0;
+  while (::waitpid(pid, &wait_status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+}
+
+Result run_program(const std::vector<std::string>& argv, const fs::path& dir,
+                   const std::vector<std::string>& extra_env = {}) {
+  static int counter = 0;
+  const std::string tag = "cmd" + std::to_string(counter++);
+  Result result;
+  const pid_t pid = start(argv, dir, tag, extra_env);
+  if (pid < 0) return result;
+  result.status = wait_for(pid);
+  result.out = read_file(dir / (tag + ".out"));
+  result.err = read_file(dir / (tag + ".err"));
+  return result;
+}
+
+Result run_cli(std::vector<std::string> args, const fs::path& dir,
+               const std::vector<std::string>& extra_env = {}) {
+  args.insert(args.begin(), kBinary);
+  return run_program(args, dir, extra_env);
+}
+
+// A tiny cell-sorting sweep: 40 × 40 sites, 10 cells, 5 MCS, a frame every MCS.
+const std::vector<std::string> kTinySet{
+    "--set", "lattice.width=40", "--set", "lattice.height=40",    "--set", "init.0.count=10",
+    "--set", "init.0.rounds=3",  "--set", "output.frame_every=1", "--set", "output.cells_every=2"};
+
+std::vector<std::string> tiny_sweep(const fs::path& out, const std::string& jobs,
+                                    std::int64_t mcs = 5) {
+  std::vector<std::string> args{"sweep",        kScenario, "--vary", "cpm.temperature=2,4.5",
+                                "--replicates", "2",       "--mcs",  std::to_string(mcs),
+                                "--jobs",       jobs,      "--out",  out.string(),
+                                "--quiet"};
+  args.insert(args.end(), kTinySet.begin(), kTinySet.end());
+  if (mcs > 5) args.insert(args.end(), {"--set", "output.frame_every=100"});  // the last wins
+  return args;
+}
+
+// A file as compared between sweep folders (see the top of this file).
+std::string comparable(const fs::path& path) {
+  const std::string text = read_file(path);
+  if (path.filename() == "summary.json") {
+    nlohmann::json j = nlohmann::json::parse(text);
+    j.erase("wall_time_s");
+    j.erase("copy_attempts_per_s");
+    for (nlohmann::json& phase : j["time_per_phase"]) phase.erase("seconds");
+    if (j.contains("substrate")) {
+      j["substrate"].erase("setup_seconds");
+      j["substrate"].erase("solve_seconds");
+    }
+    return j.dump(1);
+  }
+  if (path.filename() == "runs.csv") {
+    std::string kept;
+    for (const std::string& line : lines_of(text)) kept += line.substr(0, line.rfind(',')) + "\n";
+    return kept;
+  }
+  return text;
+}
+
+// Every file under `dir`: relative path → comparable contents.
+std::map<std::string, std::string> folder_files(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) {
+      files[fs::relative(entry.path(), dir).string()] = comparable(entry.path());
+    }
+  }
+  return files;
+}
+
+void expect_same_folders(const fs::path& a, const fs::path& b) {
+  const std::map<std::string, std::string> fa = folder_files(a);
+  const std::map<std::string, std::string> fb = folder_files(b);
+  std::vector<std::string> names_a, names_b;
+  for (const auto& [name, text] : fa) names_a.push_back(name);
+  for (const auto& [name, text] : fb) names_b.push_back(name);
+  ASSERT_EQ(names_a, names_b) << a << " vs " << b;
+  for (const auto& [name, text] : fa) {
+    EXPECT_TRUE(text == fb.at(name)) << name << " differs between " << a << " and " << b;
+  }
+}
+
+using FileTimes = std::map<std::string, fs::file_time_type>;
+
+FileTimes modification_times(const fs::path& dir) {
+  FileTimes times;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file())
+      times[fs::relative(entry.path(), dir).string()] = entry.last_write_time();
+  }
+  return times;
+}
+
+TEST(SweepTables, RunsAndSummaryCsv) {
+  const fs::path dir = test_dir();
+  const Result r = run_cli(tiny_sweep(dir / "s", "2"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("outputs: "), std::string::npos);
+
+  const std::vector<std::string> runs = lines_of(read_file(dir / "s/runs.csv"));
+  ASSERT_EQ(runs.size(), 5u);
+  EXPECT_EQ(runs[0], "run,cpm.temperature,replicate,seed,status,wall_time_s");
+  const std::vector<std::string> summary = lines_of(read_file(dir / "s/summary.csv"));
+  ASSERT_EQ(summary.size(), 5u);
+  EXPECT_EQ(summary[0],
+            "run,cpm.temperature,replicate,seed,mcs,cells,copy_attempts,"
+            "copy_attempts_between_cells,copies_vetoed,copies_accepted,acceptance_rate,"
+            "acceptance_rate_between_cells,accepted_delta_energy,final_energy_total,"
+            "last_sampled_mcs,mean_area_px,mean_perimeter_px,mean_length_px,mean_eccentricity");
+  const std::vector<std::string> columns = fields_of(summary[0]);
+
+  const char* temperatures[] = {"2", "2", "4.5", "4.5"};
+  for (std::size_t run = 0; run < 4; ++run) {
+    SCOPED_TRACE("run " + std::to_string(run));
+    const std::string seed = std::to_string(cellmatrix::run_seed(1, run));
+    const std::vector<std::string> row = fields_of(runs[run + 1]);
+    ASSERT_EQ(row.size(), 6u);
+    EXPECT_EQ(row[0], std::to_string(run));
+    EXPECT_EQ(row[1], temperatures[run]);
+    EXPECT_EQ(row[2], std::to_string(run % 2));
+    EXPECT_EQ(row[3], seed);
+    EXPECT_EQ(row[4], "done");
+    EXPECT_GE(std::stod(row[5]), 0.0);
+
+    const fs::path folder = dir / "s/runs" / cellmatrix::run_folder_name(run);
+    const nlohmann::json j = nlohmann::json::parse(read_file(folder / "summary.json"));
+    EXPECT_EQ(std::to_string(j["seed"].get<std::uint64_t>()), seed);
+    EXPECT_NE(
+        read_file(folder / "scenario.toml").find("temperature = " + std::string(temperatures[run])),
+        std::string::npos);
+
+    const std::vector<std::string> measures = fields_of(summary[run + 1]);
+    ASSERT_EQ(measures.size(), columns.size());
+    auto measure = [&](const std::string& column) {
+      const auto it = std::find(columns.begin(), columns.end(), column);
+      return measures[static_cast<std::size_t>(it - columns.begin())];
+    };
+    EXPECT_EQ(measure("seed"), seed);
+    EXPECT_EQ(measure("mcs"), "5");
+    EXPECT_EQ(std::stoll(measure("cells")), j["cells"].get<long long>());
+    EXPECT_EQ(std::stod(measure("acceptance_rate")), j["acceptance_rate"].get<double>());
+    EXPECT_EQ(std::stod(measure("final_energy_total")), j["final_energy_total"].get<double>());
+
+    // The means over the cells of the last sampled MCS, recomputed from cells.csv here.
+    const std::vector<std::string> cells = lines_of(read_file(folder / "cells.csv"));
+    const std::vector<std::string> header = fields_of(cells[0]);
+    const auto area_column = static_cast<std::size_t>(
+        std::find(header.begin(), header.end(), "area_px") - header.begin());
+    double area_sum = 0;
+    int count = 0;
+    for (std::size_t i = 1; i < cells.size(); ++i) {
+      const std::vector<std::string> f = fields_of(cells[i]);
+      if (f[0] != "5") continue;
+      area_sum += std::stod(f[area_column]);
+      ++count;
+    }
+    ASSERT_GT(count, 0);
+    EXPECT_EQ(measure("last_sampled_mcs"), "5");
+    EXPECT_DOUBLE_EQ(std::stod(measure("mean_area_px")), area_sum / count);
+  }
+}
+
+TEST(SweepTables, RunFolderIsWhatRunWrites) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "s", "1"), dir).status, 0);
+  // Run 3 is temperature 4.5, replicate 1: `cellmatrix run` with its seed writes the same.
+  std::vector<std::string> args{"run",    kScenario,
+                                "--set",  "cpm.temperature=4.5",
+                                "--seed", std::to_string(cellmatrix::run_seed(1, 3)),
+                                "--mcs",  "5",
+                                "--out",  (dir / "single").string(),
+                                "--quiet"};
+  args.insert(args.end(), kTinySet.begin(), kTinySet.end());
+  ASSERT_EQ(run_cli(args, dir).status, 0);
+  expect_same_folders(dir / "single", dir / "s/runs/run_000003");
+}
+
+TEST(SweepDeterminism, OneThreadAndTwoThreadsGiveIdenticalFolders) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "j1", "1"), dir).status, 0);
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "j2", "2"), dir).status, 0);
+  expect_same_folders(dir / "j1", dir / "j2");
+  EXPECT_EQ(read_file(dir / "j1/summary.csv"), read_file(dir / "j2/summary.csv"));
+}
+
+// Runs with the direct (CHOLMOD/METIS) substrate solver at the same time: METIS uses the
+// process-wide rand(), which must not make a run depend on what runs beside it.
+TEST(SweepDeterminism, SubstrateRunsOnThreadsMatchOneThread) {
+  const fs::path dir = test_dir();
+  auto sweep = [&](const std::string& jobs, const std::string& out) {
+    return run_cli({"sweep", CELLMATRIX_SOURCE_DIR "/scenarios/ch2/single_cell.toml", "--vary",
+                    "substrate.youngs_modulus=5000,20000", "--mcs", "2", "--jobs", jobs, "--out",
+                    (dir / out).string(), "--quiet"},
+                   dir);
+  };
+  ASSERT_EQ(sweep("1", "j1").status, 0);
+  ASSERT_EQ(sweep("2", "j2").status, 0);
+  expect_same_folders(dir / "j1", dir / "j2");
+}
+
+TEST(SweepResume, FinishedRunsUntouchedUnfinishedRedone) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "reference", "2"), dir).status, 0);
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "s", "2"), dir).status, 0);
+  // What a kill leaves: run 1 stopped mid-run (tables still .partial, a frame half written, no
+  // summary.json), run 3 never started, runs.csv from before they finished and the temporary
+  // file of a table being written.
+  const fs::path runs = dir / "s/runs";
+  fs::remove(runs / "run_000001/summary.json");
+  fs::rename(runs / "run_000001/cells.csv", runs / "run_000001/cells.csv.partial");
+  fs::resize_file(runs / "run_000001/cells.csv.partial", 100);
+  std::ofstream(runs / "run_000001/frames/mcs_000004.png.tmp.4242") << "half a frame";
+  fs::remove_all(runs / "run_000003");
+  std::ofstream(dir / "s/runs.csv") << "run,cpm.temperature,replicate,seed,status,wall_time_s\n";
+  std::ofstream(dir / "s/summary.csv.tmp.4242") << "run,cpm.temp";  // killed while writing it
+  const FileTimes before_0 = modification_times(runs / "run_000000");
+  const FileTimes before_2 = modification_times(runs / "run_000002");
+  const std::string summary_2 = read_file(runs / "run_000002/summary.json");
+
+  std::vector<std::string> again = tiny_sweep(dir / "s", "2");
+  again.erase(std::find(again.begin(), again.end(), "--quiet"));
+  const Result r = run_cli(again, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("2 finished before, 2 to run"), std::string::npos) << r.err;
+  EXPECT_EQ(modification_times(runs / "run_000000"), before_0);
+  EXPECT_EQ(modification_times(runs / "run_000002"), before_2);
+  EXPECT_EQ(read_file(runs / "run_000002/summary.json"), summary_2);  // wall time included
+  expect_same_folders(dir / "reference", dir / "s");
+}
+
+TEST(SweepResume, AfterSigkillTheSameCommandCompletesTheSweep) {
+  const fs::path dir = test_dir();
+  const std::int64_t mcs = 600;  // long enough to be killed in the middle of a run
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "reference", "1", mcs), dir).status, 0);
+  std::vector<std::string> argv = tiny_sweep(dir / "s", "1", mcs);
+  argv.insert(argv.begin(), kBinary);
+  const pid_t pid = start(argv, dir, "killed");
+  ASSERT_GT(pid, 0);
+  // Kill it once the first run is complete (or when it ends by itself: still a valid test of
+  // the resume, which then finds everything finished).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(dir / "s/runs/run_000000/summary.json") &&
+         std::chrono::steady_clock::now() < deadline && ::waitpid(pid, nullptr, WNOHANG) == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+
+  const Result r = run_cli(tiny_sweep(dir / "s", "1", mcs), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_same_folders(dir / "reference", dir / "s");
+}
+
+TEST(SweepRefusal, FolderOfAnotherSweepIsRefused) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "s", "2"), dir).status, 0);
+  const std::string runs_csv = read_file(dir / "s/runs.csv");
+  std::vector<std::string> other = tiny_sweep(dir / "s", "2");
+  *std::find(other.begin(), other.end(), "cpm.temperature=2,4.5") = "cpm.temperature=2,3";
+  Result r = run_cli(other, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("a different --vary set"), std::string::npos) << r.err;
+
+  std::vector<std::string> more = tiny_sweep(dir / "s", "2");
+  *(std::find(more.begin(), more.end(), "--replicates") + 1) = "3";
+  r = run_cli(more, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("a different --replicates"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(dir / "s/runs.csv"), runs_csv);
+
+  fs::create_directories(dir / "busy");
+  std::ofstream(dir / "busy/notes.txt") << "not a sweep\n";
+  r = run_cli(tiny_sweep(dir / "busy", "1"), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is not a sweep folder"), std::string::npos) << r.err;
+}
+
+TEST(SweepBadInput, InvalidVariedValueRunsNothing) {
+  const fs::path dir = test_dir();
+  struct Case {
+    std::string vary;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"cpm.temperature=2,-1", "error: --vary cpm.temperature=-1: 'cpm.temperature' = -1 is out"},
+      {"cpm.temprature=2", "error: --vary cpm.temprature=2: unknown key 'cpm.temprature'"},
+      {"init.0.kind=light,purple", "error: --vary init.0.kind=purple: unknown cell kind"},
+      {"simulation.seed=1,2", "error: --vary simulation.seed: "},
+      {"cpm.temperature", "error: --vary: expected KEY=v1,v2,..."},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.vary);
+    std::vector<std::string> args = tiny_sweep(dir / "s", "1");
+    *std::find(args.begin(), args.end(), "cpm.temperature=2,4.5") = c.vary;
+    const Result r = run_cli(args, dir);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "s"));
+  }
+}
+
+#if CELLMATRIX_HAVE_MPI
+
+// mpirun as root needs these; --oversubscribe lets 2 ranks start on a 1-CPU machine. Leak
+// checking is off for the ranks: Open MPI's own allocations would fail a sanitizer build.
+const std::vector<std::string> kMpiEnvironment{
+    "OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", "ASAN_OPTIONS=detect_leaks=0"};
+
+Result run_mpi(int ranks, std::vector<std::string> args, const fs::path& dir) {
+  args.insert(args.begin(),
+              {CELLMATRIX_MPIEXEC, "--oversubscribe", "-np", std::to_string(ranks), kBinary});
+  return run_program(args, dir, kMpiEnvironment);
+}
+
+TEST(SweepMpi, OneAndTwoRanksGiveTheFoldersOfThreads) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli(tiny_sweep(dir / "threads", "2"), dir).status, 0);
+  Result r = run_mpi(1, tiny_sweep(dir / "np1", "2"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_mpi(2, tiny_sweep(dir / "np2", "1"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "only rank 0 reports:\n" << r.out;
+  expect_same_folders(dir / "threads", dir / "np1");
+  expect_same_folders(dir / "threads", dir / "np2");
+}
+
+TEST(SweepMpi, BadInputStopsEveryRank) {
+  const fs::path dir = test_dir();
+  std::vector<std::string> args = tiny_sweep(dir / "s", "1");
+  *std::find(args.begin(), args.end(), "cpm.temperature=2,4.5") = "cpm.temperature=-3";
+  const Result r = run_mpi(2, args, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("error: --vary cpm.temperature=-3"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "s"));
+}
+
+#else
+
+TEST(SweepMpi, OneAndTwoRanksGiveTheFoldersOfThreads) {
+  GTEST_SKIP() << "this build has no MPI (find_package(MPI) found none)";
+}
+
+// Without MPI, processes started by a launcher would each run the whole sweep: refused.
+TEST(SweepMpi, LauncherWithoutMpiIsRefused) {
+  const fs::path dir = test_dir();
+  const Result r = run_cli(tiny_sweep(dir / "s", "1"), dir, {"OMPI_COMM_WORLD_SIZE=2"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("built without MPI"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "s"));
+}
+
+#endif
+
+}  // namespace
