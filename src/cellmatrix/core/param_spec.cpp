@@ -16,6 +16,8 @@ const char* param_type_name(ParamType type) {
       return "choice";
     case ParamType::kRealArray:
       return "real array";
+    case ParamType::kStringArray:
+      return "string array";
     case ParamType::kRealPerKind:
       return "real per kind";
     case ParamType::kKindPairTable:

@@ -17,6 +17,7 @@ enum class ParamType {
   kString,        // free text (e.g. a file name)
   kChoice,        // one of `choices`
   kRealArray,     // array of numbers, e.g. a position [x, y]
+  kStringArray,   // array of strings, e.g. measure names ["compactness", "branch_count"]
   kRealPerKind,   // a number for every cell kind: either one number for all kinds, or an
                   // inline table {kind_name = number, ...} covering every non-medium kind
   kKindPairTable  // inline table {"a:b" = number, ...} over unordered pairs of kind names

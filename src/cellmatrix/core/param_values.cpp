@@ -84,6 +84,19 @@ std::vector<double> ParamValues::reals(const std::string& key) const {
   return result;
 }
 
+std::vector<std::string> ParamValues::texts(const std::string& key) const {
+  const auto* array = node(key).as_array();
+  if (array == nullptr) throw_wrong_type(path_, key, "an array");
+  std::vector<std::string> result;
+  result.reserve(array->size());
+  for (const toml::node& item : *array) {
+    const auto* text = item.as_string();
+    if (text == nullptr) throw_wrong_type(path_, key, "an array of strings");
+    result.push_back(text->get());
+  }
+  return result;
+}
+
 std::map<std::string, double> ParamValues::per_kind(const std::string& key) const {
   const toml::node& value = node(key);
   if (auto number = as_number(value)) return {{"*", *number}};

@@ -27,6 +27,7 @@ class ParamValues {
   bool boolean(const std::string& key) const;
   std::string text(const std::string& key) const;  // kString and kChoice
   std::vector<double> reals(const std::string& key) const;
+  std::vector<std::string> texts(const std::string& key) const;  // kStringArray
   // kRealPerKind: value per kind name (a single number is returned under the name "*").
   std::map<std::string, double> per_kind(const std::string& key) const;
   // kKindPairTable: value per unordered pair of kind names (pair sorted: first <= second).

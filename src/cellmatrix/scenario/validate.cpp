@@ -210,6 +210,9 @@ class ValueChecker {
       case ParamType::kRealArray:
         check_real_array(value, spec, name);
         return;
+      case ParamType::kStringArray:
+        check_string_array(value, name);
+        return;
       case ParamType::kRealPerKind:
         check_real_per_kind(value, spec, name);
         return;
@@ -275,6 +278,15 @@ class ValueChecker {
     if (array == nullptr) fail_type(value, name, "an array of real numbers");
     for (std::size_t i = 0; i < array->size(); ++i) {
       check_number(*array->get(i), spec, fmt::format("{}[{}]", name, i));
+    }
+  }
+
+  void check_string_array(const toml::node& value, const std::string& name) const {
+    const toml::array* array = value.as_array();
+    if (array == nullptr) fail_type(value, name, "an array of strings");
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const toml::node& item = *array->get(i);
+      if (!item.is_string()) fail_type(item, fmt::format("{}[{}]", name, i), "a string");
     }
   }
 
