@@ -10,6 +10,15 @@
 
 namespace cellmatrix::cli {
 
+MetricsSettings metrics_settings(const Scenario& s) {
+  MetricsSettings settings;
+  settings.measures = s.output.texts("metrics");
+  if (settings.measures.empty()) settings.measures = default_metrics(s.adhesions.has_value());
+  settings.seconds_per_mcs = seconds_per_mcs(s);
+  if (s.substrate) settings.stretch_angle_deg = s.substrate->real("stretch_angle_deg");
+  return settings;
+}
+
 void add_observers(Simulation& simulation, const Scenario& s, const std::filesystem::path& out) {
   const double spacing = s.lattice.real("spacing");
   const Trigger cells_trigger{std::max<std::int64_t>(s.output.integer("cells_every"), 0)};
@@ -18,6 +27,14 @@ void add_observers(Simulation& simulation, const Scenario& s, const std::filesys
   if (const FocalAdhesionModel* adhesions = simulation.adhesions()) {
     simulation.add_observer(
         std::make_unique<AdhesionTableObserver>(out / "adhesions.csv", *adhesions), cells_trigger);
+  }
+  if (const auto every = s.output.integer("metrics_every"); every > 0) {
+    // build_simulation has checked the names; H_cum reads the sweep's running totals.
+    const CpmSweep* sweep = simulation.cpm_sweep();
+    simulation.add_observer(std::make_unique<MetricsObserver>(
+                                out / "metrics.csv", metrics_settings(s), &simulation.fields(),
+                                sweep != nullptr ? &sweep->totals() : nullptr),
+                            Trigger{every});
   }
   if (const auto every = s.output.integer("frame_every"); every > 0) {
     FrameStyle style;

@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 
+#include "cellmatrix/analysis/metrics_observer.hpp"
 #include "cellmatrix/core/stream_ids.hpp"
 #include "cellmatrix/coupling/adhesion_phases.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
@@ -117,9 +118,39 @@ const std::map<std::string, ObjectSpec>& sections() {
               "fixed value makes the frames of a movie comparable)"),
          integer("field_vti_every", "MCS", 0, std::nullopt, "0",
                  "VTK chemical fields interval: every [fields.NAME] and cell_id per site "
-                 "(0 = none)")}}},
+                 "(0 = none)"),
+         integer("metrics_every", "MCS", 0, std::nullopt, "0",
+                 "metrics.csv sampling interval: the measures of `metrics` (0 = none)"),
+         make_param("metrics", ParamType::kStringArray, "", std::nullopt, std::nullopt, "[]",
+                    "measures in metrics.csv (cellmatrix_morphometry scalar measures, e.g. "
+                    "\"compactness\", and \"H_cum\"); [] = all (mean_adhesion_size only with "
+                    "[adhesions])")}}},
   };
   return specs;
+}
+
+// output.metrics: every name must be a measure, so that a typo fails before the run folder
+// exists (the observer would only throw once the run has started).
+void check_output_metrics(const Scenario& s) {
+  const std::vector<std::string> known = metric_names();
+  const std::vector<std::string> asked = s.output.texts("metrics");
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    const std::string& name = asked[i];
+    if (std::find(asked.begin(), asked.begin() + static_cast<std::ptrdiff_t>(i), name) !=
+        asked.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw s.output.error("metrics", "measure '" + name + "' is listed twice in 'output.metrics'");
+    }
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string message = "unknown measure '" + name + "' in 'output.metrics'";
+    if (auto near = closest_match(name, known)) {
+      message += " (did you mean '" + *near + "'?)";
+    } else {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      message += " (measures: " + list + ")";
+    }
+    throw s.output.error("metrics", message);
+  }
 }
 
 // The [output] keys that refer to chemical fields, checked where the simulation is built so
@@ -153,6 +184,7 @@ void check_output_fields(const Scenario& s) {
       }
     }
   }
+  check_output_metrics(s);
 }
 
 const ObjectSpec& kind_spec() {
