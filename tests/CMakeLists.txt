@@ -21,3 +21,6 @@ cellmatrix_add_test(sweep_test LABEL fast SOURCES sweep_test.cpp
 add_dependencies(sweep_test cellmatrix_cli)
 target_compile_definitions(sweep_test PRIVATE CELLMATRIX_HAVE_MPI=${CELLMATRIX_HAVE_MPI}
                                               CELLMATRIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+cellmatrix_add_test(analyze_cli_test LABEL fast SOURCES analyze_cli_test.cpp
+                    LIBS nlohmann_json::nlohmann_json)
+add_dependencies(analyze_cli_test cellmatrix_cli)

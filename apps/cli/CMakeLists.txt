@@ -13,3 +13,5 @@ target_compile_definitions(cellmatrix_cli PRIVATE CELLMATRIX_HAVE_MPI=${CELLMATR
 if(CELLMATRIX_HAVE_MPI)
   target_link_libraries(cellmatrix_cli PRIVATE MPI::MPI_C)
 endif()
+# `analyze RUN_DIR`: measures of the saved lattices (analysis.csv/json).
+target_sources(cellmatrix_cli PRIVATE analyze_command.cpp)

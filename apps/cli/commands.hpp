@@ -22,6 +22,15 @@ int run_command(const RunOptions& options);
 int validate_command(const std::string& scenario, const std::vector<std::string>& overrides);
 int describe_command(const std::string& type);
 
+// `analyze RUN_DIR` (analyze_command.cpp): the measures of a run folder's saved lattices into
+// analysis.csv (the columns of metrics.csv) and analysis.json (the series' measures).
+struct AnalyzeOptions {
+  std::string run_dir;
+  std::vector<std::string> measures;  // empty: the scenario's output.metrics, without H_cum
+  std::string out;                    // analysis.csv path (analysis.json beside it); empty: RUN_DIR
+};
+int analyze_command(const AnalyzeOptions& options);
+
 // Nodal scenarios (a [nodal] table, thesis ch. 5; nodal_command.cpp). --seed and --mcs are
 // refused (exit 2): the model is deterministic and runs for nodal.t_end_min.
 bool is_nodal_scenario(const std::string& file);  // false for "" (the built-in default)

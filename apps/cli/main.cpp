@@ -38,6 +38,16 @@ int main(int argc, char** argv) {
   cellmatrix::cli::SweepOptions sweep;
   CLI::App* sweep_app = cellmatrix::cli::add_sweep_subcommand(app, sweep);
 
+  cellmatrix::cli::AnalyzeOptions analyze;
+  CLI::App* analyze_app = app.add_subcommand(
+      "analyze", "measures of a run folder's saved lattices: analysis.csv and analysis.json");
+  analyze_app->add_option("run_dir", analyze.run_dir, "run folder")->required();
+  analyze_app
+      ->add_option("--measures", analyze.measures,
+                   "comma-separated measure names (default: the scenario's output.metrics)")
+      ->delimiter(',');
+  analyze_app->add_option("--out", analyze.out, "analysis.csv path (analysis.json beside it)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -56,6 +66,7 @@ int main(int argc, char** argv) {
   }
   if (run_app->parsed()) return cellmatrix::cli::run_command(run);
   if (sweep_app->parsed()) return cellmatrix::cli::sweep_command(sweep);
+  if (analyze_app->parsed()) return cellmatrix::cli::analyze_command(analyze);
   if (validate_app->parsed()) {
     return cellmatrix::cli::validate_command(validate_scenario, validate_overrides);
   }
