@@ -500,4 +500,112 @@ TEST(SweepMpi, LauncherWithoutMpiIsRefused) {
 
 #endif
 
+// ---- checkpoints: a run (or a sweep) killed after a checkpoint and resumed ends identical to
+// an uninterrupted one. The focal-adhesion scenario carries the most state (lattice, cells,
+// sampler lists, forces, clusters, substrate warm start, two CSV tables, frames, VTI).
+const std::vector<std::string> kCheckpointRun = {
+    "run",    CELLMATRIX_SOURCE_DIR "/scenarios/ch4/m2_elongation.toml",
+    "--set",  "lattice.width=60",
+    "--set",  "lattice.height=60",
+    "--set",  "output.frame_every=10",
+    "--set",  "output.vti_every=10",
+    "--mcs",  "200",
+    "--quiet"};
+
+// Starts `args`, kills it (SIGKILL) as soon as `marker` exists, and reports whether it was
+// killed before finishing (false: it finished first, which a caller may treat as a skipped
+// interruption but never as a pass of the resume path).
+bool kill_when_exists(std::vector<std::string> args, const fs::path& marker, const fs::path& dir) {
+  args.insert(args.begin(), kBinary);
+  const pid_t pid = start(args, dir, "killed");
+  if (pid <= 0) return false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool running = true;
+  while (!fs::exists(marker) && std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid, nullptr, WNOHANG) != 0) {
+      running = false;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (running) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+  }
+  return running;
+}
+
+TEST(CheckpointResume, KilledRunResumesToIdenticalFiles) {
+  const fs::path dir = test_dir();
+  std::vector<std::string> reference = kCheckpointRun;
+  reference.insert(reference.end(), {"--out", (dir / "reference").string()});
+  ASSERT_EQ(run_cli(reference, dir).status, 0);
+  EXPECT_FALSE(fs::exists(dir / "reference/checkpoint.bin"));
+
+  std::vector<std::string> killed = kCheckpointRun;
+  killed.insert(killed.end(), {"--out", (dir / "r").string(), "--checkpoint-every", "20"});
+  ASSERT_TRUE(kill_when_exists(killed, dir / "r/checkpoint.bin", dir))
+      << "the run ended before its first checkpoint";
+  ASSERT_FALSE(fs::exists(dir / "r/summary.json"));
+  ASSERT_TRUE(fs::exists(dir / "r/cells.csv.partial"));
+
+  const Result r = run_cli({"run", "--resume", (dir / "r").string()}, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // It continued from a checkpoint (MCS 20, 40, ...), not from the start: a full rerun would
+  // also end with these files.
+  const std::size_t at = r.err.find(" at MCS ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_GT(std::stoll(r.err.substr(at + 8)), 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "r/checkpoint.bin"));
+  expect_same_folders(dir / "reference", dir / "r");
+}
+
+TEST(CheckpointResume, ResumeNeedsACheckpointAndNoOtherOptions) {
+  const fs::path dir = test_dir();
+  std::vector<std::string> done = kCheckpointRun;
+  *std::find(done.begin(), done.end(), "200") = "3";
+  done.insert(done.end(), {"--out", (dir / "done").string()});
+  ASSERT_EQ(run_cli(done, dir).status, 0);
+  Result r = run_cli({"run", "--resume", (dir / "done").string()}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no checkpoint to resume from"), std::string::npos) << r.err;
+  r = run_cli({"run", "--resume", (dir / "done").string(), "--mcs", "5"}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--resume RUN_DIR takes no"), std::string::npos) << r.err;
+}
+
+TEST(CheckpointResume, KilledSweepResumesItsRunFromTheCheckpoint) {
+  const fs::path dir = test_dir();
+  auto sweep = [&](const fs::path& out) {
+    std::vector<std::string> args = {"sweep",
+                                     CELLMATRIX_SOURCE_DIR "/scenarios/ch4/m2_elongation.toml",
+                                     "--vary",
+                                     "substrate.youngs_modulus=5000",
+                                     "--replicates",
+                                     "1",
+                                     "--jobs",
+                                     "1",
+                                     "--mcs",
+                                     "200",
+                                     "--checkpoint-every",
+                                     "20",
+                                     "--out",
+                                     out.string(),
+                                     "--quiet"};
+    for (const char* s : {"lattice.width=60", "lattice.height=60", "output.frame_every=10"}) {
+      args.insert(args.end(), {"--set", s});
+    }
+    return args;
+  };
+  ASSERT_EQ(run_cli(sweep(dir / "reference"), dir).status, 0);
+  const fs::path run = dir / "s/runs/run_000000";
+  ASSERT_TRUE(kill_when_exists(sweep(dir / "s"), run / "checkpoint.bin", dir));
+  // Resuming keeps the folder (scenario.toml is not rewritten); redoing would replace it.
+  const auto scenario_written = fs::last_write_time(run / "scenario.toml");
+  const Result r = run_cli(sweep(dir / "s"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(fs::last_write_time(run / "scenario.toml"), scenario_written);
+  expect_same_folders(dir / "reference", dir / "s");
+}
+
 }  // namespace

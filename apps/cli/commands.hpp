@@ -16,6 +16,8 @@ struct RunOptions {
   std::optional<std::int64_t> mcs;
   std::string out;  // run folder; empty: runs/<scenario name>
   bool quiet = false;
+  std::int64_t checkpoint_every = 0;  // > 0: RUN_DIR/checkpoint.bin every K MCS
+  std::string resume;                 // non-empty: continue this run folder from its checkpoint
 };
 
 int run_command(const RunOptions& options);

@@ -23,6 +23,12 @@ int main(int argc, char** argv) {
                          ->check(CLI::NonNegativeNumber);
   run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");
   run_app->add_flag("--quiet", run.quiet, "no progress output");
+  run_app
+      ->add_option("--checkpoint-every", run.checkpoint_every,
+                   "write RUN_DIR/checkpoint.bin every K MCS (complete state; see --resume)")
+      ->check(CLI::NonNegativeNumber);
+  run_app->add_option("--resume", run.resume,
+                      "continue the run folder RUN_DIR from its checkpoint.bin (no other options)");
 
   std::string validate_scenario;
   std::vector<std::string> validate_overrides;

@@ -23,7 +23,53 @@ std::string scenario_stem(const std::string& file) {
 
 }  // namespace
 
+// `cellmatrix run --resume RUN_DIR`: the scenario is the run folder's resolved scenario.toml
+// (seed, MCS and overrides included), the state its checkpoint.bin.
+int resume_command(const RunOptions& options) {
+  const auto setup_start = std::chrono::steady_clock::now();
+  if (!options.scenario.empty() || !options.overrides.empty() || options.seed || options.mcs ||
+      !options.out.empty()) {
+    std::fprintf(stderr,
+                 "error: --resume RUN_DIR takes no scenario, --set, --seed, --mcs or --out: the "
+                 "run folder's scenario.toml holds them\n");
+    return 2;
+  }
+  const fs::path out = options.resume;
+  std::optional<Scenario> scenario;
+  std::optional<Simulation> simulation;
+  try {
+    if (!fs::is_regular_file(out / "checkpoint.bin")) {
+      throw InputError((out / "checkpoint.bin").string(), 0, "",
+                       "no checkpoint to resume from (run with --checkpoint-every K)");
+    }
+    scenario = load_scenario((out / "scenario.toml").string());
+    // summary.json and provenance name the scenario the run started from.
+    const toml::table resolved = toml::parse_file((out / "scenario.toml").string());
+    scenario->file = resolved["provenance"]["scenario_file"].value_or(scenario->file);
+    simulation.emplace(build_simulation(*scenario));
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
+    return 2;
+  } catch (const toml::parse_error& e) {
+    std::fprintf(stderr, "error: %s: %s\n", (out / "scenario.toml").c_str(),
+                 std::string(e.description()).c_str());
+    return 2;
+  }
+  RunFolderOptions folder{options.quiet, setup_start};
+  folder.checkpoint_every = options.checkpoint_every;
+  folder.resume = true;
+  try {
+    run_into_folder(*scenario, *simulation, out, folder);
+    std::printf("outputs: %s\n", out.string().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
 int run_command(const RunOptions& options) {
+  if (!options.resume.empty()) return resume_command(options);
   const auto setup_start = std::chrono::steady_clock::now();
   ScenarioOptions scenario_options{options.overrides, options.seed, options.mcs};
   std::optional<Scenario> scenario;
@@ -40,7 +86,9 @@ int run_command(const RunOptions& options) {
   const fs::path out = options.out.empty() ? fs::path("runs") / scenario_stem(options.scenario)
                                            : fs::path(options.out);
   try {
-    run_into_folder(*scenario, *simulation, out, {options.quiet, setup_start});
+    RunFolderOptions folder{options.quiet, setup_start};
+    folder.checkpoint_every = options.checkpoint_every;
+    run_into_folder(*scenario, *simulation, out, folder);
     std::printf("outputs: %s\n", out.string().c_str());
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.located_message().c_str());

@@ -1,8 +1,13 @@
 #include "run_folder.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/scenario/validate.hpp"
 #include "progress.hpp"
@@ -15,6 +20,12 @@ namespace fs = std::filesystem;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 toml::table provenance(const Simulation& simulation, const Scenario& s) {
@@ -108,17 +119,44 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
 nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
                                const fs::path& out, const RunFolderOptions& options) {
   fs::create_directories(out);
-  toml::table resolved = scenario.resolved();
-  resolved.insert("provenance", provenance(simulation, scenario));
-  write_file_atomically(out / "scenario.toml", format_toml(resolved));
+  const fs::path checkpoint = out / "checkpoint.bin";
+  std::string scenario_text;
+  if (options.resume) {
+    scenario_text = read_text(out / "scenario.toml");
+  } else {
+    toml::table resolved = scenario.resolved();
+    resolved.insert("provenance", provenance(simulation, scenario));
+    scenario_text = format_toml(resolved);
+    write_file_atomically(out / "scenario.toml", scenario_text);
+  }
   add_observers(simulation, scenario, out);
+  // A checkpoint belongs to this scenario.toml: resuming with another one is refused.
+  simulation.set_scenario_hash(content_hash(scenario_text));
+  if (options.resume) {
+    simulation.read_checkpoint(checkpoint);
+    if (!options.quiet) {
+      std::fprintf(stderr, "resuming %s at MCS %lld of %lld\n", out.string().c_str(),
+                   static_cast<long long>(simulation.mcs()),
+                   static_cast<long long>(scenario.mcs()));
+    }
+  }
   if (!options.quiet) print_header(simulation, scenario);
   const double setup_seconds = seconds_since(options.setup_start);
-  Progress progress(scenario.mcs(), options.quiet);
+  const std::int64_t remaining = std::max<std::int64_t>(scenario.mcs() - simulation.mcs(), 0);
+  Progress progress(remaining, options.quiet);
   const auto run_start = std::chrono::steady_clock::now();
-  simulation.run(scenario.mcs(), [&](std::int64_t done) { progress.update(done); });
+  // Checkpoints are written after the observers of that MCS (on_step), so that a resumed run
+  // neither repeats nor skips an observation.
+  simulation.run(remaining, [&](std::int64_t done) {
+    progress.update(done);
+    const std::int64_t k = options.checkpoint_every;
+    if (k > 0 && simulation.mcs() % k == 0 && simulation.mcs() < scenario.mcs()) {
+      simulation.write_checkpoint(checkpoint);
+    }
+  });
   progress.finish();
   simulation.finish();
+  fs::remove(checkpoint);
   const double run_seconds = seconds_since(run_start);
   nlohmann::json result = summary(simulation, scenario, setup_seconds, run_seconds);
   write_file_atomically(out / "summary.json", result.dump(2) + "\n");

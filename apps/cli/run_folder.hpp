@@ -19,6 +19,14 @@ struct RunFolderOptions {
   bool quiet = true;  // false: the run header and a progress bar on stderr
   // Where the setup time of summary.json starts (the caller loads and builds before).
   std::chrono::steady_clock::time_point setup_start = std::chrono::steady_clock::now();
+  // > 0: write out/checkpoint.bin (the complete state, Simulation::write_checkpoint) after
+  // every K-th MCS; it is removed when the run completes.
+  std::int64_t checkpoint_every = 0;
+  // Continue the run in `out` from out/checkpoint.bin instead of starting it: scenario.toml is
+  // kept (the scenario must be the one loaded from it), the tables continue from the sizes the
+  // checkpoint records, and the files end bit-identical to an uninterrupted run's (except the
+  // wall times in summary.json).
+  bool resume = false;
 };
 
 // Runs the built `simulation` of `scenario` for scenario.mcs() MCS, writing the run folder

@@ -24,6 +24,7 @@ struct SweepOptions {
   std::vector<std::string> overrides;  // --set texts
   std::int64_t mcs = -1;               // -1: simulation.mcs of the scenario
   bool quiet = false;
+  std::int64_t checkpoint_every = 0;  // > 0: each run checkpoints every K MCS (resumable)
 };
 
 // Registers the `sweep` subcommand, parsing into `options` (which must outlive the parse).

@@ -185,7 +185,8 @@ int work(const SweepOptions& options) {
                        options.mcs < 0 ? std::nullopt : std::optional(options.mcs),
                        sweep_plan(options),  // cannot fail: rank 0 built the same plan
                        start.scenario_seed,
-                       options.out};
+                       options.out,
+                       options.checkpoint_every};
   std::mutex in_mpi;
   auto next_run = [&](const std::string& report) -> std::optional<std::size_t> {
     const std::lock_guard<std::mutex> lock(in_mpi);

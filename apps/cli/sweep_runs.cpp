@@ -43,16 +43,37 @@ int default_jobs() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+namespace {
+
+// The folder holds a checkpoint of a run of `scenario` (its scenario.toml less provenance is
+// the scenario's resolved table; the checkpoint's own scenario hash guards the rest).
+bool resumable(const fs::path& folder, const Scenario& scenario) {
+  if (!fs::is_regular_file(folder / "checkpoint.bin")) return false;
+  try {
+    toml::table written = toml::parse_file((folder / "scenario.toml").string());
+    written.erase("provenance");
+    return written == scenario.resolved();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 RunRecord execute_run(const SweepSpec& spec, std::size_t run) {
   const auto start = std::chrono::steady_clock::now();
   RunRecord record{run, RunStatus::kFailed, std::nullopt, {}};
   const fs::path folder = spec.run_folder(run);
   try {
-    // A folder without a complete summary.json is what a killed attempt left: start afresh.
-    fs::remove_all(folder);
     const Scenario scenario = load_scenario(spec.scenario, spec.run_options(run));
     Simulation simulation = build_simulation(scenario);
-    const nlohmann::json summary = run_into_folder(scenario, simulation, folder, {true, start});
+    RunFolderOptions folder_options{true, start};
+    folder_options.checkpoint_every = spec.checkpoint_every;
+    // A folder without a complete summary.json is what a killed attempt left: continue it from
+    // its checkpoint if it has one of this very scenario, else start afresh.
+    folder_options.resume = resumable(folder, scenario);
+    if (!folder_options.resume) fs::remove_all(folder);
+    const nlohmann::json summary = run_into_folder(scenario, simulation, folder, folder_options);
     record.measures = measure_fields(read_run_outputs(folder));
     record.wall_time_s = summary.at("wall_time_s").get<double>();
     record.status = RunStatus::kDone;

@@ -28,6 +28,7 @@ struct SweepSpec {
   SweepPlan plan;
   std::uint64_t scenario_seed = 0;  // simulation.seed after --set: the key of every run seed
   std::filesystem::path dir;
+  std::int64_t checkpoint_every = 0;  // --checkpoint-every: each run's checkpoint cadence
 
   std::filesystem::path run_folder(std::size_t run) const;
   std::uint64_t seed(std::size_t run) const { return run_seed(scenario_seed, run); }
@@ -39,7 +40,9 @@ struct SweepSpec {
 // mpirun's binding give it), or std::thread::hardware_concurrency where that is unknown.
 int default_jobs();
 
-// Runs run `run` into its folder, replacing whatever an unfinished earlier attempt left there.
+// Runs run `run` into its folder. An unfinished earlier attempt that left a checkpoint of the
+// same scenario is resumed from it (bit-identical to an uninterrupted run); anything else it
+// left is replaced.
 // Never throws: a failure is a kFailed record, and its message goes to stderr.
 RunRecord execute_run(const SweepSpec& spec, std::size_t run);
 

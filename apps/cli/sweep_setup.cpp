@@ -245,7 +245,10 @@ PreparedSweep prepare_sweep(const SweepOptions& o) {
   check_varied_keys(o, plan);
   const std::vector<toml::table> resolved = check_points(o, plan);
   PreparedSweep sweep{
-      nullptr, {o.scenario, o.overrides, mcs_option(o), plan, base.seed(), o.out}, {}, {}};
+      nullptr,
+      {o.scenario, o.overrides, mcs_option(o), plan, base.seed(), o.out, o.checkpoint_every},
+      {},
+      {}};
   try {
     sweep.lock = open_sweep_folder(o.out, manifest(o, plan));
     for (std::size_t run = 0; run < plan.run_count(); ++run) {

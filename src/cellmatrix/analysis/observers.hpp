@@ -13,12 +13,17 @@
 
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/analysis/observer.hpp"
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/io/frame_renderer.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
+
+// Checkpoint state of a CSV table written by an observer (CsvWriter::committed_bytes, rows).
+void save_table_state(const CsvWriter& writer, CheckpointWriter& out);
+void load_table_state(CsvWriter& writer, CheckpointReader& in);
 
 inline constexpr const char* kCellTableHeader =
     "mcs,cell,kind,area_px,perimeter_px,centroid_x_px,centroid_y_px,length_px,eccentricity,"
@@ -31,6 +36,10 @@ class CellTableObserver final : public Observer {
   std::string_view name() const override { return "cells_csv"; }
   void observe(const Observation& observation) override;
   void finish() override;
+  // Checkpoints: the table's committed size and row count; a resumed run cuts the .partial
+  // back to them and appends.
+  void save_state(CheckpointWriter& out) const override { save_table_state(writer_, out); }
+  void load_state(CheckpointReader& in) override { load_table_state(writer_, in); }
 
  private:
   CsvWriter writer_;
@@ -160,6 +169,8 @@ class AdhesionTableObserver final : public Observer {
   std::string_view name() const override { return "adhesions_csv"; }
   void observe(const Observation& observation) override;
   void finish() override;
+  void save_state(CheckpointWriter& out) const override { save_table_state(writer_, out); }
+  void load_state(CheckpointReader& in) override { load_table_state(writer_, in); }
 
  private:
   const FocalAdhesionModel& model_;

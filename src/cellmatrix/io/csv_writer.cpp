@@ -1,6 +1,7 @@
 #include "cellmatrix/io/csv_writer.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -71,7 +72,7 @@ CsvWriter::CsvWriter(std::filesystem::path path, std::vector<std::string> header
   }
   partial_path_ = path_;
   partial_path_ += ".partial";
-  fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
   if (fd_ < 0) throw_io_error("cannot create", partial_path_, errno);
   buffer_.reserve(kWriteChunkBytes + 4096);
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -99,6 +100,8 @@ CsvWriter::CsvWriter(CsvWriter&& other) noexcept
       rows_(other.rows_),
       fd_(std::exchange(other.fd_, -1)),
       write_error_(other.write_error_),
+      truncate_pending_(other.truncate_pending_),
+      file_bytes_(other.file_bytes_),
       finalized_(other.finalized_),
       buffer_(std::move(other.buffer_)) {}
 
@@ -117,6 +120,8 @@ CsvWriter& CsvWriter::operator=(CsvWriter&& other) noexcept {
   rows_ = other.rows_;
   fd_ = std::exchange(other.fd_, -1);
   write_error_ = other.write_error_;
+  truncate_pending_ = other.truncate_pending_;
+  file_bytes_ = other.file_bytes_;
   finalized_ = other.finalized_;
   buffer_ = std::move(other.buffer_);
   return *this;
@@ -153,6 +158,36 @@ void CsvWriter::finalize() {
   finalized_ = true;
 }
 
+void CsvWriter::resume_at(std::uint64_t bytes, std::size_t rows) {
+  if (!truncate_pending_ || rows_ != 0 || finalized_ || fd_ < 0) {
+    throw std::logic_error("CsvWriter: resume_at after rows for " + path_.string());
+  }
+  const std::string header(buffer_.data(), buffer_.size());
+  std::string start(header.size(), '\0');
+  const int in = ::open(partial_path_.c_str(), O_RDONLY | O_CLOEXEC);
+  const ssize_t got = in < 0 ? -1 : ::read(in, start.data(), start.size());
+  struct stat info {};
+  const bool sized = in >= 0 && ::fstat(in, &info) == 0;
+  if (in >= 0) ::close(in);
+  if (!sized || static_cast<std::uint64_t>(info.st_size) < bytes) {
+    throw std::runtime_error(
+        fmt::format("{}: shorter than the {} bytes its checkpoint records; cannot resume",
+                    partial_path_.string(), bytes));
+  }
+  if (got != static_cast<ssize_t>(header.size()) || start != header || bytes < header.size()) {
+    throw std::runtime_error(fmt::format(
+        "{}: does not start with the expected header; cannot resume", partial_path_.string()));
+  }
+  if (::ftruncate(fd_, static_cast<off_t>(bytes)) != 0 ||
+      ::lseek(fd_, static_cast<off_t>(bytes), SEEK_SET) != static_cast<off_t>(bytes)) {
+    throw_io_error("cannot cut back", partial_path_, errno);
+  }
+  buffer_.clear();
+  truncate_pending_ = false;
+  file_bytes_ = bytes;
+  rows_ = rows;
+}
+
 void CsvWriter::write_buffer() {
   // After a failed write the file has a gap, so it must never be finalized into a table that
   // looks complete: every later write (and so finalize) fails with the first error.
@@ -160,8 +195,17 @@ void CsvWriter::write_buffer() {
     buffer_.clear();
     throw_io_error("earlier write failed for", partial_path_, write_error_);
   }
+  if (truncate_pending_) {
+    if (::ftruncate(fd_, 0) != 0 || ::lseek(fd_, 0, SEEK_SET) != 0) {
+      write_error_ = errno;
+      buffer_.clear();
+      throw_io_error("cannot truncate", partial_path_, write_error_);
+    }
+    truncate_pending_ = false;
+  }
   const char* data = buffer_.data();
   std::size_t size = buffer_.size();
+  file_bytes_ += size;
   while (size > 0) {
     const ssize_t written = ::write(fd_, data, size);
     if (written < 0) {

@@ -66,8 +66,9 @@ class CsvValue {
 
 class CsvWriter {
  public:
-  // Creates (truncates) `<path>.partial` and writes the header line. Throws std::logic_error for
-  // an empty header or duplicate column names, std::runtime_error if the file cannot be
+  // Creates `<path>.partial` and writes the header line (the file is emptied at the first
+  // write, so that resume_at() can still keep an earlier run's rows). Throws std::logic_error
+  // for an empty header or duplicate column names, std::runtime_error if the file cannot be
   // created.
   CsvWriter(std::filesystem::path path, std::vector<std::string> header);
   ~CsvWriter();
@@ -94,6 +95,16 @@ class CsvWriter {
   // table has a gap: finalize() then throws std::runtime_error and leaves only the .partial.
   void finalize();
 
+  // Checkpoints: the size the table has once everything written so far is flushed (header
+  // included). Observers flush after every observation, so at a checkpoint this is the file's
+  // size on disk.
+  std::uint64_t committed_bytes() const { return file_bytes_ + buffer_.size(); }
+  // Resuming a run from a checkpoint: instead of starting a new table, continue the existing
+  // `<path>.partial` cut back to `bytes` (committed_bytes() when the checkpoint was written),
+  // which holds `rows` data rows. Throws std::runtime_error (naming the file) if the file is
+  // shorter or does not start with this writer's header; must be called before any row.
+  void resume_at(std::uint64_t bytes, std::size_t rows);
+
   const std::filesystem::path& path() const { return path_; }
   const std::filesystem::path& partial_path() const { return partial_path_; }
   std::size_t column_count() const { return column_count_; }
@@ -109,7 +120,9 @@ class CsvWriter {
   std::size_t column_count_ = 0;
   std::size_t rows_ = 0;
   int fd_ = -1;
-  int write_error_ = 0;  // errno of the first failed write, 0 if none
+  int write_error_ = 0;           // errno of the first failed write, 0 if none
+  bool truncate_pending_ = true;  // the file still holds what was there before this writer
+  std::uint64_t file_bytes_ = 0;  // bytes written to the file
   bool finalized_ = false;
   fmt::memory_buffer buffer_;
 };
