@@ -509,6 +509,7 @@ const std::vector<std::string> kCheckpointRun = {
     "--set",  "lattice.height=60",
     "--set",  "output.frame_every=10",
     "--set",  "output.vti_every=10",
+    "--set",  "output.metrics_every=10",
     "--mcs",  "200",
     "--quiet"};
 

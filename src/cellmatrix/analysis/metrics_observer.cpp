@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "cellmatrix/analysis/observers.hpp"
+#include "cellmatrix/core/checkpoint_archive.hpp"
+
 namespace cellmatrix {
 namespace {
 
@@ -88,6 +91,20 @@ void MetricsObserver::observe(const Observation& observation) {
 
 void MetricsObserver::finish() {
   writer_.finalize();
+}
+
+void MetricsObserver::save_state(CheckpointWriter& out) const {
+  save_table_state(writer_, out);
+  out.write(ledger_.reference());
+  out.write_array(ledger_.series());
+}
+
+void MetricsObserver::load_state(CheckpointReader& in) {
+  load_table_state(writer_, in);
+  const auto reference = in.read<double>();
+  std::vector<morphometry::EnergyPoint> series;
+  in.read_array(series);
+  ledger_.restore(reference, std::move(series));
 }
 
 }  // namespace cellmatrix

@@ -56,6 +56,9 @@ class MetricsObserver final : public Observer {
   std::string_view name() const override { return "metrics_csv"; }
   void observe(const Observation& observation) override;
   void finish() override;
+  // Checkpoints: the table's committed size and rows, and the H_cum reference and series.
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
  private:
   double evaluate(const morphometry::ScalarMeasure* measure, const CpmState& state) const;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "cellmatrix/cpm/metropolis_sampler.hpp"
@@ -24,6 +25,12 @@ class CumulativeEnergy {
   void record(std::int64_t mcs, const SweepStatistics& totals);
   const std::vector<EnergyPoint>& series() const { return series_; }
   double current() const { return series_.empty() ? 0.0 : series_.back().cumulative; }
+  // Checkpoints: the reference total and the series so far, restored as they were.
+  double reference() const { return reference_; }
+  void restore(double reference, std::vector<EnergyPoint> series) {
+    reference_ = reference;
+    series_ = std::move(series);
+  }
 
  private:
   double reference_ = 0.0;
