@@ -200,6 +200,8 @@ def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
         "size": ctx.size,
         "wall_time_s": round(time.time() - started, 1),
         "plot": str(ctx.out / "plot.png"),
+        "build": subprocess.run([str(ctx.binary), "--version"], capture_output=True,
+                                text=True).stdout.strip(),
     }
     tmp = ctx.out / "result.json.partial"
     tmp.write_text(json.dumps(result, indent=2) + "\n")
