@@ -336,6 +336,65 @@ def fig_6_4(ctx: Context) -> Verdict:
     return Verdict(passed, "compactness " + ", ".join(f"χ={v}: {c[v].text()}" for v in values))
 
 
+def fig_6_5(ctx: Context) -> Verdict:
+    # γ01 = J01 − J11/2 (§6.4.1) with J11 = 20: J01 = 30, 50, 70 → γ01 = 20, 40, 60.
+    j01 = ["30", "70"] if ctx.quick else ["20", "30", "40", "50", "60", "70", "80"]
+    values = ['{"epithelial:medium"=%s,"epithelial:epithelial"=20}' % j for j in j01]
+    rows = branching_sweep(ctx, "energy.adhesion.J", values)
+    sets = {v: j for v, j in zip(values, j01)}
+    thickness = group(rows, "energy.adhesion.J", lambda r: last_metric(r["dir"], "branch_thickness"))
+    length = group(rows, "energy.adhesion.J",
+                   lambda r: last_metric(r["dir"], "branch_length_mean"))
+    gamma = {v: float(sets[v]) - 10.0 for v in values}
+    write_table(ctx.out / "figure.csv", ["gamma01", "thickness_mean", "thickness_sd",
+                                         "length_mean", "length_sd", "n"],
+                [[gamma[v], thickness[v].mean, thickness[v].sd, length[v].mean, length[v].sd,
+                  thickness[v].n] for v in values])
+    plot_errorbars(ctx.out / "plot.png",
+                   {"thickness": ([gamma[v] for v in values], [thickness[v] for v in values]),
+                    "length/10": ([gamma[v] for v in values],
+                                  [Stat(length[v].mean / 10, length[v].sd / 10, length[v].n)
+                                   for v in values])},
+                   "γ01", "sites", "Fig. 6.5B–C: branch thickness and length vs γ01")
+    low, high = values[0], values[-1]
+    # The validation brief: thinner, longer branches at low γ01 (Welch z > 2 each). Note the
+    # thesis text of §6.5.3 also says "decreasing γ01 decreases the length and increases the
+    # thickness" — the two readings conflict; this check follows the brief.
+    passed = welch_greater(thickness[high], thickness[low]) and \
+        welch_greater(length[low], length[high])
+    return Verdict(passed, f"γ01={gamma[low]:.0f}: thickness {thickness[low].text()}, length "
+                           f"{length[low].text()}; γ01={gamma[high]:.0f}: thickness "
+                           f"{thickness[high].text()}, length {length[high].text()} (sites)")
+
+
+# ---- chapter 3 -----------------------------------------------------------------------------
+
+def fig_3_1(ctx: Context) -> Verdict:
+    reps, mcs = (10, 300) if ctx.quick else (50, 500)
+    sweep = Sweep("scenarios/ch3/single_cell_stretch.toml", {"traction.traction": ["0", "0.0025"]},
+                  replicates=reps, mcs=mcs)
+    # μ = 0.0025 nN/µm is the scenario's (contractile) value; 0 switches traction off.
+    rows = run_sweep(ctx, "sweep", sweep)
+    out = {}
+    for value in ("0", "0.0025"):
+        runs = [r for r in rows if r["traction.traction"] == value]
+        out[value] = axial_mean_deg([final_mean(r["dir"], "orientation_deg") for r in runs])
+    write_table(ctx.out / "figure.csv", ["traction", "mean_axis_deg", "resultant_R", "n"],
+                [[v, out[v][0], out[v][1], reps] for v in ("0", "0.0025")])
+    plot_errorbars(ctx.out / "plot.png", {"R": ([0.0, 1.0], [Stat(out["0"][1], 0, reps),
+                                                            Stat(out["0.0025"][1], 0, reps)])},
+                   "traction (0 = non-contractile)", "alignment R along the stretch",
+                   "Fig. 3.1: orientation spread under stretch")
+    # Contractile cells follow the stretch (axis within 20° of 90°, the stretch axis) with a
+    # smaller spread: a resultant R above the non-contractile one by ≥ 0.15 (with n = 10 per
+    # group the R of uniform angles is ≈ 0.28 ± 0.15).
+    axis_ok = axial_difference_deg(out["0.0025"][0], 90.0) <= 20.0
+    passed = axis_ok and out["0.0025"][1] >= out["0"][1] + 0.15
+    return Verdict(passed, f"contractile: axis {out['0.0025'][0]:.0f}°, R={out['0.0025'][1]:.2f}; "
+                           f"non-contractile: axis {out['0'][0]:.0f}°, R={out['0'][1]:.2f} "
+                           f"(n={reps} each; stretch axis 90°)")
+
+
 FIGURES = [
     Figure("2.1", "static strain, no traction", "cell length grows with λ_durotaxis; mean "
            "orientation follows stretch angle 0–180°", fig_2_1),
@@ -355,4 +414,7 @@ FIGURES = [
     Figure("6.2", "branching over time", "compactness falls over time", fig_6_2, ci=True),
     Figure("6.3", "branching vs T", "no branching at low T", fig_6_3),
     Figure("6.4", "branching vs χ", "biphasic in χ", fig_6_4),
+    Figure("6.5", "branching vs γ01", "thinner, longer branches at low γ01", fig_6_5),
+    Figure("3.1", "single cell under stretch", "contractile cells follow stretch angle with much "
+           "smaller spread than non-contractile", fig_3_1),
 ]

@@ -33,12 +33,9 @@ NOT_AUTOMATED = [
     ("2.5", "300×300, ~450 cells: networks at 10–12 kPa (chains at 8), clusters at 0.5–4 and "
             "16–32 kPa"),
     ("2.6", "113-cell spheroid: sprouts at 10–12 kPa, intact at 0.5–8 and 32 kPa"),
-    ("3.1", "contractile cells follow stretch angle with much smaller spread than "
-            "non-contractile"),
     ("3.2", "contractile pairs align head-to-tail along stretch"),
     ("3.3–3.5", "contractile cells form strings along stretch; S(r) as described; density/J_cc "
                 "trends"),
-    ("6.5", "thinner, longer branches at low γ01"),
 ]
 
 
