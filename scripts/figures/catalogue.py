@@ -72,7 +72,7 @@ def axial_difference_deg(a: float, b: float) -> float:
 
 def fig_2_1(ctx: Context) -> Verdict:
     lambdas = ["0", "10", "20"] if ctx.quick else ["0", "2", "5", "10", "15", "20"]
-    reps, mcs = (3, 300) if ctx.quick else (25, 1000)
+    reps, mcs = (8, 1000) if ctx.quick else (25, 1000)
     rows = run_sweep(ctx, "sweep_lambda", Sweep("scenarios/ch2/static_strain.toml",
                                                 {"energy.durotaxis.lambda": lambdas}, reps, mcs))
     length = per_value_table(ctx, rows, "energy.durotaxis.lambda",
@@ -113,10 +113,10 @@ def msd_dispersion(run_dir) -> float:
 
 
 def fig_2_3(ctx: Context) -> Verdict:
-    moduli = ["500", "4000", "12000", "32000"] if ctx.quick else [
+    moduli = ["500", "4000", "8000", "12000", "16000", "32000"] if ctx.quick else [
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
     sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
-                  replicates=3 if ctx.quick else 25, mcs=300 if ctx.quick else 1000,
+                  replicates=6 if ctx.quick else 25, mcs=1000,
                   sets=["output.cells_every=10"])
     rows = run_sweep(ctx, "sweep", sweep)
     s = per_value_table(ctx, rows, "substrate.youngs_modulus", {
@@ -151,7 +151,7 @@ def fig_2_8(ctx: Context) -> Verdict:
     moduli = ["500", "12000", "32000"] if ctx.quick else [
         "500", "1000", "2000", "4000", "8000", "12000", "16000", "32000"]
     sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
-                  replicates=4 if ctx.quick else 25, mcs=600 if ctx.quick else 2000,
+                  replicates=6 if ctx.quick else 25, mcs=2000,
                   sets=["output.cells_every=5", "output.frame_every=0"])
     rows = run_sweep(ctx, "sweep", sweep)
     d = per_value_table(ctx, rows, "substrate.youngs_modulus",
