@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numbers>
 #include <numeric>
+#include <vector>
 
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/morphometry/adhesion_histogram.hpp"
@@ -104,6 +108,57 @@ double head_to_tail_triangle_measure(const MeasureContext& c) {
   return head_to_tail_with(c, AlignmentRule::kTriangle);
 }
 
+// The live cells' ids, in id order.
+std::vector<CellId> live_cell_ids(const MeasureContext& c) {
+  const CellRegistry& cells = c.state.cells();
+  std::vector<CellId> ids;
+  for (CellId id = 1; id < cells.cell_count(); ++id) {
+    if (cells.area(id) > 0) ids.push_back(id);
+  }
+  return ids;
+}
+
+// Fig. 2.4F and 3.2C count the two cells of a pair simulation at every sampled MCS, touching
+// or not: the fraction over all pairs of live cells (O(N²): meant for few-cell scenarios).
+double all_pairs_head_to_tail_with(const MeasureContext& c, AlignmentRule rule) {
+  const std::vector<CellId> ids = live_cell_ids(c);
+  if (ids.size() < 2) return kUndefined;
+  const std::vector<CellShape> shapes = cell_shapes(c.state.cells());
+  std::int64_t aligned = 0;
+  std::int64_t pairs = 0;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    for (std::size_t j = i + 1; j < ids.size(); ++j) {
+      const CellShape& a = shapes[ids[i]];
+      const CellShape& b = shapes[ids[j]];
+      if (a.centroid_x == b.centroid_x && a.centroid_y == b.centroid_y) continue;  // no triangle
+      aligned += head_to_tail(a, b, rule) ? 1 : 0;
+      ++pairs;
+    }
+  }
+  return pairs > 0 ? static_cast<double>(aligned) / static_cast<double>(pairs) : kUndefined;
+}
+
+double pair_head_to_tail_obtuse(const MeasureContext& c) {
+  return all_pairs_head_to_tail_with(c, AlignmentRule::kObtuseAngle);
+}
+
+double pair_head_to_tail_triangle(const MeasureContext& c) {
+  return all_pairs_head_to_tail_with(c, AlignmentRule::kTriangle);
+}
+
+// Fig. 3.2D: the angle of the line through the two cells' centroids, degrees in [0, 180)
+// counter-clockwise from +x; undefined unless exactly two cells live.
+double pair_axis_angle(const MeasureContext& c) {
+  const std::vector<CellId> ids = live_cell_ids(c);
+  if (ids.size() != 2) return kUndefined;
+  const std::vector<CellShape> shapes = cell_shapes(c.state.cells());
+  const double dx = shapes[ids[1]].centroid_x - shapes[ids[0]].centroid_x;
+  const double dy = shapes[ids[1]].centroid_y - shapes[ids[0]].centroid_y;
+  if (dx == 0.0 && dy == 0.0) return kUndefined;
+  const double degrees = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
+  return std::fmod(degrees + 360.0, 180.0);
+}
+
 double mean_adhesion_size(const MeasureContext& c) {
   if (c.fields == nullptr || !c.fields->has(std::string(kAdhesionSizeField))) return kUndefined;
   const auto& size = c.fields->get<double>(std::string(kAdhesionSizeField));
@@ -141,6 +196,17 @@ constexpr std::array kMeasures{
     ScalarMeasure{"head_to_tail_triangle", "1",
                   "fraction of contacting pairs aligned by the triangle rule (table 3.2)",
                   head_to_tail_triangle_measure},
+    ScalarMeasure{"pair_head_to_tail_obtuse", "1",
+                  "fraction of all pairs of cells, touching or not, with an obtuse axis angle "
+                  "(fig. 2.4F)",
+                  pair_head_to_tail_obtuse},
+    ScalarMeasure{"pair_head_to_tail_triangle", "1",
+                  "fraction of all pairs of cells, touching or not, aligned by the triangle "
+                  "rule (fig. 3.2C, table 3.2)",
+                  pair_head_to_tail_triangle},
+    ScalarMeasure{"pair_axis_angle", "deg",
+                  "angle of the line through the centroids of exactly two cells (fig. 3.2D)",
+                  pair_axis_angle},
     ScalarMeasure{"mean_adhesion_size", "N units",
                   "mean focal-adhesion cluster size N over cell sites (ch. 4)", mean_adhesion_size},
 };

@@ -40,6 +40,8 @@ TEST(Measures, EveryMeasureEvaluatesOnAConfiguration) {
     const double value = m.evaluate(context);
     if (m.name == "mean_adhesion_size") {
       EXPECT_TRUE(std::isnan(value));  // no adhesion field in the context
+    } else if (m.name == "pair_axis_angle") {
+      EXPECT_TRUE(std::isnan(value));  // defined for exactly two cells only
     } else if (m.name == "aggregate_orientation") {
       // Undefined exactly when there is no aggregate.
       EXPECT_EQ(std::isnan(value), find_scalar_measure("aggregate_count")->evaluate(context) == 0);
@@ -50,6 +52,37 @@ TEST(Measures, EveryMeasureEvaluatesOnAConfiguration) {
   EXPECT_DOUBLE_EQ(find_scalar_measure("compactness")->evaluate(context),
                    tissue_compactness(state.lattice()));
   EXPECT_GT(find_scalar_measure("cell_count")->evaluate(context), 10.0);
+}
+
+// Two 11 × 3 bars: side by side along x (collinear axes: the ch. 3 triangle rule calls them
+// aligned, case 4; the fig. 2.4F angle at the crossing is 0, not obtuse), then one above the
+// other (parallel axes across the line of centroids: case 3, not aligned). The pair measures
+// count the pair although the bars do not touch.
+TEST(Measures, PairMeasuresCountEveryPairOfCells) {
+  const auto measure = [](const CpmState& state, const char* name) {
+    return find_scalar_measure(name)->evaluate(MeasureContext{state});
+  };
+  const auto bar = [](int x0, int y0) {
+    return [=](double x, double y) { return x >= x0 && x < x0 + 11 && y >= y0 && y < y0 + 3; };
+  };
+  CpmState in_line = testing::make_state(60, 60);
+  testing::paint_cell(in_line, in_line.add_cell(1), bar(5, 10));
+  EXPECT_TRUE(std::isnan(measure(in_line, "pair_axis_angle")));  // one cell
+  EXPECT_TRUE(std::isnan(measure(in_line, "pair_head_to_tail_triangle")));
+  testing::paint_cell(in_line, in_line.add_cell(1), bar(30, 10));
+  EXPECT_EQ(measure(in_line, "contact_pairs"), 0.0);
+  EXPECT_DOUBLE_EQ(measure(in_line, "pair_axis_angle"), 0.0);
+  EXPECT_EQ(measure(in_line, "pair_head_to_tail_triangle"), 1.0);
+  EXPECT_EQ(measure(in_line, "pair_head_to_tail_obtuse"), 0.0);
+
+  CpmState stacked = testing::make_state(60, 60);
+  testing::paint_cell(stacked, stacked.add_cell(1), bar(5, 10));
+  testing::paint_cell(stacked, stacked.add_cell(1), bar(5, 30));
+  EXPECT_DOUBLE_EQ(measure(stacked, "pair_axis_angle"), 90.0);
+  EXPECT_EQ(measure(stacked, "pair_head_to_tail_triangle"), 0.0);
+  EXPECT_EQ(measure(stacked, "pair_head_to_tail_obtuse"), 0.0);
+  testing::paint_cell(stacked, stacked.add_cell(1), bar(40, 50));
+  EXPECT_TRUE(std::isnan(measure(stacked, "pair_axis_angle")));  // three cells
 }
 
 TEST(Measures, UndefinedWithoutCells) {
