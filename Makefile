@@ -62,5 +62,5 @@ figure: build
 	/usr/bin/python3 scripts/figures/reproduce.py $(FIG) --size $(SIZE) --build $(BUILD)
 
 validate: build
-	/usr/bin/python3 scripts/figures/reproduce.py --all --size $(SIZE) --build $(BUILD) \
+	/usr/bin/python3 scripts/figures/reproduce.py --all --fresh --size $(SIZE) --build $(BUILD) \
 	  --validation docs/validation.md

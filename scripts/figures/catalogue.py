@@ -14,12 +14,20 @@ import math
 import numpy as np
 
 from figlib import (Context, Figure, Stat, Sweep, Verdict, cell_rows, column, group,
-                    last_sample, plot_errorbars, read_csv, run_single, run_sweep,
-                    scenario_spacing, stat, welch_greater, write_table)
+                    last_frame, last_sample, plot_errorbars, plot_frames, read_csv, run_single,
+                    run_sweep, scenario_spacing, stat, welch_greater, write_table)
 
 
 def final_mean(run_dir, name: str) -> float:
     return float(np.nanmean(column(last_sample(cell_rows(run_dir)), name)))
+
+
+def final_caption_eccentricity(run_dir) -> float:
+    """Mean over the cells of the figure captions' ξ = sqrt(1 − b²/a²) = sqrt(1 − e₁/e₂)
+    (figs. 2.3D, 4.3B, 4.4; model-spec §0), from cells.csv's Methods eccentricity
+    e = sqrt(1 − (e₁/e₂)²): e₁/e₂ = sqrt(1 − e²)."""
+    e = column(last_sample(cell_rows(run_dir)), "eccentricity")
+    return float(np.nanmean(np.sqrt(1.0 - np.sqrt(1.0 - e ** 2))))
 
 
 def final_area_um2(run_dir) -> float:
@@ -72,7 +80,7 @@ def axial_difference_deg(a: float, b: float) -> float:
 
 def fig_2_1(ctx: Context) -> Verdict:
     lambdas = ["0", "10", "20"] if ctx.quick else ["0", "2", "5", "10", "15", "20"]
-    reps, mcs = (8, 1000) if ctx.quick else (25, 1000)
+    reps, mcs = (8, 1000) if ctx.quick else (100, 1000)  # the thesis: n = 100
     rows = run_sweep(ctx, "sweep_lambda", Sweep("scenarios/ch2/static_strain.toml",
                                                 {"energy.durotaxis.lambda": lambdas}, reps, mcs))
     length = per_value_table(ctx, rows, "energy.durotaxis.lambda",
@@ -100,10 +108,10 @@ def fig_2_1(ctx: Context) -> Verdict:
                    f" (worst {worst:.0f}°)")
 
 
-def msd_dispersion(run_dir) -> float:
+def msd_dispersion(run_dir, cell_id: str = "1") -> float:
     """D (sites²/MCS) from MSD = 4Dτ fitted over lags up to a quarter of the track (ch. 2)."""
     rows = cell_rows(run_dir)
-    cell = [r for r in rows if r["cell"] == "1"]
+    cell = [r for r in rows if r["cell"] == cell_id]
     t = column(cell, "mcs")
     x, y = column(cell, "centroid_x_px"), column(cell, "centroid_y_px")
     lags = range(1, max(2, len(t) // 4))
@@ -116,13 +124,14 @@ def fig_2_3(ctx: Context) -> Verdict:
     moduli = ["500", "4000", "8000", "12000", "16000", "32000"] if ctx.quick else [
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
     sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
-                  replicates=6 if ctx.quick else 25, mcs=1000,
+                  # n = 100: fig. 2.3B–D
+                  replicates=12 if ctx.quick else 100, mcs=1000,
                   sets=["output.cells_every=10"])
     rows = run_sweep(ctx, "sweep", sweep)
     s = per_value_table(ctx, rows, "substrate.youngs_modulus", {
         "area_px": lambda r: final_mean(r["dir"], "area_px"),
         "length_px": lambda r: final_mean(r["dir"], "length_px"),
-        "eccentricity": lambda r: final_mean(r["dir"], "eccentricity"),
+        "eccentricity": lambda r: final_caption_eccentricity(r["dir"]),
         "dispersion": lambda r: msd_dispersion(r["dir"])})
     area, length, ecc = s["area_px"], s["length_px"], s["eccentricity"]
     kpa = [float(m) / 1e3 for m in moduli]
@@ -133,25 +142,34 @@ def fig_2_3(ctx: Context) -> Verdict:
                                                                     for m in moduli])},
                    "E (kPa)", "sites", "Fig. 2.3: single cells vs stiffness", logx=True)
     peak = max(moduli, key=lambda m: length[m].mean)
-    # Area rises with E; length peaks at intermediate stiffness (8–16 kPa) above both ends;
-    # the softest substrate gives the roundest cells (lowest eccentricity).
+    ecc_peak = max(moduli, key=lambda m: ecc[m].mean)
+    # Area rises with E; length and eccentricity peak at intermediate stiffness (8–16 kPa)
+    # above both ends (Welch z > 2): §2.2.3 "on 0.5 kPa the cells contract and round up,
+    # whereas cells spread isotropically on 32 kPa", so both ends are round, and the soft one
+    # is also the smallest.
     passed = (welch_greater(area[moduli[-1]], area[moduli[0]]) and
               8000 <= float(peak) <= 16000 and
               welch_greater(length[peak], length[moduli[0]]) and
               welch_greater(length[peak], length[moduli[-1]]) and
-              min(moduli, key=lambda m: ecc[m].mean) == moduli[0])
+              8000 <= float(ecc_peak) <= 16000 and
+              welch_greater(ecc[ecc_peak], ecc[moduli[0]]) and
+              welch_greater(ecc[ecc_peak], ecc[moduli[-1]]))
     return Verdict(passed, f"area 0.5 kPa {area[moduli[0]].text()}, 32 kPa "
                            f"{area[moduli[-1]].text()}; length peak at {peak} Pa "
                            f"{length[peak].text()} (0.5 kPa {length[moduli[0]].text()}, 32 kPa "
-                           f"{length[moduli[-1]].text()}); eccentricity 0.5 kPa "
-                           f"{ecc[moduli[0]].text()}")
+                           f"{length[moduli[-1]].text()}); eccentricity peak at {ecc_peak} Pa "
+                           f"{ecc[ecc_peak].text()} (0.5 kPa {ecc[moduli[0]].text()}, 32 kPa "
+                           f"{ecc[moduli[-1]].text()})")
 
 
 def fig_2_8(ctx: Context) -> Verdict:
     moduli = ["500", "12000", "32000"] if ctx.quick else [
         "500", "1000", "2000", "4000", "8000", "12000", "16000", "32000"]
+    # One track's D has a relative spread of ≈ 50 % here whatever its length (the lags scale
+    # with it), so power comes from replicates: quick takes 40 tracks of 1000 MCS per modulus
+    # (a 25 % difference at z = 2 needs n ≳ 32); full is the thesis's n = 1000.
     sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
-                  replicates=6 if ctx.quick else 25, mcs=2000,
+                  replicates=40 if ctx.quick else 1000, mcs=1000 if ctx.quick else 2000,
                   sets=["output.cells_every=5", "output.frame_every=0"])
     rows = run_sweep(ctx, "sweep", sweep)
     d = per_value_table(ctx, rows, "substrate.youngs_modulus",
@@ -163,6 +181,160 @@ def fig_2_8(ctx: Context) -> Verdict:
     passed = welch_greater(d["12000"], d["500"]) and welch_greater(d["12000"], d["32000"])
     return Verdict(passed, "D " + ", ".join(f"{m} Pa: {d[m].text()}" for m in moduli) +
                    " sites²/MCS (biphasic: highest near 12 kPa)")
+
+
+def contact_events(metrics_rows) -> int:
+    """Contacts made (fig. 2.4E): samples at which the pair touches after not touching."""
+    touching = column(metrics_rows, "contact_pairs") > 0
+    return int(np.count_nonzero(touching[1:] & ~touching[:-1]))
+
+
+def obtuse_fraction(metrics_rows, from_mcs: int = 20) -> float:
+    """Fig. 2.4F: the fraction of the MCS from `from_mcs` on at which the two cells' axes make
+    an obtuse angle (touching or not)."""
+    rows = [r for r in metrics_rows if int(r["mcs"]) >= from_mcs]
+    return float(np.nanmean(column(rows, "pair_head_to_tail_obtuse")))
+
+
+def fig_2_4(ctx: Context) -> Verdict:
+    moduli = ["4000", "12000", "32000"] if ctx.quick else [
+        "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
+    reps = 24 if ctx.quick else 100  # the thesis's n = 100
+    vary = {"substrate.youngs_modulus": moduli}
+    pair_sets = ["output.cells_every=5", "output.frame_every=0", "output.metrics_every=1",
+                 'output.metrics=["contact_pairs","pair_head_to_tail_obtuse"]']
+    pairs = run_sweep(ctx, "pairs", Sweep("scenarios/ch2/cell_pair.toml", vary, reps, 500,
+                                          pair_sets))
+    # B–D compare the MSDs over 5000 MCS (the thesis's t-test is at 5000 MCS): over 500 MCS a
+    # pair at 12 kPa is still pulling itself together, which adds directed motion; a bound
+    # pair disperses slowly only on the longer time scale. Quick: 12 kPa only.
+    long_vary = {"substrate.youngs_modulus": ["12000"] if ctx.quick else moduli}
+    long_reps = 16 if ctx.quick else 100
+    track_sets = ["output.cells_every=10", "output.frame_every=0"]
+    pairs_long = run_sweep(ctx, "pairs_5000", Sweep("scenarios/ch2/cell_pair.toml", long_vary,
+                                                    long_reps, 5000, track_sets))
+    singles = run_sweep(ctx, "singles_5000", Sweep("scenarios/ch2/single_cell.toml", long_vary,
+                                                   long_reps, 5000, track_sets))
+    key = "substrate.youngs_modulus"
+    d_single = group(singles, key, lambda r: msd_dispersion(r["dir"]))
+    d_pair = group(pairs_long, key, lambda r: 0.5 * (msd_dispersion(r["dir"], "1") +
+                                                     msd_dispersion(r["dir"], "2")))
+    contacts = group(pairs, key, lambda r: contact_events(read_csv(r["dir"] / "metrics.csv")))
+    obtuse = group(pairs, key, lambda r: obtuse_fraction(read_csv(r["dir"] / "metrics.csv")))
+    missing = Stat(math.nan, math.nan, 0)
+    write_table(ctx.out / "figure.csv",
+                [key, "D_single_mean", "D_single_sd", "D_single_n", "D_pair_mean", "D_pair_sd",
+                 "D_pair_n", "contacts_mean", "contacts_sd", "obtuse_fraction_mean",
+                 "obtuse_fraction_sd", "n"],
+                [[m, d_single.get(m, missing).mean, d_single.get(m, missing).sd,
+                  d_single.get(m, missing).n, d_pair.get(m, missing).mean,
+                  d_pair.get(m, missing).sd, d_pair.get(m, missing).n, contacts[m].mean,
+                  contacts[m].sd, obtuse[m].mean, obtuse[m].sd, obtuse[m].n] for m in moduli])
+    kpa = [float(m) / 1e3 for m in moduli]
+    long_kpa = [float(m) / 1e3 for m in long_vary[key]]
+    plot_errorbars(ctx.out / "plot.png",
+                   {"D single ×100": (long_kpa, [Stat(100 * d_single[m].mean,
+                                                      100 * d_single[m].sd, d_single[m].n)
+                                                 for m in long_vary[key]]),
+                    "D pair ×100": (long_kpa, [Stat(100 * d_pair[m].mean, 100 * d_pair[m].sd,
+                                                    d_pair[m].n) for m in long_vary[key]]),
+                    "contacts made": (kpa, [contacts[m] for m in moduli]),
+                    "obtuse fraction ×10": (kpa, [Stat(10 * obtuse[m].mean, 10 * obtuse[m].sd,
+                                                       obtuse[m].n) for m in moduli])},
+                   "E (kPa)", "(see legend)", "Fig. 2.4B–F: pairs vs singles", logx=True)
+    soft, mid, stiff = "4000", "12000", "32000"
+    # B–D: at 12 kPa pairs disperse more slowly than single cells (Welch z > 2; the thesis:
+    # paired t-test p < 0.05 at 12 kPa only). E: most contacts at intermediate stiffness — the
+    # 12 kPa count above both 4 and 32 kPa (Welch z > 2). F: at 12 kPa the obtuse fraction is
+    # above the chance level 1/4 by more than 2 standard errors (thesis: 55/100, binomial
+    # p < 1e-8).
+    slower = welch_greater(d_single[mid], d_pair[mid])
+    more_contacts = welch_greater(contacts[mid], contacts[soft]) and \
+        welch_greater(contacts[mid], contacts[stiff])
+    aligned = obtuse[mid].mean - 0.25 > 2 * obtuse[mid].sem
+    passed = slower and more_contacts and aligned
+    return Verdict(passed, f"D over 5000 MCS at 12 kPa: single {d_single[mid].text()}, pair "
+                           f"{d_pair[mid].text()} sites²/MCS; contacts made in 500 MCS: "
+                           + ", ".join(f"{float(m) / 1e3:g} kPa {contacts[m].text()}"
+                                       for m in (soft, mid, stiff)) +
+                   "; obtuse fraction: " + ", ".join(f"{float(m) / 1e3:g} kPa "
+                                                      f"{obtuse[m].text()}"
+                                                      for m in (soft, mid, stiff)))
+
+
+COLLECTIVE_METRICS = ['output.metrics=["cell_count","compactness","branch_length_total"]']
+
+
+def collective_sweep(ctx: Context, scenario: str, moduli: list[str], quick_sets: list[str]):
+    """Figs. 2.5 and 2.6: the pattern after the run against stiffness, with the last frame of
+    each run and the tissue's compactness (largest component / its convex hull) and skeleton
+    length (§6.4.4 measures) in metrics.csv."""
+    mcs = 1000 if ctx.quick else 3000
+    sets = [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}"] + \
+        COLLECTIVE_METRICS + (quick_sets if ctx.quick else [])
+    rows = run_sweep(ctx, "sweep", Sweep(scenario, {"substrate.youngs_modulus": moduli},
+                                         replicates=3 if ctx.quick else 25, mcs=mcs, sets=sets))
+    key = "substrate.youngs_modulus"
+    s = per_value_table(ctx, rows, key, {
+        "compactness": lambda r: last_metric(r["dir"], "compactness"),
+        "skeleton_length": lambda r: last_metric(r["dir"], "branch_length_total")})
+    frames = []
+    for m in moduli:
+        first = next(r for r in rows if r[key] == m)
+        frame = last_frame(first["dir"])
+        if frame is not None:
+            frames.append((f"{float(m) / 1e3:g} kPa", frame))
+    return s["compactness"], s["skeleton_length"], frames
+
+
+def fig_2_5(ctx: Context) -> Verdict:
+    moduli = ["1000", "4000", "10000", "32000"] if ctx.quick else [
+        "500", "1000", "2000", "4000", "8000", "10000", "12000", "16000", "32000"]
+    # Quick: 200 × 200 sites at the thesis's density (≈ 200 cells instead of ≈ 450).
+    c, skeleton, frames = collective_sweep(ctx, "scenarios/ch2/network.toml", moduli,
+                                           ["lattice.width=200", "lattice.height=200"])
+    kpa = [float(m) / 1e3 for m in moduli]
+    plot_errorbars(ctx.out / "plot.png",
+                   {"compactness": (kpa, [c[m] for m in moduli]),
+                    "skeleton length / 1000 sites": (kpa, [Stat(skeleton[m].mean / 1e3,
+                                                                skeleton[m].sd / 1e3,
+                                                                skeleton[m].n)
+                                                           for m in moduli])},
+                   "E (kPa)", "", "Fig. 2.5: network formation vs stiffness", logx=True)
+    if frames:
+        plot_frames(ctx.out / "frames.png", frames, "Fig. 2.5A: patterns after the run")
+    # A network is one connected tissue with lacunae: a low compactness and a long skeleton.
+    # Clusters (0.5–4 and 16–32 kPa) are compact blobs whose largest one fills much of its
+    # hull. Pass: at 10 kPa the compactness is below, and the skeleton length above, those at
+    # 4 kPa and at 32 kPa, each by Welch z > 2.
+    net, soft, stiff = "10000", "4000", "32000"
+    passed = all(welch_greater(c[o], c[net]) and welch_greater(skeleton[net], skeleton[o])
+                 for o in (soft, stiff))
+    return Verdict(passed, "compactness " + ", ".join(f"{float(m) / 1e3:g} kPa {c[m].text()}"
+                                                        for m in moduli) +
+                   "; skeleton length " + ", ".join(f"{float(m) / 1e3:g} kPa "
+                                                     f"{skeleton[m].text('{:.0f}')}"
+                                                     for m in moduli) + " sites")
+
+
+def fig_2_6(ctx: Context) -> Verdict:
+    moduli = ["4000", "10000", "32000"] if ctx.quick else [
+        "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
+    # Quick: the same 113-cell disc on 200 × 200 sites (room for sprouts of ≈ 60 sites).
+    c, skeleton, frames = collective_sweep(ctx, "scenarios/ch2/spheroid.toml", moduli,
+                                           ["lattice.width=200", "lattice.height=200"])
+    kpa = [float(m) / 1e3 for m in moduli]
+    plot_errorbars(ctx.out / "plot.png", {"compactness": (kpa, [c[m] for m in moduli])},
+                   "E (kPa)", "compactness of the spheroid", "Fig. 2.6: spheroid sprouting",
+                   logx=True)
+    if frames:
+        plot_frames(ctx.out / "frames.png", frames, "Fig. 2.6A: spheroids after the run")
+    # Sprouts make the spheroid's outline concave: its compactness (largest component / its
+    # convex hull) drops. Pass: at 10 kPa the compactness is below that at 4 kPa and at
+    # 32 kPa (both stay intact: round) by Welch z > 2.
+    passed = welch_greater(c["4000"], c["10000"]) and welch_greater(c["32000"], c["10000"])
+    return Verdict(passed, "compactness " + ", ".join(f"{float(m) / 1e3:g} kPa {c[m].text()}"
+                                                        for m in moduli))
 
 
 # ---- chapter 4 -----------------------------------------------------------------------------
@@ -196,7 +368,7 @@ def fig_4_3(ctx: Context) -> Verdict:
                   replicates=3 if ctx.quick else 25, mcs=1000 if ctx.quick else 2000)
     rows = run_sweep(ctx, "sweep", sweep)
     s = per_value_table(ctx, rows, "substrate.youngs_modulus",
-                        {"eccentricity": lambda r: final_mean(r["dir"], "eccentricity")})
+                        {"eccentricity": lambda r: final_caption_eccentricity(r["dir"])})
     e = s["eccentricity"]
     labels = [m for m in moduli]
     plot_errorbars(ctx.out / "plot.png",
@@ -218,7 +390,7 @@ def fig_4_4(ctx: Context) -> Verdict:
     rows = run_sweep(ctx, "sweep", sweep)
     at5 = [r for r in rows if r["substrate.youngs_modulus"] == "5000"]
     area = group(at5, "adhesions.motor_velocity", lambda r: final_area_um2(r["dir"]))
-    ecc = group(at5, "adhesions.motor_velocity", lambda r: final_mean(r["dir"], "eccentricity"))
+    ecc = group(at5, "adhesions.motor_velocity", lambda r: final_caption_eccentricity(r["dir"]))
     write_table(ctx.out / "figure.csv", ["motor_velocity_nm_s", "area_mean", "area_sd",
                                          "eccentricity_mean", "eccentricity_sd", "n"],
                 [[v, area[v].mean, area[v].sd, ecc[v].mean, ecc[v].sd, area[v].n]
@@ -277,8 +449,8 @@ def fig_5_3(ctx: Context) -> Verdict:
 # ---- chapter 6 -----------------------------------------------------------------------------
 
 BRANCHING_QUICK = ["lattice.width=200", "lattice.height=200", "init.0.count=200"]
-BRANCHING_METRICS = ["output.metrics_every=250", 'output.metrics=["compactness"]',
-                     "output.frame_every=0", "output.field_vti_every=0"]
+BRANCHING_OUTPUT = ["output.metrics_every=250", "output.frame_every=0",
+                    "output.field_vti_every=0"]
 
 
 def last_metric(run_dir, name: str) -> float:
@@ -286,10 +458,14 @@ def last_metric(run_dir, name: str) -> float:
     return float(rows[-1][name])
 
 
-def branching_sweep(ctx: Context, key: str, values: list[str]) -> list[dict]:
-    sets = BRANCHING_METRICS + (BRANCHING_QUICK if ctx.quick else [])
+def branching_sweep(ctx: Context, key: str, values: list[str],
+                    metrics: str = '["compactness"]') -> list[dict]:
+    sets = BRANCHING_OUTPUT + [f"output.metrics={metrics}"] + \
+        (BRANCHING_QUICK if ctx.quick else [])
     sweep = Sweep("scenarios/ch6/branching.toml", {key: values} if key else {},
-                  replicates=3 if ctx.quick else 25, mcs=2000 if ctx.quick else 20000, sets=sets)
+                  # n = 100: figs. 6.2–6.5
+                  replicates=3 if ctx.quick else 100, mcs=2000 if ctx.quick else 20000,
+                  sets=sets)
     return run_sweep(ctx, "sweep", sweep)
 
 
@@ -308,13 +484,17 @@ def fig_6_2(ctx: Context) -> Verdict:
     return Verdict(passed, f"compactness MCS 0 {start.text()} → MCS {int(mcs[-1])} {end.text()}")
 
 
-def branching_parameter(ctx: Context, key: str, values: list[str], label: str):
+def branching_parameter(ctx: Context, key: str, values: list[str], label: str,
+                        logx: bool = False):
     rows = branching_sweep(ctx, key, values)
     s = per_value_table(ctx, rows, key,
                         {"compactness": lambda r: last_metric(r["dir"], "compactness")})
     c = s["compactness"]
-    plot_errorbars(ctx.out / "plot.png", {"final": (xs(values), [c[v] for v in values])}, label,
-                   "compactness at the end", f"compactness vs {label}")
+    # A log axis needs positive x: the value 0 is drawn at a tenth of the smallest other one.
+    positive = [float(v) for v in values if float(v) > 0]
+    x = [float(v) if float(v) > 0 or not logx else min(positive) / 10 for v in values]
+    plot_errorbars(ctx.out / "plot.png", {"final": (x, [c[v] for v in values])}, label,
+                   "compactness at the end", f"compactness vs {label}", logx=logx)
     return c
 
 
@@ -327,9 +507,13 @@ def fig_6_3(ctx: Context) -> Verdict:
 
 
 def fig_6_4(ctx: Context) -> Verdict:
-    values = ["0", "250", "2000"] if ctx.quick else ["0", "50", "100", "250", "500", "1000",
-                                                     "2000"]
-    c = branching_parameter(ctx, "energy.inhibition.chi", values, "χ")
+    # §6.2.3: no branching at low χ; branches break off the tissue at high χ; "for more
+    # extreme values of χ, branching does not start, because every extension is very costly".
+    # The upper end must be in that last regime: at χ = 2000–5000 pieces still break off
+    # (compactness 0.4–0.9 at quick size), from χ ≈ 20000 the tissue stays round.
+    values = ["0", "250", "20000"] if ctx.quick else ["0", "50", "100", "250", "500", "1000",
+                                                      "2000", "5000", "20000"]
+    c = branching_parameter(ctx, "energy.inhibition.chi", values, "χ", logx=True)
     inner = min((v for v in values[1:-1]), key=lambda v: c[v].mean)
     # Biphasic in χ: an intermediate χ branches most (lowest compactness) against both ends.
     passed = welch_greater(c[values[0]], c[inner]) and welch_greater(c[values[-1]], c[inner])
@@ -340,7 +524,8 @@ def fig_6_5(ctx: Context) -> Verdict:
     # γ01 = J01 − J11/2 (§6.4.1) with J11 = 20: J01 = 30, 50, 70 → γ01 = 20, 40, 60.
     j01 = ["30", "70"] if ctx.quick else ["20", "30", "40", "50", "60", "70", "80"]
     values = ['{"epithelial:medium"=%s,"epithelial:epithelial"=20}' % j for j in j01]
-    rows = branching_sweep(ctx, "energy.adhesion.J", values)
+    rows = branching_sweep(ctx, "energy.adhesion.J", values,
+                           '["compactness","branch_thickness","branch_length_mean"]')
     sets = {v: j for v, j in zip(values, j01)}
     thickness = group(rows, "energy.adhesion.J", lambda r: last_metric(r["dir"], "branch_thickness"))
     length = group(rows, "energy.adhesion.J",
@@ -402,6 +587,13 @@ FIGURES = [
            "near 12 kPa; round at 0.5 kPa", fig_2_3),
     Figure("2.8", "single-cell MSD (fig. 2.3E, 2.8)", "dispersion coefficient biphasic in E, "
            "highest near 12 kPa", fig_2_8),
+    Figure("2.4", "cell pairs (B–F)", "at 12 kPa pairs disperse slower than singles; most "
+           "contacts at intermediate E; head-to-tail (obtuse) fraction well above 1/4 at "
+           "12–14 kPa", fig_2_4),
+    Figure("2.5", "network formation", "300×300, ~450 cells: networks at 10–12 kPa (chains "
+           "at 8), clusters at 0.5–4 and 16–32 kPa", fig_2_5),
+    Figure("2.6", "spheroid sprouting", "113-cell spheroid: sprouts at 10–12 kPa, intact at "
+           "0.5–8 and 32 kPa", fig_2_6),
     Figure("4.2", "FA model M1: area vs stiffness",
            "area rises with E and plateaus (≈2.5× from 1 kPa to 50 kPa)", fig_4_2, ci=True),
     Figure("4.3", "FA model M2: eccentricity vs stiffness", "eccentricity biphasic in E", fig_4_3),
@@ -418,3 +610,10 @@ FIGURES = [
     Figure("3.1", "single cell under stretch", "contractile cells follow stretch angle with much "
            "smaller spread than non-contractile", fig_3_1),
 ]
+
+
+def _figure_number(fig: Figure) -> tuple[int, ...]:
+    return tuple(int(part) for part in fig.key.split("–")[0].split("."))
+
+
+FIGURES.sort(key=_figure_number)

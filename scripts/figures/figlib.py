@@ -190,6 +190,34 @@ def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]]
     os.replace(tmp, path)
 
 
+def last_frame(run_dir: Path) -> Path | None:
+    """The run's last PNG frame (frames/mcs_NNNNNN.png), None without frames."""
+    frames = sorted((Path(run_dir) / "frames").glob("mcs_*.png"))
+    return frames[-1] if frames else None
+
+
+def plot_frames(path: Path, frames: list[tuple[str, Path]], title: str) -> None:
+    """A row of run frames with titles (the thesis's panels of patterns, e.g. fig. 2.5A)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(frames), figsize=(2.6 * len(frames), 2.9), dpi=120,
+                             squeeze=False)
+    for ax, (label, frame) in zip(axes[0], frames):
+        ax.imshow(mpimg.imread(frame))
+        ax.set_title(label, fontsize=8)
+        ax.axis("off")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".partial.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
 def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
     result = {
         "figure": fig.key,
