@@ -7,6 +7,7 @@
 
 #include "cellmatrix/analysis/observers.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
+#include "cellmatrix/substrate/boundary_conditions.hpp"
 
 namespace cellmatrix::cli {
 
@@ -15,7 +16,10 @@ MetricsSettings metrics_settings(const Scenario& s) {
   settings.measures = s.output.texts("metrics");
   if (settings.measures.empty()) settings.measures = default_metrics(s.adhesions.has_value());
   settings.seconds_per_mcs = seconds_per_mcs(s);
-  if (s.substrate) settings.stretch_angle_deg = s.substrate->real("stretch_angle_deg");
+  // Aggregates are closed along the stretch axis (§3.5), 90° from the stretch angle.
+  if (s.substrate)
+    settings.closing_angle_deg = stretch_axis_deg(s.substrate->real("stretch_angle_deg"));
+  settings.order_radius = s.output.real("order_radius") / s.lattice.real("spacing");
   return settings;
 }
 

@@ -66,7 +66,8 @@ MetricsObserver::MetricsObserver(const std::filesystem::path& path, MetricsSetti
 double MetricsObserver::evaluate(const morphometry::ScalarMeasure* measure,
                                  const CpmState& state) const {
   if (measure == nullptr) return ledger_.current();
-  morphometry::MeasureContext context{state, fields_, settings_.stretch_angle_deg};
+  morphometry::MeasureContext context{state, fields_, settings_.closing_angle_deg,
+                                      settings_.order_radius};
   return measure->evaluate(context);
 }
 

@@ -38,7 +38,8 @@ std::vector<std::string> default_metrics(bool with_adhesions);
 struct MetricsSettings {
   std::vector<std::string> measures;  // the columns after mcs,time_s, in this order
   double seconds_per_mcs = 0.0;       // 0: time_s is left empty
-  double stretch_angle_deg = 0.0;     // closing direction of aggregate_orientation (§3.5)
+  double closing_angle_deg = 0.0;     // closing line of aggregate_orientation, from +x (§3.5)
+  double order_radius = 0.0;          // r of order_parameter S(r), sites; 0 = global S
 };
 
 // "mcs", "time_s", then the measures.

@@ -71,6 +71,24 @@ TEST_F(MetricsFixture, HeaderAndValuesOfTwoTouchingRectangles) {
             "4,10,2,40,1,1,1\n");
 }
 
+// A horizontal and a vertical 8 × 2 bar far apart: globally their orientations cancel
+// (S = 0), within r = 3 sites each cell sees only itself (S(3) = 1).
+TEST_F(MetricsFixture, OrderParameterUsesTheConfiguredRadius) {
+  add_rectangle(2, 10, 2, 4);
+  add_rectangle(20, 22, 8, 16);
+  const auto last_value = [&](double radius) {
+    MetricsSettings settings{{"order_parameter"}, 0.0};
+    settings.order_radius = radius;
+    MetricsObserver observer(dir / "metrics.csv", settings);
+    observe(observer, 0);
+    observer.finish();
+    const std::string text = read_text(dir / "metrics.csv");
+    return std::stod(text.substr(text.rfind(',') + 1));
+  };
+  EXPECT_NEAR(last_value(0.0), 0.0, 1e-12);
+  EXPECT_NEAR(last_value(3.0), 1.0, 1e-12);
+}
+
 TEST_F(MetricsFixture, TimeIsEmptyWithoutATimeScaleAndUndefinedMeasuresAreNan) {
   MetricsObserver observer(dir / "metrics.csv", {{"cell_count", "compactness"}, 0.0});
   observe(observer, 7);

@@ -119,6 +119,9 @@ const std::map<std::string, ObjectSpec>& sections() {
          integer("field_vti_every", "MCS", 0, std::nullopt, "0",
                  "VTK chemical fields interval: every [fields.NAME] and cell_id per site "
                  "(0 = none)"),
+         real("order_radius", "µm", 0, std::nullopt, "0",
+              "radius r of the order_parameter S(r) in metrics.csv and analyze (§3.5: 100 µm "
+              "local, 0 = the global S over the whole lattice)"),
          integer("metrics_every", "MCS", 0, std::nullopt, "0",
                  "metrics.csv sampling interval: the measures of `metrics` (0 = none)"),
          make_param("metrics", ParamType::kStringArray, "", std::nullopt, std::nullopt, "[]",

@@ -5,6 +5,11 @@
 
 namespace cellmatrix {
 
+double stretch_axis_deg(double angle_deg) {
+  const double axis = std::fmod(90.0 + angle_deg, 180.0);
+  return axis < 0.0 ? axis + 180.0 : axis;
+}
+
 void add_uniaxial_stretch_loads(const StructuredMesh& mesh, double stress_pa, double angle_deg,
                                 std::vector<double>& load) {
   const double angle = angle_deg * std::numbers::pi / 180.0;

@@ -21,6 +21,10 @@
 
 namespace cellmatrix {
 
+// The axis of a stretch at `angle_deg` (the scenario's stretch_angle_deg: direction
+// (−sin θ, cos θ), 0° = along y), as an angle from +x in [0, 180): 90° + θ, modulo 180.
+double stretch_axis_deg(double angle_deg);
+
 // Nodal loads (N/m, two per node: x, y) of the uniaxial stretch, added to `load`.
 void add_uniaxial_stretch_loads(const StructuredMesh& mesh, double stress_pa, double angle_deg,
                                 std::vector<double>& load);

@@ -161,9 +161,19 @@ TEST(Substrate, UniaxialStretchGivesAnalyticStrain) {
         // The stretch direction d = (−sin θ, cos θ) is the first principal direction.
         const double t = angle * 3.14159265358979323846 / 180;
         ASSERT_NEAR(std::abs(e.cos * -std::sin(t) + e.sin * std::cos(t)), 1.0, 1e-6);
+        // … and stretch_axis_deg names that axis as an angle from +x.
+        const double axis = stretch_axis_deg(angle) * 3.14159265358979323846 / 180;
+        ASSERT_NEAR(std::abs(e.cos * std::cos(axis) + e.sin * std::sin(axis)), 1.0, 1e-6);
       }
     }
   }
+}
+
+TEST(Substrate, StretchAxisIsNinetyDegreesFromTheStretchAngle) {
+  EXPECT_DOUBLE_EQ(stretch_axis_deg(0.0), 90.0);
+  EXPECT_DOUBLE_EQ(stretch_axis_deg(45.0), 135.0);
+  EXPECT_DOUBLE_EQ(stretch_axis_deg(90.0), 0.0);
+  EXPECT_DOUBLE_EQ(stretch_axis_deg(135.0), 45.0);
 }
 
 // A point-like load pattern refined 2× and 4× (same physical forces and positions): the strain
