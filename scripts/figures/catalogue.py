@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from catalogue_ch3 import FIGURES_CH3
 from figlib import (Context, Figure, Stat, Sweep, Verdict, cell_rows, column, group,
                     last_frame, last_sample, plot_errorbars, plot_frames, read_csv, run_single,
                     run_sweep, scenario_spacing, stat, welch_greater, write_table)
@@ -610,6 +611,9 @@ FIGURES = [
     Figure("3.1", "single cell under stretch", "contractile cells follow stretch angle with much "
            "smaller spread than non-contractile", fig_3_1),
 ]
+
+
+FIGURES += FIGURES_CH3
 
 
 def _figure_number(fig: Figure) -> tuple[int, ...]:

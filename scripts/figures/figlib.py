@@ -33,6 +33,9 @@ class Context:
     out: Path  # this figure's output folder
     size: str  # "quick" or "full"
     jobs: int
+    # Σ of the runs' own wall times (runs.csv), reused finished runs included: the ensemble's
+    # cost in run-seconds, whatever this invocation had to redo.
+    run_seconds: float = 0.0
 
     @property
     def quick(self) -> bool:
@@ -52,6 +55,11 @@ class Figure:
     expectation: str  # the row of docs/validation.md
     reproduce: Callable[[Context], Verdict]
     ci: bool = False  # part of the quick set run in CI
+
+
+def figure_slug(key: str) -> str:
+    """ASCII folder/file stem of a figure key: "4.2" → "fig_4_2", "3.3–3.5" → "fig_3_3-3_5"."""
+    return "fig_" + key.replace(".", "_").replace("–", "-")
 
 
 @dataclass
@@ -77,6 +85,7 @@ def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True)
     rows = read_csv(out / "runs.csv")
+    ctx.run_seconds += sum(float(r["wall_time_s"] or 0.0) for r in rows)
     for row in rows:
         row["dir"] = out / "runs" / f"run_{int(row['run']):06d}"
         if row["status"] != "done":
@@ -89,7 +98,9 @@ def run_single(ctx: Context, name: str, scenario: str, sets: list[str]) -> Path:
     cmd = [str(ctx.binary), "run", str(REPO / scenario), "--out", str(out), "--quiet"]
     for s in sets:
         cmd += ["--set", s]
+    started = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    ctx.run_seconds += time.time() - started
     return out
 
 
@@ -227,6 +238,7 @@ def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
         "passed": bool(verdict.passed),
         "size": ctx.size,
         "wall_time_s": round(time.time() - started, 1),
+        "run_seconds": round(ctx.run_seconds, 1),
         "plot": str(ctx.out / "plot.png"),
         "build": subprocess.run([str(ctx.binary), "--version"], capture_output=True,
                                 text=True).stdout.strip(),
@@ -235,6 +247,7 @@ def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
     tmp.write_text(json.dumps(result, indent=2) + "\n")
     os.replace(tmp, ctx.out / "result.json")
     status = "PASS" if verdict.passed else "FAIL"
-    print(f"fig {fig.key}: {status} — {verdict.measured} ({result['wall_time_s']} s)")
+    print(f"fig {fig.key}: {status} — {verdict.measured} ({result['wall_time_s']} s wall, "
+          f"{result['run_seconds']} run-seconds)")
     sys.stdout.flush()
     return result
