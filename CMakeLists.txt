@@ -57,6 +57,17 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
 if(NOT CELLMATRIX_GIT_HASH)
   set(CELLMATRIX_GIT_HASH "unknown")
 endif()
+# Rerun CMake when the checked-out commit changes (HEAD, the branch it names, packed refs), so
+# that the hash is never that of an older configure.
+execute_process(COMMAND git rev-parse --absolute-git-dir WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE CELLMATRIX_GIT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git symbolic-ref -q HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE CELLMATRIX_GIT_REF OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+foreach(file HEAD packed-refs ${CELLMATRIX_GIT_REF})
+  if(CELLMATRIX_GIT_DIR AND EXISTS "${CELLMATRIX_GIT_DIR}/${file}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CELLMATRIX_GIT_DIR}/${file}")
+  endif()
+endforeach()
 
 if(CELLMATRIX_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "cellmatrix/core/build_info.hpp"
 #include "commands.hpp"
 #include "sweep_command.hpp"
 

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "cellmatrix/core/build_info.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/scenario/nodal_section.hpp"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cellmatrix/core/build_info.hpp"
 #include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/scenario/validate.hpp"

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "cellmatrix/core/build_info.hpp"
 #include "cellmatrix/core/stream_ids.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 
