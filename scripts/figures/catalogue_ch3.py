@@ -379,7 +379,9 @@ def fig_3_3(ctx: Context) -> Verdict:
     # stretch axis is smaller: the per-run angular deviation |aggregate axis − stretch axis|
     # (45°, a random axis's mean, for a run without aggregates) is lower for contractile cells
     # by Welch z > 2 (a Levene-type test of the spread about the known centre). The
-    # non-contractile mean axis is reported, not required.
+    # non-contractile mean axis is reported, not required. (History: the first form compared
+    # the mean cos 2(axis − stretch) and failed, z ≈ 1.7 at 1000 MCS; it was replaced by this
+    # spread test because the thesis's claim is about the spread — docs/validation-notes.md.)
     strings_ok = (agg_count[c].mean > 0 and axial_difference_deg(agg_axis[c][0], axis) <= 20.0
                   and welch_greater(agg_dev[n], agg_dev[c]))
     # 3.5B: at each checked (high) density the global S rises from the lowest to the highest
