@@ -14,9 +14,10 @@ import math
 import numpy as np
 
 from catalogue_ch3 import FIGURES_CH3
-from figlib import (Context, Figure, Stat, Sweep, Verdict, cell_rows, column, group,
-                    last_frame, last_sample, plot_errorbars, plot_frames, read_csv, run_single,
-                    run_sweep, scenario_spacing, stat, welch_greater, write_table)
+from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
+                    cell_rows, column, group, last_frame, last_metric, last_sample,
+                    plot_errorbars, plot_frames, read_csv, run_single, run_sweep,
+                    scenario_spacing, stat, stretch_axis_deg, welch_greater, write_table)
 
 
 def final_mean(run_dir, name: str) -> float:
@@ -67,18 +68,6 @@ def xs(values) -> list[float]:
 
 # ---- chapter 2 -----------------------------------------------------------------------------
 
-def axial_mean_deg(angles_deg) -> tuple[float, float]:
-    """Mean axis (deg, [0, 180)) and resultant length R of axial data (doubled angles)."""
-    a = np.radians(2.0 * np.asarray(angles_deg, dtype=float))
-    c, s = np.mean(np.cos(a)), np.mean(np.sin(a))
-    return float(np.degrees(np.arctan2(s, c)) / 2.0 % 180.0), float(np.hypot(c, s))
-
-
-def axial_difference_deg(a: float, b: float) -> float:
-    d = abs(a - b) % 180.0
-    return min(d, 180.0 - d)
-
-
 def fig_2_1(ctx: Context) -> Verdict:
     lambdas = ["0", "10", "20"] if ctx.quick else ["0", "2", "5", "10", "15", "20"]
     reps, mcs = (8, 1000) if ctx.quick else (100, 1000)  # the thesis: n = 100
@@ -95,7 +84,7 @@ def fig_2_1(ctx: Context) -> Verdict:
     for a in angles:
         runs = [r for r in rows_b if r["substrate.stretch_angle_deg"] == a]
         mean, resultant = axial_mean_deg([final_mean(r["dir"], "orientation_deg") for r in runs])
-        error = axial_difference_deg(mean, 90.0 + float(a))
+        error = axial_difference_deg(mean, stretch_axis_deg(a))
         worst = max(worst, error)
         lines.append(f"{a}°: cell axis {mean:.0f}° (R={resultant:.2f})")
     plot_errorbars(ctx.out / "plot.png", {"length": (xs(lambdas), [length[v] for v in lambdas])},
@@ -220,8 +209,9 @@ def fig_2_4(ctx: Context) -> Verdict:
     d_single = group(singles, key, lambda r: msd_dispersion(r["dir"]))
     d_pair = group(pairs_long, key, lambda r: 0.5 * (msd_dispersion(r["dir"], "1") +
                                                      msd_dispersion(r["dir"], "2")))
-    contacts = group(pairs, key, lambda r: contact_events(read_csv(r["dir"] / "metrics.csv")))
-    obtuse = group(pairs, key, lambda r: obtuse_fraction(read_csv(r["dir"] / "metrics.csv")))
+    pair_metrics = {r["run"]: read_csv(r["dir"] / "metrics.csv") for r in pairs}  # read once
+    contacts = group(pairs, key, lambda r: contact_events(pair_metrics[r["run"]]))
+    obtuse = group(pairs, key, lambda r: obtuse_fraction(pair_metrics[r["run"]]))
     missing = Stat(math.nan, math.nan, 0)
     write_table(ctx.out / "figure.csv",
                 [key, "D_single_mean", "D_single_sd", "D_single_n", "D_pair_mean", "D_pair_sd",
@@ -454,11 +444,6 @@ BRANCHING_OUTPUT = ["output.metrics_every=250", "output.frame_every=0",
                     "output.field_vti_every=0"]
 
 
-def last_metric(run_dir, name: str) -> float:
-    rows = read_csv(run_dir / "metrics.csv")
-    return float(rows[-1][name])
-
-
 def branching_sweep(ctx: Context, key: str, values: list[str],
                     metrics: str = '["compactness"]') -> list[dict]:
     sets = BRANCHING_OUTPUT + [f"output.metrics={metrics}"] + \
@@ -574,7 +559,7 @@ def fig_3_1(ctx: Context) -> Verdict:
     # Contractile cells follow the stretch (axis within 20° of 90°, the stretch axis) with a
     # smaller spread: a resultant R above the non-contractile one by ≥ 0.15 (with n = 10 per
     # group the R of uniform angles is ≈ 0.28 ± 0.15).
-    axis_ok = axial_difference_deg(out["0.0025"][0], 90.0) <= 20.0
+    axis_ok = axial_difference_deg(out["0.0025"][0], stretch_axis_deg(0)) <= 20.0
     passed = axis_ok and out["0.0025"][1] >= out["0"][1] + 0.15
     return Verdict(passed, f"contractile: axis {out['0.0025'][0]:.0f}°, R={out['0.0025'][1]:.2f}; "
                            f"non-contractile: axis {out['0'][0]:.0f}°, R={out['0'][1]:.2f} "

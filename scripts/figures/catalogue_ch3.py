@@ -23,54 +23,20 @@ sites, §3.5). This file only aggregates them over runs and checks the expectati
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 
-from figlib import (Context, Figure, Stat, Sweep, Verdict, column, last_frame, plot_frames,
-                    read_csv, run_sweep, stat, welch_greater, write_table)
+from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
+                    column, last_frame, last_metric, plot_frames, pyplot, read_csv, run_sweep,
+                    save_figure, stat, stretch_axis_deg, welch_greater, write_table)
 
 MU_CONTRACTILE = "0.0025"  # μ of table 3.1 (nN/µm); 0 switches active traction off
-
-
-def stretch_axis_deg(stretch_angle_deg: float) -> float:
-    """The stretch axis from +x for the scenarios' `stretch_angle_deg` (0 pulls along y)."""
-    return (90.0 + float(stretch_angle_deg)) % 180.0
-
-
-def axial_mean_deg(angles_deg) -> tuple[float, float]:
-    """Mean axis (deg, [0, 180)) and resultant length R of axial data (doubled angles)."""
-    a = np.radians(2.0 * np.asarray(angles_deg, dtype=float))
-    if a.size == 0:
-        return math.nan, math.nan
-    c, s = np.mean(np.cos(a)), np.mean(np.sin(a))
-    return float(np.degrees(np.arctan2(s, c)) / 2.0 % 180.0), float(np.hypot(c, s))
-
-
-def axial_difference_deg(a: float, b: float) -> float:
-    d = abs(a - b) % 180.0
-    return min(d, 180.0 - d)
 
 
 def axis_alignment(angle_deg: float, axis_deg: float) -> float:
     """cos 2(angle − axis): 1 along the axis, −1 across it, 0 on average for random axes."""
     return math.cos(math.radians(2.0 * (angle_deg - axis_deg)))
-
-
-def save_figure(fig, path: Path) -> None:
-    tmp = path.with_name(path.stem + ".partial.png")
-    fig.savefig(tmp)
-    os.replace(tmp, path)
-
-
-def pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def metric_rows(run_dir) -> list[dict]:
@@ -305,8 +271,7 @@ def fig_3_3(ctx: Context) -> Verdict:
         for j in jccs:
             runs = [r for r in rows_b if r["init.0.density"] == d and
                     r["energy.adhesion.J"] == _j_value(j)]
-            s_b[(d, j)] = stat([float(read_csv(r["dir"] / "metrics.csv")[-1]["order_parameter"])
-                                for r in runs])
+            s_b[(d, j)] = stat([last_metric(r["dir"], "order_parameter") for r in runs])
 
     table = []
     names = {"0": "non-contractile", MU_CONTRACTILE: "contractile"}

@@ -159,6 +159,32 @@ def group(rows: list[dict], key: str, value: Callable[[dict], float]) -> dict[st
     return {k: stat(v) for k, v in out.items()}
 
 
+def stretch_axis_deg(stretch_angle_deg: float) -> float:
+    """The stretch axis from +x for a scenario's `stretch_angle_deg` (0 pulls along y); the
+    C++ twin is substrate/boundary_conditions.hpp stretch_axis_deg."""
+    return (90.0 + float(stretch_angle_deg)) % 180.0
+
+
+def axial_mean_deg(angles_deg) -> tuple[float, float]:
+    """Mean axis (deg, [0, 180)) and resultant length R of axial data (doubled angles); NaNs
+    for no data."""
+    a = np.radians(2.0 * np.asarray(angles_deg, dtype=float))
+    if a.size == 0:
+        return math.nan, math.nan
+    c, s = np.mean(np.cos(a)), np.mean(np.sin(a))
+    return float(np.degrees(np.arctan2(s, c)) / 2.0 % 180.0), float(np.hypot(c, s))
+
+
+def axial_difference_deg(a: float, b: float) -> float:
+    d = abs(a - b) % 180.0
+    return min(d, 180.0 - d)
+
+
+def last_metric(run_dir, name: str) -> float:
+    """The value of `name` in the last row of the run's metrics.csv."""
+    return float(read_csv(Path(run_dir) / "metrics.csv")[-1][name])
+
+
 def welch_greater(a: Stat, b: Stat, z: float = 2.0) -> bool:
     """a > b by more than z standard errors of the difference (Welch)."""
     se = math.sqrt((a.sd**2 / max(a.n, 1)) + (b.sd**2 / max(b.n, 1)))
@@ -174,13 +200,26 @@ def write_table(path: Path, header: list[str], rows: list[list]) -> None:
     os.replace(tmp, path)
 
 
-def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]], xlabel: str,
-                   ylabel: str, title: str, logx: bool = False) -> None:
+def pyplot():
+    """matplotlib.pyplot on the file-only Agg backend."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    return plt
+
+
+def save_figure(fig, path: Path) -> None:
+    """Writes the figure to path through a temporary file, so no half-written plot is left."""
+    tmp = path.with_name(path.stem + ".partial.png")
+    fig.savefig(tmp)
+    os.replace(tmp, path)
+
+
+def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]], xlabel: str,
+                   ylabel: str, title: str, logx: bool = False) -> None:
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(4.5, 3.4), dpi=120)
     for label, (xs, stats) in series.items():
         m = np.array([s.mean for s in stats])
@@ -195,10 +234,8 @@ def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]]
     if len(series) > 1:
         ax.legend(fontsize=7)
     fig.tight_layout()
-    tmp = path.with_name(path.stem + ".partial.png")
-    fig.savefig(tmp)
+    save_figure(fig, path)
     plt.close(fig)
-    os.replace(tmp, path)
 
 
 def last_frame(run_dir: Path) -> Path | None:
@@ -209,11 +246,9 @@ def last_frame(run_dir: Path) -> Path | None:
 
 def plot_frames(path: Path, frames: list[tuple[str, Path]], title: str) -> None:
     """A row of run frames with titles (the thesis's panels of patterns, e.g. fig. 2.5A)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.image as mpimg
-    import matplotlib.pyplot as plt
+
+    plt = pyplot()
 
     fig, axes = plt.subplots(1, len(frames), figsize=(2.6 * len(frames), 2.9), dpi=120,
                              squeeze=False)
@@ -223,10 +258,8 @@ def plot_frames(path: Path, frames: list[tuple[str, Path]], title: str) -> None:
         ax.axis("off")
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    tmp = path.with_name(path.stem + ".partial.png")
-    fig.savefig(tmp)
+    save_figure(fig, path)
     plt.close(fig)
-    os.replace(tmp, path)
 
 
 def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
