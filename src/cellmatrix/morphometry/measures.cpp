@@ -26,11 +26,18 @@ const Lattice& lattice_of(const MeasureContext& c) {
   return c.state.lattice();
 }
 
-int live_cells(const MeasureContext& c) {
+// The live cells' ids, in id order.
+std::vector<CellId> live_cell_ids(const MeasureContext& c) {
   const CellRegistry& cells = c.state.cells();
-  int live = 0;
-  for (CellId id = 1; id < cells.cell_count(); ++id) live += cells.area(id) > 0 ? 1 : 0;
-  return live;
+  std::vector<CellId> ids;
+  for (CellId id = 1; id < cells.cell_count(); ++id) {
+    if (cells.area(id) > 0) ids.push_back(id);
+  }
+  return ids;
+}
+
+int live_cells(const MeasureContext& c) {
+  return static_cast<int>(live_cell_ids(c).size());
 }
 
 double cell_count(const MeasureContext& c) {
@@ -106,16 +113,6 @@ double head_to_tail_obtuse_measure(const MeasureContext& c) {
 
 double head_to_tail_triangle_measure(const MeasureContext& c) {
   return head_to_tail_with(c, AlignmentRule::kTriangle);
-}
-
-// The live cells' ids, in id order.
-std::vector<CellId> live_cell_ids(const MeasureContext& c) {
-  const CellRegistry& cells = c.state.cells();
-  std::vector<CellId> ids;
-  for (CellId id = 1; id < cells.cell_count(); ++id) {
-    if (cells.area(id) > 0) ids.push_back(id);
-  }
-  return ids;
 }
 
 // Fig. 2.4F and 3.2C count the two cells of a pair simulation at every sampled MCS, touching
