@@ -16,7 +16,7 @@ import numpy as np
 from catalogue_ch3 import FIGURES_CH3
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
                     cell_rows, column, group, last_frame, last_metric, last_sample,
-                    plot_errorbars, plot_frames, read_csv, run_single, run_sweep,
+                    plot_errorbars, plot_frames, read_csv, run_single, run_sweep, sample_at,
                     scenario_spacing, stat, stretch_axis_deg, welch_greater, write_table)
 
 
@@ -24,12 +24,20 @@ def final_mean(run_dir, name: str) -> float:
     return float(np.nanmean(column(last_sample(cell_rows(run_dir)), name)))
 
 
-def final_caption_eccentricity(run_dir) -> float:
+def mean_at(run_dir, name: str, mcs: int) -> float:
+    return float(np.nanmean(column(sample_at(cell_rows(run_dir), mcs), name)))
+
+
+def caption_eccentricity(sample: list[dict]) -> float:
     """Mean over the cells of the figure captions' ξ = sqrt(1 − b²/a²) = sqrt(1 − e₁/e₂)
     (figs. 2.3D, 4.3B, 4.4; model-spec §0), from cells.csv's Methods eccentricity
     e = sqrt(1 − (e₁/e₂)²): e₁/e₂ = sqrt(1 − e²)."""
-    e = column(last_sample(cell_rows(run_dir)), "eccentricity")
+    e = column(sample, "eccentricity")
     return float(np.nanmean(np.sqrt(1.0 - np.sqrt(1.0 - e ** 2))))
+
+
+def final_caption_eccentricity(run_dir) -> float:
+    return caption_eccentricity(last_sample(cell_rows(run_dir)))
 
 
 def final_area_um2(run_dir) -> float:
@@ -118,10 +126,17 @@ def fig_2_3(ctx: Context) -> Verdict:
                   replicates=12 if ctx.quick else 100, mcs=1000,
                   sets=["output.cells_every=10"])
     rows = run_sweep(ctx, "sweep", sweep)
+    # The shapes are measured at 500 MCS, the time the thesis states for these measures
+    # (fig. 2.7: area, length and eccentricity, n = 100, "after 500 MCS", λ = 500 being
+    # fig. 2.3's value; fig. 2.3's own caption names a time, 100 MCS, only for panel A's
+    # snapshots). The runs go on to 1000 MCS for the MSD column. Measured at the end of the run
+    # first (see docs/validation-notes.md).
+    shape_mcs = 500
     s = per_value_table(ctx, rows, "substrate.youngs_modulus", {
-        "area_px": lambda r: final_mean(r["dir"], "area_px"),
-        "length_px": lambda r: final_mean(r["dir"], "length_px"),
-        "eccentricity": lambda r: final_caption_eccentricity(r["dir"]),
+        "area_px": lambda r: mean_at(r["dir"], "area_px", shape_mcs),
+        "length_px": lambda r: mean_at(r["dir"], "length_px", shape_mcs),
+        "eccentricity": lambda r: caption_eccentricity(sample_at(cell_rows(r["dir"]),
+                                                                 shape_mcs)),
         "dispersion": lambda r: msd_dispersion(r["dir"])})
     area, length, ecc = s["area_px"], s["length_px"], s["eccentricity"]
     kpa = [float(m) / 1e3 for m in moduli]
@@ -144,7 +159,7 @@ def fig_2_3(ctx: Context) -> Verdict:
               8000 <= float(ecc_peak) <= 16000 and
               welch_greater(ecc[ecc_peak], ecc[moduli[0]]) and
               welch_greater(ecc[ecc_peak], ecc[moduli[-1]]))
-    return Verdict(passed, f"area 0.5 kPa {area[moduli[0]].text()}, 32 kPa "
+    return Verdict(passed, f"at {shape_mcs} MCS: area 0.5 kPa {area[moduli[0]].text()}, 32 kPa "
                            f"{area[moduli[-1]].text()}; length peak at {peak} Pa "
                            f"{length[peak].text()} (0.5 kPa {length[moduli[0]].text()}, 32 kPa "
                            f"{length[moduli[-1]].text()}); eccentricity peak at {ecc_peak} Pa "

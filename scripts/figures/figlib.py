@@ -122,6 +122,12 @@ def last_sample(rows: list[dict]) -> list[dict]:
     return [r for r in rows if int(r["mcs"]) == last]
 
 
+def sample_at(rows: list[dict], mcs: int) -> list[dict]:
+    """The rows of the last sample taken at or before `mcs`."""
+    when = max(int(r["mcs"]) for r in rows if int(r["mcs"]) <= mcs)
+    return [r for r in rows if int(r["mcs"]) == when]
+
+
 def scenario_spacing(run_dir: Path) -> float:
     """Lattice spacing (µm) from the run folder's resolved scenario.toml."""
     import tomllib  # Python 3.11 (Debian 12)

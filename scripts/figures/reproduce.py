@@ -27,21 +27,26 @@ from catalogue import FIGURES  # noqa: E402
 from figlib import REPO, Context, figure_slug, finish  # noqa: E402
 
 
+def saved_result(out: Path, key: str, size: str) -> dict | None:
+    saved = out / f"{figure_slug(key)}_{size}" / "result.json"
+    return json.loads(saved.read_text()) if saved.exists() else None
+
+
 def collect_results(ran: list[dict], out: Path, size: str) -> list[dict]:
     """This invocation's results, plus the latest result.json of every other catalogue figure
-    found under `out` at the same size, in catalogue order; figures never run are listed."""
+    found under `out` at the same size, in catalogue order; figures never run are listed.
+    A table of quick results also lists, under each figure, its full-size result where one has
+    been run (so the measured cost of a full reproduction appears next to the quick one)."""
     by_key = {r["figure"]: r for r in ran}
     rows = []
     for fig in FIGURES:
-        if fig.key in by_key:
-            rows.append(by_key[fig.key])
-            continue
-        saved = out / f"{figure_slug(fig.key)}_{size}" / "result.json"
-        if saved.exists():
-            rows.append(json.loads(saved.read_text()))
-        else:
-            rows.append({"figure": fig.key, "expectation": fig.expectation, "measured": "not run",
-                         "passed": None, "size": size, "wall_time_s": 0, "plot": ""})
+        result = by_key.get(fig.key) or saved_result(out, fig.key, size)
+        rows.append(result or {"figure": fig.key, "expectation": fig.expectation,
+                               "measured": "not run", "passed": None, "size": size,
+                               "wall_time_s": 0, "plot": ""})
+        full = saved_result(out, fig.key, "full") if size == "quick" else None
+        if full is not None:
+            rows.append(full)
     return rows
 
 
@@ -78,7 +83,9 @@ def validation_markdown(results: list[dict], out: Path, fresh: bool) -> str:
         "same trend, full = the thesis's ensemble (scripts/figures/catalogue.py has both).",
         "Wall time: the reproduction's own (with --jobs J on this machine's 2 vCPUs); run time:",
         "the sum of its runs' wall times (the ensemble's cost in run-seconds, one run per job).",
-        "Full-size costs are projected in the README (Reproducing the thesis figures); the",
+        "Rows of size full ran the thesis's ensemble (their wall time is the measured cost of",
+        "the full reproduction); the other full-size costs are projected in the README",
+        "(Reproducing the thesis figures); the",
         "FAIL rows are analysed in [validation-notes.md](validation-notes.md).",
         "Reproduce one row with `make figure FIG=4.2 SIZE=quick` (or SIZE=full).",
         "",

@@ -22,6 +22,8 @@
 // most literally as both at once. "both" applies each part with its own cell's λ and its own
 // site: with site_rule "target", k = 1 and equal λ this is exactly 0 again, so the two options
 // differ only for the ch. 2 site rule, k ≠ 1 or different λ per kind. Default "cancel".
+// The ch. 2 original code adds both parts whenever the source resp. the target is a cell (its
+// extension part at x′, its retraction part at x), so the ch. 2 multi-cell scenarios use "both".
 //
 // Perceived stiffness (eq. 2.9), E₀ the substrate's Young's modulus under the site:
 //   stiffening = "stretch":                  E(ε) = E₀(1 + ε/ε_st) for ε > 0, E₀ otherwise
