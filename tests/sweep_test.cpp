@@ -448,6 +448,20 @@ TEST(SweepBadInput, InvalidVariedValueRunsNothing) {
   }
 }
 
+// srun with several tasks but no MPI process manager (srun --mpi=none): every task would run
+// the whole sweep, with or without MPI in the build; refused before anything is written.
+TEST(SweepRefusal, SrunTasksWithoutMpiAreRefused) {
+  const fs::path dir = test_dir();
+  const Result r = run_cli(tiny_sweep(dir / "s", "1"), dir, {"SLURM_STEP_NUM_TASKS=2"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("srun started 2 tasks without an MPI process-manager interface"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "s"));
+  // One task of a step is an ordinary sweep.
+  EXPECT_EQ(run_cli(tiny_sweep(dir / "one", "1"), dir, {"SLURM_STEP_NUM_TASKS=1"}).status, 0);
+}
+
 #if CELLMATRIX_HAVE_MPI
 
 // mpirun as root needs these; --oversubscribe lets 2 ranks start on a 1-CPU machine. Leak

@@ -61,6 +61,14 @@ CLI::App* add_sweep_subcommand(CLI::App& app, SweepOptions& options) {
 }
 
 int sweep_command(const SweepOptions& options) {
+  if (const std::optional<int> tasks = slurm_tasks_without_mpi()) {
+    std::fprintf(stderr,
+                 "error: srun started %d tasks without an MPI process-manager interface, so "
+                 "every task would run the whole sweep; use srun --mpi=pmix (srun --mpi=list "
+                 "shows the plugins) or mpirun, or one task with --jobs\n",
+                 *tasks);
+    return 2;
+  }
   // Started by mpirun/srun: the ranks share the runs. Without MPI in the build, one process
   // is still a plain threads sweep, several would each run everything (sweep_over_mpi refuses).
   if (const std::optional<int> ranks = mpi_launch_size();

@@ -44,6 +44,15 @@ std::optional<int> mpi_launch_size() {
   return std::nullopt;
 }
 
+std::optional<int> slurm_tasks_without_mpi() {
+  if (mpi_launch_size()) return std::nullopt;
+  // srun sets SLURM_STEP_NUM_TASKS for the tasks of a step; a batch script's own process
+  // (one process, whatever its --ntasks) does not have it.
+  const std::optional<int> tasks = int_from_environment("SLURM_STEP_NUM_TASKS");
+  if (tasks && *tasks > 1) return tasks;
+  return std::nullopt;
+}
+
 #if CELLMATRIX_HAVE_MPI
 
 bool built_with_mpi() {

@@ -23,6 +23,11 @@ namespace cellmatrix::cli {
 // Open MPI or MPICH, srun), 0 when launched but the number is unknown; none otherwise.
 std::optional<int> mpi_launch_size();
 
+// The number of tasks of a Slurm job step (srun) of more than one task that gave them no MPI
+// process-manager interface (srun --mpi=none, or a site whose MpiDefault is none): each task
+// would run the whole sweep. None when there is no such step or an MPI launch was detected.
+std::optional<int> slurm_tasks_without_mpi();
+
 bool built_with_mpi();
 
 // The sweep on every rank of MPI_COMM_WORLD; every rank returns the same exit status. Without

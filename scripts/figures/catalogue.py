@@ -123,7 +123,9 @@ def fig_2_3(ctx: Context) -> Verdict:
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
     sweep = Sweep("scenarios/ch2/single_cell.toml", {"substrate.youngs_modulus": moduli},
                   # n = 100: fig. 2.3B–D
-                  replicates=12 if ctx.quick else 100, mcs=1000,
+                  # quick: 1000 MCS (its tracks also give the D column); full: 500 MCS, the
+                  # shapes' time (the thesis's D is fig. 2.8's own ensemble)
+                  replicates=12 if ctx.quick else 100, mcs=1000 if ctx.quick else 500,
                   sets=["output.cells_every=10"])
     rows = run_sweep(ctx, "sweep", sweep)
     # The shapes are measured at 500 MCS, the time the thesis states for these measures
@@ -144,8 +146,13 @@ def fig_2_3(ctx: Context) -> Verdict:
                                           "area/10 (sites)": (kpa, [Stat(area[m].mean / 10,
                                                                          area[m].sd / 10,
                                                                          area[m].n)
-                                                                    for m in moduli])},
-                   "E (kPa)", "sites", "Fig. 2.3: single cells vs stiffness", logx=True)
+                                                                    for m in moduli]),
+                                          "eccentricity ×10": (kpa, [Stat(10 * ecc[m].mean,
+                                                                          10 * ecc[m].sd,
+                                                                          ecc[m].n)
+                                                                     for m in moduli])},
+                   "E (kPa)", "sites", f"Fig. 2.3B–D: single cells vs stiffness ({shape_mcs} MCS)",
+                   logx=True)
     peak = max(moduli, key=lambda m: length[m].mean)
     ecc_peak = max(moduli, key=lambda m: ecc[m].mean)
     # Area rises with E; length and eccentricity peak at intermediate stiffness (8–16 kPa)

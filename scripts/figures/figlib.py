@@ -36,6 +36,9 @@ class Context:
     # Σ of the runs' own wall times (runs.csv), reused finished runs included: the ensemble's
     # cost in run-seconds, whatever this invocation had to redo.
     run_seconds: float = 0.0
+    # Runs found finished (reused) and runs computed by this invocation.
+    reused_runs: int = 0
+    new_runs: int = 0
 
     @property
     def quick(self) -> bool:
@@ -73,6 +76,13 @@ class Sweep:
     sets: list[str] = field(default_factory=list)
 
 
+def done_runs(sweep_dir: Path) -> int:
+    """Finished runs of a sweep folder that the same command would reuse (0 without one;
+    a folder of another plan is refused by the sweep itself)."""
+    table = sweep_dir / "runs.csv"
+    return sum(r["status"] == "done" for r in read_csv(table)) if table.exists() else 0
+
+
 def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
     """Runs (or resumes) a sweep into ctx.out/name; returns runs.csv rows with a `dir` key."""
     out = ctx.out / name
@@ -83,8 +93,11 @@ def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
         cmd += ["--vary", f"{key}={','.join(values)}"]
     for s in sweep.sets:
         cmd += ["--set", s]
+    done_before = done_runs(out)
     subprocess.run(cmd, check=True)
     rows = read_csv(out / "runs.csv")
+    ctx.reused_runs += done_before
+    ctx.new_runs += sum(r["status"] == "done" for r in rows) - done_before
     ctx.run_seconds += sum(float(r["wall_time_s"] or 0.0) for r in rows)
     for row in rows:
         row["dir"] = out / "runs" / f"run_{int(row['run']):06d}"
@@ -101,6 +114,7 @@ def run_single(ctx: Context, name: str, scenario: str, sets: list[str]) -> Path:
     started = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     ctx.run_seconds += time.time() - started
+    ctx.new_runs += 1
     return out
 
 
@@ -268,7 +282,20 @@ def plot_frames(path: Path, frames: list[tuple[str, Path]], title: str) -> None:
     plt.close(fig)
 
 
+def reproduction_wall_time(ctx: Context, wall_time: float) -> float | None:
+    """The wall time of the invocation that computed the whole ensemble: this one when it
+    reused no run; the recorded one when this invocation only re-aggregated finished runs;
+    None when the ensemble was assembled over several resumed invocations."""
+    if ctx.reused_runs == 0:
+        return wall_time
+    previous = ctx.out / "result.json"
+    if ctx.new_runs == 0 and previous.exists():
+        return json.loads(previous.read_text()).get("reproduction_wall_time_s")
+    return None
+
+
 def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
+    wall_time = round(time.time() - started, 1)
     result = {
         "figure": fig.key,
         "title": fig.title,
@@ -276,7 +303,9 @@ def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
         "measured": verdict.measured,
         "passed": bool(verdict.passed),
         "size": ctx.size,
-        "wall_time_s": round(time.time() - started, 1),
+        "wall_time_s": wall_time,
+        "reproduction_wall_time_s": reproduction_wall_time(ctx, wall_time),
+        "jobs": ctx.jobs,
         "run_seconds": round(ctx.run_seconds, 1),
         "plot": str(ctx.out / "plot.png"),
         "build": subprocess.run([str(ctx.binary), "--version"], capture_output=True,

@@ -81,8 +81,10 @@ def validation_markdown(results: list[dict], out: Path, fresh: bool) -> str:
         "expectation is the row of the validation brief, the measured values are ensemble",
         "mean ± standard deviation (n = runs). Sizes: quick = a smaller ensemble showing the",
         "same trend, full = the thesis's ensemble (scripts/figures/catalogue.py has both).",
-        "Wall time: the reproduction's own (with --jobs J on this machine's 2 vCPUs); run time:",
-        "the sum of its runs' wall times (the ensemble's cost in run-seconds, one run per job).",
+        "Wall time: that of the invocation that computed the whole ensemble (with --jobs 2 on",
+        "this machine's 2 vCPUs), kept when later invocations only re-aggregate its runs; — when",
+        "the ensemble was assembled by resumed invocations. Run time: the sum of its runs' wall",
+        "times (the ensemble's cost in run-seconds, one run per job).",
         "Rows of size full ran the thesis's ensemble (their wall time is the measured cost of",
         "the full reproduction); the other full-size costs are projected in the README",
         "(Reproducing the thesis figures); the",
@@ -97,7 +99,8 @@ def validation_markdown(results: list[dict], out: Path, fresh: bool) -> str:
         if r.get("frames"):
             plot += f", [frames]({os.path.relpath(r['frames'], out.parent)})"
         status = {True: "PASS", False: "**FAIL**", None: "—"}[r["passed"]]
-        wall = f"{r['wall_time_s']:.0f} s" if r["wall_time_s"] else ""
+        reproduction = r.get("reproduction_wall_time_s")
+        wall = f"{reproduction:.0f} s" if reproduction else "—"
         run = f"{r['run_seconds']:.0f} s" if r.get("run_seconds") else ""
         lines.append(f"| {r['figure']} | {r['expectation']} | {r['measured']} | {status} | "
                      f"{r['size']} | {wall} | {run} | {plot} | {r.get('build', '')} |")
