@@ -24,10 +24,6 @@ def final_mean(run_dir, name: str) -> float:
     return float(np.nanmean(column(last_sample(cell_rows(run_dir)), name)))
 
 
-def mean_at(run_dir, name: str, mcs: int) -> float:
-    return float(np.nanmean(column(sample_at(cell_rows(run_dir), mcs), name)))
-
-
 def caption_eccentricity(sample: list[dict]) -> float:
     """Mean over the cells of the figure captions' ξ = sqrt(1 − b²/a²) = sqrt(1 − e₁/e₂)
     (figs. 2.3D, 4.3B, 4.4; model-spec §0), from cells.csv's Methods eccentricity
@@ -131,25 +127,25 @@ def fig_2_3(ctx: Context) -> Verdict:
     # The shapes are measured at 500 MCS, the time the thesis states for these measures
     # (fig. 2.7: area, length and eccentricity, n = 100, "after 500 MCS", λ = 500 being
     # fig. 2.3's value; fig. 2.3's own caption names a time, 100 MCS, only for panel A's
-    # snapshots). The runs go on to 1000 MCS for the MSD column. Measured at the end of the run
-    # first (see docs/validation-notes.md).
+    # snapshots). The quick runs go on to 1000 MCS for the MSD column. Measured at the end of
+    # the run first (see docs/validation-notes.md).
     shape_mcs = 500
+    shapes = {r["run"]: sample_at(cell_rows(r["dir"]), shape_mcs) for r in rows}  # read once
+
+    def shape_mean(name: str):
+        return lambda r: float(np.nanmean(column(shapes[r["run"]], name)))
+
     s = per_value_table(ctx, rows, "substrate.youngs_modulus", {
-        "area_px": lambda r: mean_at(r["dir"], "area_px", shape_mcs),
-        "length_px": lambda r: mean_at(r["dir"], "length_px", shape_mcs),
-        "eccentricity": lambda r: caption_eccentricity(sample_at(cell_rows(r["dir"]),
-                                                                 shape_mcs)),
+        "area_px": shape_mean("area_px"),
+        "length_px": shape_mean("length_px"),
+        "eccentricity": lambda r: caption_eccentricity(shapes[r["run"]]),
         "dispersion": lambda r: msd_dispersion(r["dir"])})
     area, length, ecc = s["area_px"], s["length_px"], s["eccentricity"]
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png", {"length (sites)": (kpa, [length[m] for m in moduli]),
-                                          "area/10 (sites)": (kpa, [Stat(area[m].mean / 10,
-                                                                         area[m].sd / 10,
-                                                                         area[m].n)
+                                          "area/10 (sites)": (kpa, [area[m].scaled(0.1)
                                                                     for m in moduli]),
-                                          "eccentricity ×10": (kpa, [Stat(10 * ecc[m].mean,
-                                                                          10 * ecc[m].sd,
-                                                                          ecc[m].n)
+                                          "eccentricity ×10": (kpa, [ecc[m].scaled(10)
                                                                      for m in moduli])},
                    "E (kPa)", "sites", f"Fig. 2.3B–D: single cells vs stiffness ({shape_mcs} MCS)",
                    logx=True)
@@ -246,14 +242,11 @@ def fig_2_4(ctx: Context) -> Verdict:
     kpa = [float(m) / 1e3 for m in moduli]
     long_kpa = [float(m) / 1e3 for m in long_vary[key]]
     plot_errorbars(ctx.out / "plot.png",
-                   {"D single ×100": (long_kpa, [Stat(100 * d_single[m].mean,
-                                                      100 * d_single[m].sd, d_single[m].n)
+                   {"D single ×100": (long_kpa, [d_single[m].scaled(100)
                                                  for m in long_vary[key]]),
-                    "D pair ×100": (long_kpa, [Stat(100 * d_pair[m].mean, 100 * d_pair[m].sd,
-                                                    d_pair[m].n) for m in long_vary[key]]),
+                    "D pair ×100": (long_kpa, [d_pair[m].scaled(100) for m in long_vary[key]]),
                     "contacts made": (kpa, [contacts[m] for m in moduli]),
-                    "obtuse fraction ×10": (kpa, [Stat(10 * obtuse[m].mean, 10 * obtuse[m].sd,
-                                                       obtuse[m].n) for m in moduli])},
+                    "obtuse fraction ×10": (kpa, [obtuse[m].scaled(10) for m in moduli])},
                    "E (kPa)", "(see legend)", "Fig. 2.4B–F: pairs vs singles", logx=True)
     soft, mid, stiff = "4000", "12000", "32000"
     # B–D: at 12 kPa pairs disperse more slowly than single cells (Welch z > 2; the thesis:
@@ -309,9 +302,7 @@ def fig_2_5(ctx: Context) -> Verdict:
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png",
                    {"compactness": (kpa, [c[m] for m in moduli]),
-                    "skeleton length / 1000 sites": (kpa, [Stat(skeleton[m].mean / 1e3,
-                                                                skeleton[m].sd / 1e3,
-                                                                skeleton[m].n)
+                    "skeleton length / 1000 sites": (kpa, [skeleton[m].scaled(1e-3)
                                                            for m in moduli])},
                    "E (kPa)", "", "Fig. 2.5: network formation vs stiffness", logx=True)
     if frames:
@@ -546,8 +537,7 @@ def fig_6_5(ctx: Context) -> Verdict:
     plot_errorbars(ctx.out / "plot.png",
                    {"thickness": ([gamma[v] for v in values], [thickness[v] for v in values]),
                     "length/10": ([gamma[v] for v in values],
-                                  [Stat(length[v].mean / 10, length[v].sd / 10, length[v].n)
-                                   for v in values])},
+                                  [length[v].scaled(0.1) for v in values])},
                    "γ01", "sites", "Fig. 6.5B–C: branch thickness and length vs γ01")
     low, high = values[0], values[-1]
     # The validation brief: thinner, longer branches at low γ01 (Welch z > 2 each). Note the

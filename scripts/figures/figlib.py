@@ -76,11 +76,15 @@ class Sweep:
     sets: list[str] = field(default_factory=list)
 
 
+def count_done(runs: list[dict]) -> int:
+    return sum(r["status"] == "done" for r in runs)
+
+
 def done_runs(sweep_dir: Path) -> int:
     """Finished runs of a sweep folder that the same command would reuse (0 without one;
     a folder of another plan is refused by the sweep itself)."""
     table = sweep_dir / "runs.csv"
-    return sum(r["status"] == "done" for r in read_csv(table)) if table.exists() else 0
+    return count_done(read_csv(table)) if table.exists() else 0
 
 
 def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
@@ -97,7 +101,7 @@ def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
     subprocess.run(cmd, check=True)
     rows = read_csv(out / "runs.csv")
     ctx.reused_runs += done_before
-    ctx.new_runs += sum(r["status"] == "done" for r in rows) - done_before
+    ctx.new_runs += count_done(rows) - done_before
     ctx.run_seconds += sum(float(r["wall_time_s"] or 0.0) for r in rows)
     for row in rows:
         row["dir"] = out / "runs" / f"run_{int(row['run']):06d}"
@@ -159,6 +163,10 @@ class Stat:
     @property
     def sem(self) -> float:
         return self.sd / math.sqrt(self.n) if self.n > 1 else math.nan
+
+    def scaled(self, factor: float) -> "Stat":
+        """The same statistic of the values × factor (for plotting on a shared axis)."""
+        return Stat(factor * self.mean, abs(factor) * self.sd, self.n)
 
     def text(self, fmt: str = "{:.3g}") -> str:
         return f"{fmt.format(self.mean)} ± {fmt.format(self.sd)} (n={self.n})"

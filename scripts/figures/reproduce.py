@@ -82,10 +82,10 @@ def validation_markdown(results: list[dict], out: Path, fresh: bool) -> str:
         "expectation is the row of the validation brief, the measured values are ensemble",
         "mean ± standard deviation (n = runs). Sizes: quick = a smaller ensemble showing the",
         "same trend, full = the thesis's ensemble (scripts/figures/catalogue.py has both).",
-        "Wall time: that of the invocation that computed the whole ensemble (with --jobs 2 on",
-        "this machine's 2 vCPUs), kept when later invocations only re-aggregate its runs; — when",
-        "the ensemble was assembled by resumed invocations. Run time: the sum of its runs' wall",
-        "times (the ensemble's cost in run-seconds, one run per job).",
+        "Wall time: that of the invocation that computed the whole ensemble (with the --jobs",
+        "shown, on this machine's 2 vCPUs), kept when later invocations only re-aggregate its",
+        "runs; — when the ensemble was assembled by resumed invocations. Run time: the sum of",
+        "its runs' wall times (the ensemble's cost in run-seconds, one run per job).",
         "Rows of size full ran the thesis's ensemble (their wall time is the measured cost of",
         "the full reproduction); the other full-size costs are projected in the README",
         "(Reproducing the thesis figures); the",
@@ -102,6 +102,8 @@ def validation_markdown(results: list[dict], out: Path, fresh: bool) -> str:
         status = {True: "PASS", False: "**FAIL**", None: "—"}[r["passed"]]
         reproduction = r.get("reproduction_wall_time_s")
         wall = f"{reproduction:.0f} s" if reproduction else "—"
+        if reproduction and r.get("jobs"):
+            wall += f" ({r['jobs']} jobs)"
         run = f"{r['run_seconds']:.0f} s" if r.get("run_seconds") else ""
         measured = r["measured"].replace("|", "\\|")  # e.g. |deviation|: not a cell border
         lines.append(f"| {r['figure']} | {r['expectation']} | {measured} | {status} | "
