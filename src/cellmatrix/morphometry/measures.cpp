@@ -65,6 +65,11 @@ double branch_length_mean(const MeasureContext& c) {
 double branch_length_total(const MeasureContext& c) {
   return branches(c).total_length;
 }
+double branch_length_thesis(const MeasureContext& c) {
+  SkeletonOptions options = c.skeleton;
+  options.removal_length = true;
+  return branch_lengths(tissue_mask(lattice_of(c)), options).mean_removal_length;
+}
 
 double branch_thickness_measure(const MeasureContext& c) {
   if (live_cells(c) == 0) return kUndefined;
@@ -174,6 +179,9 @@ constexpr std::array kMeasures{
                   branch_length_mean},
     ScalarMeasure{"branch_length_total", "sites", "total skeleton length (§6.4.4)",
                   branch_length_total},
+    ScalarMeasure{"branch_length_thesis", "sites",
+                  "mean branch length by the thesis's disc removal: pixels + 2w (§6.4.4)",
+                  branch_length_thesis},
     ScalarMeasure{"branch_thickness", "sites",
                   "disc radius at which branches leave the opening (§6.4.4, §6.5.1)",
                   branch_thickness_measure},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <numeric>
 
@@ -295,12 +296,102 @@ BranchStatistics branch_statistics(const SkeletonGraph& graph) {
   return stats;
 }
 
+namespace {
+
+bool within_disc(PixelOffset p, PixelOffset centre, int radius) {
+  const int dx = p.dx - centre.dx, dy = p.dy - centre.dy;
+  return dx * dx + dy * dy <= radius * radius;
+}
+
+// Flood fill (8-connected) through the skeleton less the two discs, from `start`: the size of
+// its component if that holds only pixels of the branch, -1 as soon as it reaches another.
+// `branch_pixels` marks the branch with 1; the fill marks what it reaches with 2 and resets
+// those marks to 1 before returning.
+std::int64_t detached_size(const BinaryImage& skeleton, std::vector<std::uint8_t>& branch_pixels,
+                           PixelOffset start, PixelOffset a, PixelOffset b, int radius) {
+  const auto index = [&](PixelOffset p) {
+    return static_cast<std::size_t>(p.dx) + static_cast<std::size_t>(p.dy) * skeleton.width();
+  };
+  const auto removed = [&](PixelOffset p) {
+    return within_disc(p, a, radius) || within_disc(p, b, radius);
+  };
+  std::vector<PixelOffset> stack{start};
+  std::vector<PixelOffset> reached{start};
+  branch_pixels[index(start)] = 2;
+  bool detached = true;
+  while (!stack.empty() && detached) {
+    const PixelOffset p = stack.back();
+    stack.pop_back();
+    for (const PixelOffset& o : kRing) {
+      const PixelOffset n{p.dx + o.dx, p.dy + o.dy};
+      if (!skeleton.at_or(n.dx, n.dy, false) || removed(n)) continue;
+      std::uint8_t& mark = branch_pixels[index(n)];
+      if (mark == 0) {
+        detached = false;
+        break;
+      }
+      if (mark == 2) continue;
+      mark = 2;
+      reached.push_back(n);
+      stack.push_back(n);
+    }
+  }
+  for (const PixelOffset& p : reached) branch_pixels[index(p)] = 1;
+  return detached ? static_cast<std::int64_t>(reached.size()) : -1;
+}
+
+// disc_removal_length with a scratch image of the branch's pixels (cleared again on return).
+double disc_removal_length(const BinaryImage& skeleton, const SkeletonBranch& branch,
+                           std::vector<std::uint8_t>& branch_pixels) {
+  const auto index = [&](PixelOffset p) {
+    return static_cast<std::size_t>(p.dx) + static_cast<std::size_t>(p.dy) * skeleton.width();
+  };
+  const auto pixel_count = static_cast<double>(branch.pixels.size() - (branch.loop ? 1 : 0));
+  if (branch.loop || branch.pixels.size() < 2) return pixel_count;
+  for (const PixelOffset& p : branch.pixels) branch_pixels[index(p)] = 1;
+  const PixelOffset a = branch.pixels.front(), b = branch.pixels.back();
+  double length = pixel_count;
+  for (int w = 1;; ++w) {
+    const auto left = std::find_if(branch.pixels.begin(), branch.pixels.end(), [&](auto p) {
+      return !within_disc(p, a, w) && !within_disc(p, b, w);
+    });
+    if (left == branch.pixels.end()) break;  // swallowed before it came loose
+    const std::int64_t size = detached_size(skeleton, branch_pixels, *left, a, b, w);
+    if (size > 0) {
+      length = static_cast<double>(size) + 2.0 * w;
+      break;
+    }
+  }
+  for (const PixelOffset& p : branch.pixels) branch_pixels[index(p)] = 0;
+  return length;
+}
+
+}  // namespace
+
+double disc_removal_length(const BinaryImage& skeleton, const SkeletonBranch& branch) {
+  std::vector<std::uint8_t> branch_pixels(skeleton.pixels().size(), 0);
+  return disc_removal_length(skeleton, branch, branch_pixels);
+}
+
+BranchStatistics branch_statistics(const BinaryImage& skeleton, const SkeletonGraph& graph) {
+  BranchStatistics stats = branch_statistics(graph);
+  if (stats.count == 0) return stats;
+  std::vector<std::uint8_t> branch_pixels(skeleton.pixels().size(), 0);
+  double sum = 0.0;
+  for (const SkeletonBranch& b : graph.branches) {
+    sum += disc_removal_length(skeleton, b, branch_pixels);
+  }
+  stats.mean_removal_length = sum / stats.count;
+  return stats;
+}
+
 BranchStatistics branch_lengths(const BinaryImage& tissue, const SkeletonOptions& options) {
   const BinaryImage shape =
       options.largest_component_only ? largest_component(tissue, Adjacency::kEight) : tissue;
   BinaryImage skeleton = skeletonise(shape);
   if (options.min_spur_length > 0.0) skeleton = prune_spurs(skeleton, options.min_spur_length);
-  return branch_statistics(skeleton_graph(skeleton));
+  const SkeletonGraph graph = skeleton_graph(skeleton);
+  return options.removal_length ? branch_statistics(skeleton, graph) : branch_statistics(graph);
 }
 
 }  // namespace cellmatrix::morphometry

@@ -52,17 +52,29 @@ BinaryImage prune_spurs(const BinaryImage& skeleton, double min_length);
 struct SkeletonOptions {
   bool largest_component_only = true;  // the tissue, as for compactness (§6.4.4)
   double min_spur_length = 0.0;        // sites; 0 keeps every branch
+  bool removal_length = false;         // also the thesis's disc-removal length (slower)
 };
 
 struct BranchStatistics {
   int count = 0;
-  double mean_length = 0.0;   // sites; 0 without branches
-  double total_length = 0.0;  // sites
+  double mean_length = 0.0;          // sites; 0 without branches
+  double total_length = 0.0;         // sites
+  double mean_removal_length = 0.0;  // sites: mean disc_removal_length (if asked for)
   int end_points = 0;
   int junctions = 0;
 };
 
+// The thesis's branch length (§6.4.4): discs of growing radius w (x² + y² ≤ w²) around the
+// branch's two node pixels are removed from the skeleton until what is left of the branch is
+// a component of its own; the length is that component's pixel count plus 2w. A pixel counts
+// 1 whatever the step, so a diagonal branch measures 1/√2 of its polyline length (as in the
+// thesis). A closed loop, which has no nodes, is its pixel count; a branch the discs swallow
+// before it comes loose (a stub of a few pixels between two close junctions) is its own
+// pixel count.
+double disc_removal_length(const BinaryImage& skeleton, const SkeletonBranch& branch);
 BranchStatistics branch_statistics(const SkeletonGraph& graph);
+// branch_statistics plus mean_removal_length (needs the skeleton the graph was read from).
+BranchStatistics branch_statistics(const BinaryImage& skeleton, const SkeletonGraph& graph);
 // Skeleton of the tissue image (optionally its largest component), spur pruning, branches.
 BranchStatistics branch_lengths(const BinaryImage& tissue, const SkeletonOptions& options = {});
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -158,6 +159,79 @@ TEST(Skeleton, BranchLengthsOfTheTissueUseItsLargestComponent) {
   SkeletonOptions all;
   all.largest_component_only = false;
   EXPECT_EQ(branch_lengths(image, all).count, 5);
+}
+
+// The thesis's disc-removal length (§6.4.4) on hand-drawn skeletons, where every count is
+// known. An isolated axial line of n pixels: the discs of radius 1 around its two end points
+// take two pixels at each end, the remaining n − 4 are loose, and 2w = 2 is added: n − 2.
+TEST(SkeletonRemovalLength, AxialLineIsItsPixelsLessTwo) {
+  BinaryImage skeleton(40, 5);
+  for (int x = 5; x < 26; ++x) skeleton.set(x, 2, true);  // 21 pixels
+  const SkeletonGraph graph = skeleton_graph(skeleton);
+  ASSERT_EQ(graph.branches.size(), 1u);
+  EXPECT_DOUBLE_EQ(disc_removal_length(skeleton, graph.branches[0]), 19.0);
+}
+
+// A diagonal line of n pixels: the disc of radius 1 holds only the end pixel itself (its
+// diagonal neighbour is √2 away), so n − 2 are loose and the length is n — pixels counted one
+// each, 1/√2 of the polyline length (n − 1)·√2 that branch.length reports.
+TEST(SkeletonRemovalLength, DiagonalLineCountsPixelsNotDistance) {
+  BinaryImage skeleton(30, 30);
+  for (int i = 3; i < 23; ++i) skeleton.set(i, i, true);  // 20 pixels
+  const SkeletonGraph graph = skeleton_graph(skeleton);
+  ASSERT_EQ(graph.branches.size(), 1u);
+  EXPECT_DOUBLE_EQ(disc_removal_length(skeleton, graph.branches[0]), 20.0);
+  EXPECT_NEAR(graph.branches[0].length, 19.0 * std::numbers::sqrt2, 1e-9);
+}
+
+// A plus of two axial lines crossing at (30, 30): the junction cluster is the centre and its
+// four axial neighbours. Each arm runs from a cluster pixel, e.g. (31, 30), to its end point
+// (60, 30): 30 pixels. Radius 1 takes (31, 30), (32, 30) (and the centre) at the junction and
+// (59, 30), (60, 30) at the tip; the 26 pixels (33 … 58, 30) are loose: 26 + 2 = 28.
+TEST(SkeletonRemovalLength, PlusArmsComeLooseAtRadiusOne) {
+  BinaryImage skeleton(61, 61);
+  for (int i = 0; i <= 60; ++i) {
+    skeleton.set(i, 30, true);
+    skeleton.set(30, i, true);
+  }
+  const SkeletonGraph graph = skeleton_graph(skeleton);
+  ASSERT_EQ(graph.branches.size(), 4u);
+  for (const SkeletonBranch& b : graph.branches) {
+    EXPECT_DOUBLE_EQ(disc_removal_length(skeleton, b), 28.0);
+  }
+  EXPECT_DOUBLE_EQ(branch_statistics(skeleton, graph).mean_removal_length, 28.0);
+}
+
+// Two junctions joined by a bridge (an H on its side, bridge y = 30 from x = 20 to 60): each
+// junction cluster is (20 or 60, 29 … 31) with the bridge's first pixel, so the bridge branch
+// runs (21 … 59, 30), 39 pixels. Radius 1 takes 2 of them at each end; the 35 left are loose
+// (no arm pixel touches them): 35 + 2 = 37, against 40 between the junction centres.
+TEST(SkeletonRemovalLength, BridgeBetweenTwoJunctions) {
+  BinaryImage skeleton(80, 60);
+  for (int x = 20; x <= 60; ++x) skeleton.set(x, 30, true);  // the bridge
+  for (int y = 10; y <= 50; ++y) {
+    skeleton.set(20, y, true);
+    skeleton.set(60, y, true);
+  }
+  const SkeletonGraph graph = skeleton_graph(skeleton);
+  ASSERT_EQ(graph.junctions, 2);
+  const auto bridge = std::find_if(graph.branches.begin(), graph.branches.end(),
+                                   [](const SkeletonBranch& b) { return !b.terminal; });
+  ASSERT_NE(bridge, graph.branches.end());
+  EXPECT_DOUBLE_EQ(disc_removal_length(skeleton, *bridge), 37.0);
+}
+
+// The measure on a painted tissue: branch_lengths computes it only when asked, and for the
+// plus of 7-wide bars it agrees with the polyline arms (axial, 36.5 ± 2.5) within 3 sites.
+TEST(SkeletonRemovalLength, TissueMeasureIsOptIn) {
+  BinaryImage image(120, 120);
+  paint(image, bar(60.0, 60.0, 81.0, 7.0, 0.0));
+  paint(image, bar(60.0, 60.0, 81.0, 7.0, 90.0));
+  EXPECT_EQ(branch_lengths(image).mean_removal_length, 0.0);
+  SkeletonOptions options;
+  options.removal_length = true;
+  const BranchStatistics stats = branch_lengths(image, options);
+  EXPECT_NEAR(stats.mean_removal_length, stats.mean_length, 3.0);
 }
 
 }  // namespace
