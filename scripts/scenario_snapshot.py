@@ -1,0 +1,123 @@
+#!/usr/bin/python3
+"""Byte-for-byte check that a refactor changed no output: run every shipped scenario for a
+few MCS with one build, again with another, and compare the run folders.
+
+  scripts/scenario_snapshot.py run --build build --out runs/snapshot/before [--mcs 3]
+                                   [--every 1] [--only ch4/durotaxis ...]
+  scripts/scenario_snapshot.py compare runs/snapshot/before runs/snapshot/after
+
+`run` writes OUT/<scenario path without .toml>/ for every scenarios/**/*.toml (the default
+scenario is scenarios/default.toml). With --every K (default 1) every output a scenario can
+write is switched on every K MCS (cells, frames, lattice/substrate/field VTIs, metrics), so
+the comparison covers them all; keys a scenario cannot take are left at the file's values
+(scenario.json records which were set). The Nodal scenario (ch. 5) has no MCS and runs whole.
+
+`compare` exits 0 when both trees hold the same files with the same bytes, except that in
+summary.json the wall-clock entries (keys ending in `seconds` or `_per_s`, and `wall_time_s`)
+and the build's `git_hash` are ignored; otherwise it lists every difference and exits 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+OUTPUT_KEYS = ["cells_every", "frame_every", "vti_every", "substrate_vti_every",
+               "field_vti_every", "metrics_every"]
+
+
+def scenarios(only: list[str] | None) -> list[Path]:
+    found = sorted((REPO / "scenarios").rglob("*.toml"))
+    if only:
+        found = [p for p in found if str(p.relative_to(REPO / "scenarios"))[:-5] in only]
+    return found
+
+
+def accepted(binary: Path, scenario: Path, sets: list[str]) -> bool:
+    cmd = [str(binary), "validate", str(scenario)] + [a for s in sets for a in ("--set", s)]
+    return subprocess.run(cmd, capture_output=True).returncode == 0
+
+
+def output_sets(binary: Path, scenario: Path, every: int) -> list[str]:
+    """The output cadences this scenario accepts (one key at a time: a key that needs a part
+    the scenario lacks, e.g. substrate VTIs without a substrate, is left out)."""
+    return [f"output.{k}={every}" for k in OUTPUT_KEYS
+            if accepted(binary, scenario, [f"output.{k}={every}"])]
+
+
+def run_all(args) -> int:
+    binary = (REPO / args.build / "cellmatrix").resolve()
+    out = Path(args.out).resolve()
+    for scenario in scenarios(args.only):
+        name = str(scenario.relative_to(REPO / "scenarios"))[:-5]
+        with open(scenario, "rb") as f:
+            whole_run = "nodal" in tomllib.load(f)  # ch. 5: minutes of model time, no MCS
+        sets = [] if whole_run or args.every == 0 else output_sets(binary, scenario, args.every)
+        target = out / name
+        cmd = [str(binary), "run", str(scenario), "--out", str(target), "--quiet"]
+        cmd += [] if whole_run else ["--mcs", str(args.mcs)]
+        cmd += [a for s in sets for a in ("--set", s)]
+        print(f"{name}: {' '.join(sets) or '(as shipped)'}", flush=True)
+        result = subprocess.run(cmd, capture_output=True, text=True)
+        if result.returncode != 0:
+            print(f"error: {name}: exit {result.returncode}\n{result.stderr}", file=sys.stderr)
+            return 1
+        (target / "scenario.json").write_text(json.dumps({"sets": sets}, indent=2) + "\n")
+    return 0
+
+
+def without_timings(value):
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items()
+                if not (k.endswith(("seconds", "_per_s")) or k in ("wall_time_s", "git_hash"))}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    return value
+
+
+def same(a: Path, b: Path) -> bool:
+    if a.name == "summary.json":
+        return without_timings(json.loads(a.read_text())) == \
+            without_timings(json.loads(b.read_text()))
+    return a.read_bytes() == b.read_bytes()
+
+
+def compare(args) -> int:
+    a_root, b_root = Path(args.a), Path(args.b)
+    a_files = {p.relative_to(a_root) for p in a_root.rglob("*") if p.is_file()}
+    b_files = {p.relative_to(b_root) for p in b_root.rglob("*") if p.is_file()}
+    differences = [f"only in {a_root}: {p}" for p in sorted(a_files - b_files)]
+    differences += [f"only in {b_root}: {p}" for p in sorted(b_files - a_files)]
+    differences += [f"differs: {p}" for p in sorted(a_files & b_files)
+                    if not same(a_root / p, b_root / p)]
+    for line in differences:
+        print(line)
+    print(f"{len(a_files & b_files)} files compared, {len(differences)} differences")
+    return 1 if differences else 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run every shipped scenario for a few MCS")
+    run.add_argument("--build", default="build")
+    run.add_argument("--out", required=True)
+    run.add_argument("--mcs", type=int, default=3)
+    run.add_argument("--every", type=int, default=1,
+                     help="MCS between outputs of every kind (0: as the scenarios ship)")
+    run.add_argument("--only", nargs="*", help="scenario names, e.g. ch4/durotaxis")
+    cmp = sub.add_parser("compare", help="compare two snapshots")
+    cmp.add_argument("a")
+    cmp.add_argument("b")
+    args = parser.parse_args()
+    return run_all(args) if args.command == "run" else compare(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
