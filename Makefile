@@ -56,11 +56,17 @@ figure-nodal: build
 # Thesis figures (scripts/figures/reproduce.py, docs/validation.md):
 #   make figure FIG=4.2 [SIZE=quick|full]   one figure: ensemble, CSV, plot, PASS/FAIL
 #   make validate [SIZE=quick|full]         every figure, then writes docs/validation.md
+#   LAUNCHER="srun --mpi=pmix" (or "mpirun -np 8") runs every sweep over MPI ranks (Slurm);
+#   RESUME=1 makes `validate` resume the figures' sweeps instead of starting them afresh (for a
+#   job resubmitted after its time limit).
 SIZE ?= quick
+LAUNCHER ?=
+RESUME ?=
 .PHONY: figure validate
 figure: build
-	/usr/bin/python3 scripts/figures/reproduce.py $(FIG) --size $(SIZE) --build $(BUILD)
+	/usr/bin/python3 scripts/figures/reproduce.py $(FIG) --size $(SIZE) --build $(BUILD) \
+	  --launcher "$(LAUNCHER)"
 
 validate: build
-	/usr/bin/python3 scripts/figures/reproduce.py --all --fresh --size $(SIZE) --build $(BUILD) \
-	  --validation docs/validation.md
+	/usr/bin/python3 scripts/figures/reproduce.py --all $(if $(RESUME),,--fresh) --size $(SIZE) \
+	  --build $(BUILD) --launcher "$(LAUNCHER)" --validation docs/validation.md

@@ -33,6 +33,9 @@ class Context:
     out: Path  # this figure's output folder
     size: str  # "quick" or "full"
     jobs: int
+    # Words put before `cellmatrix sweep` (e.g. ["srun", "--mpi=pmix"]): an MPI launcher that
+    # spreads each figure's sweeps over the ranks of a cluster allocation; empty: one process.
+    launcher: list[str] = field(default_factory=list)
     # Σ of the runs' own wall times (runs.csv), reused finished runs included: the ensemble's
     # cost in run-seconds, whatever this invocation had to redo.
     run_seconds: float = 0.0
@@ -90,8 +93,8 @@ def done_runs(sweep_dir: Path) -> int:
 def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
     """Runs (or resumes) a sweep into ctx.out/name; returns runs.csv rows with a `dir` key."""
     out = ctx.out / name
-    cmd = [str(ctx.binary), "sweep", str(REPO / sweep.scenario), "--replicates",
-           str(sweep.replicates), "--mcs", str(sweep.mcs), "--jobs", str(ctx.jobs), "--out",
+    cmd = ctx.launcher + [str(ctx.binary), "sweep", str(REPO / sweep.scenario),
+                          "--replicates", str(sweep.replicates), "--mcs", str(sweep.mcs), "--jobs", str(ctx.jobs), "--out",
            str(out), "--quiet"]
     for key, values in sweep.vary.items():
         cmd += ["--vary", f"{key}={','.join(values)}"]

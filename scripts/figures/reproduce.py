@@ -2,6 +2,7 @@
 """Reproduce thesis figures: `make figure FIG=4.2 [SIZE=quick|full]`, `make validate`.
 
   reproduce.py 4.2 [5.3 ...] [--size quick|full] [--build build] [--out runs/figures] [--jobs J]
+               [--launcher "srun --mpi=pmix"]
   reproduce.py --all [--ci] [--size ...] [--validation docs/validation.md]
 
 Each figure runs its ensemble (resuming a half-finished sweep of the same plan; --fresh
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import shutil
 import sys
 import time
@@ -120,7 +122,14 @@ def main() -> int:
     parser.add_argument("--size", choices=["quick", "full"], default="quick")
     parser.add_argument("--build", default="build", help="build folder holding cellmatrix")
     parser.add_argument("--out", default="runs/figures", help="output folder")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    # Threads per sweep process: inside a Slurm job, the CPUs of each task.
+    parser.add_argument("--jobs", type=int,
+                        default=int(os.environ.get("SLURM_CPUS_PER_TASK", 0)) or os.cpu_count()
+                        or 1)
+    parser.add_argument("--launcher", default=os.environ.get("CELLMATRIX_LAUNCHER", ""),
+                        help="MPI launcher put before every `cellmatrix sweep` (e.g. "
+                             "\"srun --mpi=pmix\" inside a Slurm job; default: "
+                             "$CELLMATRIX_LAUNCHER, else none)")
     parser.add_argument("--validation", help="write the Markdown results table here")
     parser.add_argument("--fresh", action="store_true",
                         help="delete each chosen figure's output folder first (default: resume "
@@ -146,7 +155,8 @@ def main() -> int:
         if args.fresh and out.exists():
             shutil.rmtree(out)
         out.mkdir(parents=True, exist_ok=True)
-        ctx = Context(binary=binary, out=out, size=args.size, jobs=args.jobs)
+        ctx = Context(binary=binary, out=out, size=args.size, jobs=args.jobs,
+                      launcher=shlex.split(args.launcher))
         started = time.time()
         results.append(finish(ctx, fig, fig.reproduce(ctx), started))
     if args.validation:
