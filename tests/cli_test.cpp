@@ -1,10 +1,7 @@
 // End-to-end tests of the `cellmatrix` command-line interface: they run the real binary (built
 // beside this test, CELLMATRIX_BINARY_DIR "/cellmatrix") in a child process and check its exit
 // status, its stderr and the run folder it writes.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
 
@@ -20,114 +17,20 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "cli_harness.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace cellmatrix::cli_harness;  // NOLINT(google-build-using-namespace)
 
-const std::string kBinary = CELLMATRIX_BINARY_DIR "/cellmatrix";
 const fs::path kScenarioDir = fs::path(CELLMATRIX_SOURCE_DIR) / "scenarios";
 const std::string kCellsHeader =
     "mcs,cell,kind,area_px,perimeter_px,centroid_x_px,centroid_y_px,length_px,eccentricity,"
     "orientation_deg,time_s";
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << "cannot read " << path;
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out) << "cannot write " << path;
-}
-
 std::string first_line(const std::string& text) {
   return text.substr(0, text.find('\n'));
-}
-
-struct Result {
-  int status = -1;  // exit status; -1 if the process did not exit normally
-  std::string out;
-  std::string err;
-};
-
-// The folder of this test process under ::testing::TempDir(); removed at the end unless a test
-// failed (then it is kept for inspection).
-fs::path process_dir() {
-  return fs::path(::testing::TempDir()) / ("cellmatrix_cli_" + std::to_string(::getpid()));
-}
-
-class TempDirCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ignored;
-      fs::remove_all(process_dir(), ignored);
-    }
-  }
-};
-
-[[maybe_unused]] ::testing::Environment* const kCleanup =
-    ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
-
-// A fresh, empty folder for the current test.
-fs::path test_dir() {
-  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = process_dir() / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs `cellmatrix ARGS...` with stdout and stderr captured in files under `dir`.
-Result run_cli(const std::vector<std::string>& args, const fs::path& dir) {
-  static int counter = 0;
-  const std::string tag = std::to_string(counter++);
-  const fs::path out_file = dir / ("stdout." + tag + ".txt");
-  const fs::path err_file = dir / ("stderr." + tag + ".txt");
-
-  std::vector<std::string> argv_text{kBinary};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  Result result;
-  if (spawned != 0) {
-    ADD_FAILURE() << "cannot start " << kBinary << ": " << std::strerror(spawned);
-    return result;
-  }
-  int wait_status = 0;
-  while (::waitpid(pid, &wait_status, 0) < 0) {
-    if (errno != EINTR) {
-      ADD_FAILURE() << "waitpid: " << std::strerror(errno);
-      return result;
-    }
-  }
-  if (WIFEXITED(wait_status)) result.status = WEXITSTATUS(wait_status);
-  result.out = read_file(out_file);
-  result.err = read_file(err_file);
-  return result;
-}
-
-std::string describe(const std::vector<std::string>& args, const Result& r) {
-  std::string text = "cellmatrix";
-  for (const std::string& a : args) text += " " + a;
-  return text + "\n  status " + std::to_string(r.status) + "\n  stdout: " + r.out +
-         "\n  stderr: " + r.err;
 }
 
 std::vector<fs::path> scenario_files() {
@@ -139,18 +42,6 @@ std::vector<fs::path> scenario_files() {
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-// Temporary files that an interrupted or unfinished write leaves behind.
-std::vector<std::string> leftover_temp_files(const fs::path& dir) {
-  std::vector<std::string> left;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.ends_with(".partial") || name.find(".tmp.") != std::string::npos) {
-      left.push_back(entry.path().string());
-    }
-  }
-  return left;
 }
 
 nlohmann::json read_summary(const fs::path& run) {

@@ -3,10 +3,7 @@
 // run in a child process: run-folder tables and their headers, the §5.5.2 behaviour (no signal
 // without FurinA, farther with more), bit-identical reruns from the resolved scenario.toml, and
 // bad input (exit 2, FILE:LINE and key, no run folder) and failed runs (no half-written file).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
 
@@ -20,51 +17,14 @@
 #include <vector>
 
 #include "cellmatrix/scenario/nodal_section.hpp"
-
-extern char** environ;
+#include "cli_harness.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace cellmatrix::cli_harness;  // NOLINT(google-build-using-namespace)
 
-const std::string kBinary = CELLMATRIX_BINARY_DIR "/cellmatrix";
 const std::string kScenario = CELLMATRIX_SOURCE_DIR "/scenarios/ch5/nodal.toml";
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << "cannot read " << path;
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out) << "cannot write " << path;
-}
-
-// Lines without their "\n"; a table always ends with one, so there is no empty last line.
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    lines.push_back(text.substr(start, end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return lines;
-}
-
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
-}
 
 // Data rows (header dropped) of a CSV file, split into fields.
 std::vector<std::vector<std::string>> rows_of(const fs::path& path) {
@@ -72,85 +32,6 @@ std::vector<std::vector<std::string>> rows_of(const fs::path& path) {
   const std::vector<std::string> lines = lines_of(read_file(path));
   for (std::size_t i = 1; i < lines.size(); ++i) rows.push_back(fields_of(lines[i]));
   return rows;
-}
-
-fs::path process_dir() {
-  return fs::path(::testing::TempDir()) / ("cellmatrix_nodal_cli_" + std::to_string(::getpid()));
-}
-
-class TempDirCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ignored;
-      fs::remove_all(process_dir(), ignored);
-    }
-  }
-};
-
-[[maybe_unused]] ::testing::Environment* const kCleanup =
-    ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
-
-// A fresh, empty folder for the current test (kept if a test fails).
-fs::path test_dir() {
-  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = process_dir() / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct Result {
-  int status = -1;  // exit status; -1 if the process did not exit normally
-  std::string out;
-  std::string err;
-};
-
-// Runs `cellmatrix ARGS...` with stdout and stderr captured in files under `dir`.
-Result run_cli(const std::vector<std::string>& args, const fs::path& dir) {
-  static int counter = 0;
-  const std::string tag = std::to_string(counter++);
-  const fs::path out_file = dir / ("stdout." + tag + ".txt");
-  const fs::path err_file = dir / ("stderr." + tag + ".txt");
-  std::vector<std::string> argv_text{kBinary};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  Result result;
-  if (spawned != 0) {
-    ADD_FAILURE() << "cannot start " << kBinary << ": " << std::strerror(spawned);
-    return result;
-  }
-  int wait_status = 0;
-  while (::waitpid(pid, &wait_status, 0) < 0) {
-    if (errno != EINTR) {
-      ADD_FAILURE() << "waitpid: " << std::strerror(errno);
-      return result;
-    }
-  }
-  if (WIFEXITED(wait_status)) result.status = WEXITSTATUS(wait_status);
-  result.out = read_file(out_file);
-  result.err = read_file(err_file);
-  return result;
-}
-
-std::string describe(const std::vector<std::string>& args, const Result& r) {
-  std::string text = "cellmatrix";
-  for (const std::string& a : args) text += " " + a;
-  return text + "\n  status " + std::to_string(r.status) + "\n  stdout: " + r.out +
-         "\n  stderr: " + r.err;
 }
 
 // `cellmatrix run SCENARIO --quiet --out RUN [extra...]`, which must succeed.
@@ -170,17 +51,6 @@ std::string x_signal_at(const fs::path& run, const std::string& time_min) {
   }
   ADD_FAILURE() << "no row for t = " << time_min << " min in " << run / "signal.csv";
   return "";
-}
-
-std::vector<std::string> leftover_temp_files(const fs::path& dir) {
-  std::vector<std::string> left;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.ends_with(".partial") || name.find(".tmp.") != std::string::npos) {
-      left.push_back(entry.path().string());
-    }
-  }
-  return left;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -32,141 +32,14 @@
 #include <vector>
 
 #include "cellmatrix/ensemble/sweep_plan.hpp"
-
-extern char** environ;
+#include "cli_harness.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace cellmatrix::cli_harness;  // NOLINT(google-build-using-namespace)
 
-const std::string kBinary = CELLMATRIX_BINARY_DIR "/cellmatrix";
 const std::string kScenario = CELLMATRIX_SOURCE_DIR "/scenarios/cpm/cell_sorting.toml";
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << "cannot read " << path;
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> fields;
-  std::istringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-// The folder of this test process; removed at the end unless a test failed.
-fs::path process_dir() {
-  return fs::path(::testing::TempDir()) / ("cellmatrix_sweep_" + std::to_string(::getpid()));
-}
-
-class TempDirCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ignored;
-      fs::remove_all(process_dir(), ignored);
-    }
-  }
-};
-
-[[maybe_unused]] ::testing::Environment* const kCleanup =
-    ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
-
-fs::path test_dir() {
-  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = process_dir() / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct Result {
-  int status = -1;  // exit status; -1 if the process did not exit normally
-  std::string out;
-  std::string err;
-};
-
-// The environment of this process with `extra` ("NAME=value") set, replacing any value of
-// the same name (getenv would find the first one).
-std::vector<std::string> environment_with(const std::vector<std::string>& extra) {
-  auto name_of = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
-  std::vector<std::string> env = extra;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string entry(*e);
-    const bool replaced = std::any_of(extra.begin(), extra.end(), [&](const std::string& x) {
-      return name_of(x) == name_of(entry);
-    });
-    if (!replaced) env.push_back(entry);
-  }
-  return env;
-}
-
-std::vector<char*> pointers(std::vector<std::string>& texts) {
-  std::vector<char*> p;
-  for (std::string& t : texts) p.push_back(t.data());
-  p.push_back(nullptr);
-  return p;
-}
-
-// Starts `argv` (argv[0]: the program path) with stdout/stderr into files under `dir`.
-pid_t start(std::vector<std::string> argv, const fs::path& dir, const std::string& tag,
-            const std::vector<std::string>& extra_env = {}) {
-  std::vector<std::string> env = environment_with(extra_env);
-  std::vector<char*> argv_p = pointers(argv);
-  std::vector<char*> env_p = pointers(env);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, (dir / (tag + ".out")).c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, (dir / (tag + ".err")).c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int spawned =
-      posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, argv_p.data(), env_p.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) {
-    ADD_FAILURE() << "cannot start " << argv[0] << ": " << std::strerror(spawned);
-    return -1;
-  }
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int wait_status = 0;
-  while (::waitpid(pid, &wait_status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
-}
-
-Result run_program(const std::vector<std::string>& argv, const fs::path& dir,
-                   const std::vector<std::string>& extra_env = {}) {
-  static int counter = 0;
-  const std::string tag = "cmd" + std::to_string(counter++);
-  Result result;
-  const pid_t pid = start(argv, dir, tag, extra_env);
-  if (pid < 0) return result;
-  result.status = wait_for(pid);
-  result.out = read_file(dir / (tag + ".out"));
-  result.err = read_file(dir / (tag + ".err"));
-  return result;
-}
-
-Result run_cli(std::vector<std::string> args, const fs::path& dir,
-               const std::vector<std::string>& extra_env = {}) {
-  args.insert(args.begin(), kBinary);
-  return run_program(args, dir, extra_env);
-}
 
 // A tiny cell-sorting sweep: 40 × 40 sites, 10 cells, 5 MCS, a frame every MCS.
 const std::vector<std::string> kTinySet{

@@ -196,10 +196,6 @@ class FocalAdhesionModel {
 
   std::vector<CellAdhesionSummary> summarise(const CpmState& state, int bins) const;
 
-  // Sizes of the compact lists of the last advance_mcs (for tests and benchmarks).
-  std::size_t active_sites() const { return site_index_.size(); }
-  std::size_t active_nodes() const { return node_id_.size(); }
-
   // Checkpoints: the node forces, the per-cell totals and pools (kept incrementally by
   // on_copy_accepted, so a recount could differ in the last bits), the nodes to clear next
   // MCS and the compact lists of the last MCS. N itself is the "adhesion_size" field, saved

@@ -83,10 +83,6 @@ class ReactionDiffusion {
   // Largest stable forward-Euler dt: 1 / (4D/h² + k_max).
   double stable_dt() const;
 
-  // The sources are cached per (state address, version()); call this after changing cell
-  // kinds or rates without going through CpmState::copy_site.
-  void invalidate_sources() { rates_state_ = nullptr; }
-
   double total() const;  // Σ c over real sites
   const MassLedger& ledger() const { return ledger_; }
   int last_cg_iterations() const { return last_cg_iterations_; }
@@ -120,6 +116,7 @@ class ReactionDiffusion {
   std::vector<double> source_;   // α(τ(σ)) per padded site
   std::vector<double> rate_;     // ε·1[region] + u(τ(σ)) per padded site
   double total_source_ = 0.0;    // Σ source_
+  // source_ and rate_ hold the kinds of this state at this version (CpmState::version()).
   const CpmState* rates_state_ = nullptr;
   std::uint64_t rates_version_ = 0;
   // Conjugate-gradient work vectors (sized only for the implicit scheme).
