@@ -1,6 +1,6 @@
 add_library(cellmatrix_core STATIC random.cpp param_spec.cpp param_values.cpp checkpoint_archive.cpp)
 target_include_directories(cellmatrix_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(cellmatrix_core PUBLIC tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(cellmatrix_core PUBLIC tomlplusplus::tomlplusplus fmt::fmt PRIVATE ZLIB::ZLIB)
 # cellmatrix/core/build_info.hpp (version, git hash): rewritten only when they change.
 configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/cellmatrix/core/build_info.hpp
                @ONLY)

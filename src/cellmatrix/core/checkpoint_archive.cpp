@@ -1,5 +1,7 @@
 #include "cellmatrix/core/checkpoint_archive.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <array>
 #include <fstream>
@@ -9,16 +11,6 @@ namespace cellmatrix {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kMagic = {'C', 'M', 'X', 'C', 'K', 'P', 'T', 0};
-
-std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t n = 0; n < 256; ++n) {
-    std::uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[n] = c;
-  }
-  return table;
-}
 
 // resize + memcpy rather than insert(): GCC 12 reports a false -Wstringop-overflow for a
 // range insert into a freshly reserved vector.
@@ -73,11 +65,16 @@ class HeaderSource {
 
 }  // namespace
 
+// zlib's CRC-32 (the IEEE 802.3 polynomial, reflected; "123456789" → 0xCBF43926), fed in
+// chunks because its length argument is a 32-bit uInt.
 std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
-  static const std::array<std::uint32_t, 256> table = make_crc_table();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::uint8_t b : bytes) c = table[(c ^ b) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  uLong c = ::crc32(0L, Z_NULL, 0);
+  constexpr std::size_t kChunk = std::size_t{1} << 30;
+  for (std::size_t at = 0; at < bytes.size(); at += kChunk) {
+    const std::size_t n = std::min(kChunk, bytes.size() - at);
+    c = ::crc32(c, bytes.data() + at, static_cast<uInt>(n));
+  }
+  return static_cast<std::uint32_t>(c);
 }
 
 std::string content_hash(std::string_view text) {
