@@ -31,6 +31,7 @@
 
 #include "cellmatrix/analysis/metrics_observer.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
+#include "cellmatrix/io/csv_reader.hpp"
 #include "cellmatrix/io/vti_reader.hpp"
 #include "cellmatrix/morphometry/alignment.hpp"
 #include "cellmatrix/morphometry/contacts.hpp"
@@ -188,54 +189,6 @@ struct FrameSeries {
     contacts.push_back(std::move(frame));
   }
 };
-
-// A CSV table of text fields (RFC 4180 quotes, as CsvWriter writes them).
-struct CsvTable {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::optional<std::size_t> column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) return std::nullopt;
-    return static_cast<std::size_t>(it - header.begin());
-  }
-};
-
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      fields.back().push_back('"');
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      fields.emplace_back();
-    } else {
-      fields.back().push_back(c);
-    }
-  }
-  return fields;
-}
-
-std::optional<CsvTable> read_csv_table(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  CsvTable table;
-  std::string line;
-  if (std::getline(in, line)) table.header = csv_fields(line);
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    table.rows.push_back(csv_fields(line));
-    if (table.rows.back().size() != table.header.size()) {
-      throw file_error(path, fmt::format("row {} has {} fields, the header {}", table.rows.size(),
-                                         table.rows.back().size(), table.header.size()));
-    }
-  }
-  return table;
-}
 
 std::optional<double> number_in(const std::string& text) {
   double value = 0.0;

@@ -8,36 +8,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cellmatrix/io/csv_reader.hpp"
+
 namespace cellmatrix {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The fields of one CSV line; quoted fields (RFC 4180, as CsvWriter writes them) are unquoted.
-std::vector<std::string> split_csv_line(std::string_view line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c != '"') {
-        fields.back() += c;
-      } else if (i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else {
-        quoted = false;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
 
 double number_or_nan(const std::string& field) {
   double value = 0;

@@ -9,12 +9,15 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/ids.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
+#include "cellmatrix/io/csv_reader.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/io/frame_renderer.hpp"
 #include "cellmatrix/io/png_writer.hpp"
@@ -152,6 +155,41 @@ TEST_F(IoTest, CsvWriterWritesHeaderAndRowsOnFinalize) {
   EXPECT_EQ(read_text(path), expected);
   csv.finalize();  // a no-op
   EXPECT_THROW(csv.row({1, 2, "x", 1.0, 2.0, true, 1.0f}), std::logic_error);
+}
+
+// What CsvWriter writes, read_csv_table reads back field for field (quotes, commas, empty
+// fields), and a row of the wrong width is named by file and line.
+TEST_F(IoTest, CsvReaderReadsBackWhatCsvWriterWrites) {
+  const fs::path path = dir_ / "t.csv";
+  {
+    CsvWriter csv(path, {"mcs", "kind", "note"});
+    csv.row({0, "epi", "plain"});
+    csv.row({5, std::string("with,comma"), "say \"hi\""});
+    csv.row({10, "", ""});
+    csv.finalize();
+  }
+  const std::optional<CsvTable> table = read_csv_table(path);
+  ASSERT_TRUE(table);
+  EXPECT_EQ(table->header, (std::vector<std::string>{"mcs", "kind", "note"}));
+  ASSERT_EQ(table->rows.size(), 3u);
+  EXPECT_EQ(table->rows[1], (std::vector<std::string>{"5", "with,comma", "say \"hi\""}));
+  EXPECT_EQ(table->rows[2], (std::vector<std::string>{"10", "", ""}));
+  EXPECT_EQ(table->column("note"), 2u);
+  EXPECT_FALSE(table->column("area"));
+  EXPECT_FALSE(read_csv_table(dir_ / "missing.csv"));
+
+  std::ofstream(dir_ / "bad.csv") << "a,b\n1,2\n\n3\n";
+  try {
+    read_csv_table(dir_ / "bad.csv");
+    ADD_FAILURE() << "a short row was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(e.located_message().find("bad.csv:4: row has 1 fields, the header 2"),
+              std::string::npos)
+        << e.located_message();
+  }
+  EXPECT_EQ(split_csv_line(""), std::vector<std::string>{""});
+  EXPECT_EQ(split_csv_line("\"a\"\"b\",c,"), (std::vector<std::string>{"a\"b", "c", ""}));
 }
 
 TEST_F(IoTest, CsvDoublesRoundTrip) {
