@@ -17,6 +17,7 @@
 #include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/ids.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
+#include "cellmatrix/io/base64.hpp"
 #include "cellmatrix/io/csv_reader.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/io/frame_renderer.hpp"
@@ -765,29 +766,38 @@ TEST_F(IoTest, SampleFrameRendersAndWrites) {
 
 // ---- VTI ----
 
-std::vector<std::uint8_t> decode_base64(std::string_view text) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
-  };
-  std::vector<std::uint8_t> out;
-  std::uint32_t bits = 0;
-  int count = 0;
-  for (const char c : text) {
-    const int v = value(c);
-    if (v < 0) continue;
-    bits = (bits << 6) | static_cast<std::uint32_t>(v);
-    count += 6;
-    if (count >= 8) {
-      count -= 8;
-      out.push_back(static_cast<std::uint8_t>(bits >> count));
-    }
+// RFC 4648 §10's test vectors, both ways, and malformed input refused.
+TEST(Base64Test, Rfc4648VectorsBothWays) {
+  const std::vector<std::pair<std::string, std::string>> vectors = {{"", ""},
+                                                                    {"f", "Zg=="},
+                                                                    {"fo", "Zm8="},
+                                                                    {"foo", "Zm9v"},
+                                                                    {"foob", "Zm9vYg=="},
+                                                                    {"fooba", "Zm9vYmE="},
+                                                                    {"foobar", "Zm9vYmFy"}};
+  for (const auto& [plain, encoded] : vectors) {
+    std::string out;
+    Base64Encoder<std::string> encoder(out);
+    for (const char c : plain) encoder.add(static_cast<std::uint8_t>(c));
+    encoder.finish();
+    EXPECT_EQ(out, encoded) << plain;
+    const std::optional<std::vector<std::uint8_t>> bytes = decode_base64(encoded);
+    ASSERT_TRUE(bytes) << encoded;
+    EXPECT_EQ(std::string(bytes->begin(), bytes->end()), plain);
   }
-  return out;
+  for (const char* bad : {"Zg=", "Zm9", "Z===", "Zm=v", "Zm9v*A=="}) {
+    EXPECT_FALSE(decode_base64(bad)) << bad;
+  }
+}
+
+// The bytes of a base64 block between whitespace (the library's decoder, checked above).
+std::vector<std::uint8_t> base64_bytes(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \n\t");
+  const std::size_t last = text.find_last_not_of(" \n\t");
+  if (first != std::string_view::npos) text = text.substr(first, last - first + 1);
+  const std::optional<std::vector<std::uint8_t>> bytes = decode_base64(text);
+  EXPECT_TRUE(bytes) << "malformed base64";
+  return bytes.value_or(std::vector<std::uint8_t>{});
 }
 
 // The text between the opening tag of the DataArray named `name` and its closing tag.
@@ -846,7 +856,7 @@ TEST(VtiTest, NonFiniteValuesGoBase64) {
   const std::vector<double> values = {1.5, std::nan(""), -std::numeric_limits<double>::infinity()};
   const std::string doc = vti_document(3, 1, 1.0, {{"f", std::span<const double>(values)}});
   EXPECT_NE(doc.find("Name=\"f\" NumberOfComponents=\"1\" format=\"binary\""), std::string::npos);
-  const std::vector<std::uint8_t> bytes = decode_base64(data_array_body(doc, "f"));
+  const std::vector<std::uint8_t> bytes = base64_bytes(data_array_body(doc, "f"));
   ASSERT_EQ(bytes.size(), 8u + 3u * 8u);
   auto u64_at = [&](std::size_t offset) {
     std::uint64_t v = 0;
@@ -861,7 +871,7 @@ TEST(VtiTest, NonFiniteValuesGoBase64) {
   const std::vector<std::uint32_t> ids = {1, 2, 3, 0xFFFFFFFFu};
   const std::string b64 =
       vti_document(2, 2, 1.0, {{"id", std::span<const std::uint32_t>(ids)}}, VtiEncoding::kBase64);
-  const std::vector<std::uint8_t> id_bytes = decode_base64(data_array_body(b64, "id"));
+  const std::vector<std::uint8_t> id_bytes = base64_bytes(data_array_body(b64, "id"));
   ASSERT_EQ(id_bytes.size(), 8u + 16u);
   EXPECT_EQ(id_bytes[0], 16);
   EXPECT_EQ(id_bytes[8], 1);

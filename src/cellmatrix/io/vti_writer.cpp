@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "cellmatrix/io/atomic_file.hpp"
+#include "cellmatrix/io/base64.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -38,50 +39,6 @@ void append_xml_escaped(std::string_view text, Buffer& out) {
   }
 }
 
-// Base64 (RFC 4648, with padding) of a byte stream fed in pieces; VTK wants the byte-count
-// header and the data in one continuous encoding.
-class Base64Encoder {
- public:
-  explicit Base64Encoder(Buffer& out) : out_(out) {}
-
-  void add(std::uint8_t byte) {
-    pending_ = (pending_ << 8) | byte;
-    if (++count_ == 3) {
-      emit(4);
-      pending_ = 0;
-      count_ = 0;
-    }
-  }
-  // Little-endian regardless of the host, as the file's byte_order says.
-  void add_u32(std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) add(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-  void add_u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) add(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-
-  void finish() {
-    if (count_ == 0) return;
-    const int chars = count_ + 1;
-    pending_ <<= 8 * (3 - count_);
-    emit(chars);
-    for (int i = chars; i < 4; ++i) out_.push_back('=');
-    pending_ = 0;
-    count_ = 0;
-  }
-
- private:
-  void emit(int chars) {
-    constexpr std::string_view kAlphabet =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    for (int i = 0; i < chars; ++i) out_.push_back(kAlphabet[(pending_ >> (18 - 6 * i)) & 63u]);
-  }
-
-  Buffer& out_;
-  std::uint32_t pending_ = 0;
-  int count_ = 0;
-};
-
 template <typename T>
 constexpr std::string_view vtk_type_name() {
   if constexpr (std::is_same_v<T, std::uint32_t>) {
@@ -107,7 +64,7 @@ void append_data_array(const VtiField& field, std::span<const T> values, int wid
                  field.components, base64 ? "binary" : "ascii");
   if (base64) {
     out.append(std::string_view("          "));
-    Base64Encoder encoder(out);
+    Base64Encoder<Buffer> encoder(out);
     encoder.add_u64(static_cast<std::uint64_t>(values.size()) * sizeof(T));
     for (const T v : values) {
       if constexpr (std::is_same_v<T, double>) {
