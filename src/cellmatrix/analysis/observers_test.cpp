@@ -10,10 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "cellmatrix/io/base64.hpp"
 #include "cellmatrix/io/png_writer.hpp"
 
 namespace cellmatrix {
@@ -162,29 +165,14 @@ std::string read_text(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::vector<std::uint8_t> decode_base64(const std::string& text) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
-  };
-  std::vector<std::uint8_t> out;
-  std::uint32_t bits = 0;
-  int count = 0;
-  for (const char c : text) {
-    const int v = value(c);
-    if (v < 0) continue;
-    bits = (bits << 6) | static_cast<std::uint32_t>(v);
-    count += 6;
-    if (count >= 8) {
-      count -= 8;
-      out.push_back(static_cast<std::uint8_t>(bits >> count));
-    }
-  }
-  return out;
+// The bytes of a base64 block between whitespace (io/base64's decoder).
+std::vector<std::uint8_t> base64_bytes(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \n\t");
+  const std::size_t last = text.find_last_not_of(" \n\t");
+  if (first != std::string_view::npos) text = text.substr(first, last - first + 1);
+  const std::optional<std::vector<std::uint8_t>> bytes = decode_base64(text);
+  EXPECT_TRUE(bytes) << "malformed base64";
+  return bytes.value_or(std::vector<std::uint8_t>{});
 }
 
 // The bytes of the DataArray `name` (after its UInt64 byte-count header, which must match),
@@ -200,7 +188,7 @@ std::vector<std::uint8_t> array_bytes(const std::string& doc, const std::string&
   const std::size_t begin = doc.find('>', at) + 1;
   tag = doc.substr(open, begin - open);
   const std::vector<std::uint8_t> bytes =
-      decode_base64(doc.substr(begin, doc.find("</DataArray>", begin) - begin));
+      base64_bytes(doc.substr(begin, doc.find("</DataArray>", begin) - begin));
   if (bytes.size() < 8) {
     ADD_FAILURE() << "array " << name << " too short";
     return {};
