@@ -167,10 +167,7 @@ std::string read_text(const fs::path& path) {
 
 // The bytes of a base64 block between whitespace (io/base64's decoder).
 std::vector<std::uint8_t> base64_bytes(std::string_view text) {
-  const std::size_t first = text.find_first_not_of(" \n\t");
-  const std::size_t last = text.find_last_not_of(" \n\t");
-  if (first != std::string_view::npos) text = text.substr(first, last - first + 1);
-  const std::optional<std::vector<std::uint8_t>> bytes = decode_base64(text);
+  const std::optional<std::vector<std::uint8_t>> bytes = decode_base64_block(text);
   EXPECT_TRUE(bytes) << "malformed base64";
   return bytes.value_or(std::vector<std::uint8_t>{});
 }

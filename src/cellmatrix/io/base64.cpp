@@ -36,4 +36,11 @@ std::optional<std::vector<std::uint8_t>> decode_base64(std::string_view text) {
   return bytes;
 }
 
+std::optional<std::vector<std::uint8_t>> decode_base64_block(std::string_view text) {
+  constexpr std::string_view kSpace = " \t\r\n";
+  const std::size_t first = text.find_first_not_of(kSpace);
+  if (first == std::string_view::npos) return decode_base64({});
+  return decode_base64(text.substr(first, text.find_last_not_of(kSpace) - first + 1));
+}
+
 }  // namespace cellmatrix

@@ -58,5 +58,7 @@ class Base64Encoder {
 
 // The bytes of `text` (a whole number of padded 4-character groups); nullopt if malformed.
 std::optional<std::vector<std::uint8_t>> decode_base64(std::string_view text);
+// decode_base64 of `text` less its leading and trailing whitespace (an XML element's body).
+std::optional<std::vector<std::uint8_t>> decode_base64_block(std::string_view text);
 
 }  // namespace cellmatrix

@@ -788,14 +788,16 @@ TEST(Base64Test, Rfc4648VectorsBothWays) {
   for (const char* bad : {"Zg=", "Zm9", "Z===", "Zm=v", "Zm9v*A=="}) {
     EXPECT_FALSE(decode_base64(bad)) << bad;
   }
+  const std::optional<std::vector<std::uint8_t>> block = decode_base64_block("\n  Zm9v \n");
+  ASSERT_TRUE(block);
+  EXPECT_EQ(std::string(block->begin(), block->end()), "foo");
+  EXPECT_TRUE(decode_base64_block(" \n")->empty());
+  EXPECT_FALSE(decode_base64_block("Zm 9v"));
 }
 
 // The bytes of a base64 block between whitespace (the library's decoder, checked above).
 std::vector<std::uint8_t> base64_bytes(std::string_view text) {
-  const std::size_t first = text.find_first_not_of(" \n\t");
-  const std::size_t last = text.find_last_not_of(" \n\t");
-  if (first != std::string_view::npos) text = text.substr(first, last - first + 1);
-  const std::optional<std::vector<std::uint8_t>> bytes = decode_base64(text);
+  const std::optional<std::vector<std::uint8_t>> bytes = decode_base64_block(text);
   EXPECT_TRUE(bytes) << "malformed base64";
   return bytes.value_or(std::vector<std::uint8_t>{});
 }
