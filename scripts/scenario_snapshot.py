@@ -14,7 +14,7 @@ the comparison covers them all; keys a scenario cannot take are left at the file
 
 `compare` exits 0 when both trees hold the same files with the same bytes, except that in
 summary.json the wall-clock entries (keys ending in `seconds` or `_per_s`, and `wall_time_s`)
-and the build's `git_hash` are ignored; otherwise it lists every difference and exits 1.
+and the build's `git_hash`, and in scenario.toml its `git_hash` line, are ignored; otherwise it lists every difference and exits 1.
 """
 
 from __future__ import annotations
@@ -80,10 +80,17 @@ def without_timings(value):
     return value
 
 
+def without_build_line(text: str) -> list[str]:
+    """scenario.toml less the `git_hash = ...` line of its provenance table."""
+    return [line for line in text.splitlines() if not line.startswith("git_hash = ")]
+
+
 def same(a: Path, b: Path) -> bool:
     if a.name == "summary.json":
         return without_timings(json.loads(a.read_text())) == \
             without_timings(json.loads(b.read_text()))
+    if a.name == "scenario.toml":
+        return without_build_line(a.read_text()) == without_build_line(b.read_text())
     return a.read_bytes() == b.read_bytes()
 
 
