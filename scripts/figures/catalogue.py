@@ -629,7 +629,7 @@ def fig_6_5(ctx: Context) -> Verdict:
     g = [gamma[v] for v in values]
     plot_errorbars(ctx.out / "plot.png",
                    {"thickness": (g, [thickness[v] for v in values]),
-                    "length (disc removal) / 10": (g, [length[v].scaled(0.1) for v in values]),
+                    "length (disc removal)": (g, [length[v] for v in values]),
                     "thickness, order 2": ([gamma[v] for v in ends],
                                            [order2["branch_thickness"][v] for v in ends])},
                    "γ01", "sites", "Fig. 6.5B–C: branch thickness and length vs γ01")
@@ -686,7 +686,7 @@ FIGURES = [
     Figure("2.3", "single cell vs stiffness", "area rises with E; length and eccentricity peak "
            "near 12 kPa; round at 0.5 kPa", fig_2_3),
     Figure("2.8", "single-cell MSD (fig. 2.3E, 2.8)", "dispersion coefficient biphasic in E, "
-           "highest near 12 kPa", fig_2_8),
+           "highest near 12 kPa: D(12) > D(0.5) > D(32) kPa (≈ 1.6×, ≈ 2.7×)", fig_2_8),
     Figure("2.4", "cell pairs (B–F)", "at 12 kPa pairs disperse slower than singles; most "
            "contacts at intermediate E; head-to-tail (obtuse) fraction well above 1/4 at "
            "12–14 kPa", fig_2_4),
