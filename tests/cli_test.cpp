@@ -780,6 +780,54 @@ TEST(CliDescribe, ListsEveryTypeWithUnits) {
   EXPECT_NE(r.out.find("temperature"), std::string::npos);
 }
 
+// The sections outside the hand list of earlier versions, the measures, and the columns: the
+// unit column is padded by characters, so "µm" lines up with "-" and "Pa".
+TEST(CliDescribe, ListsAdhesionsFieldsAndMeasuresInAlignedColumns) {
+  const fs::path dir = test_dir();
+  const Result r = run_cli({"describe"}, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* heading : {"[adhesions] (focal adhesions, ch. 4)\n",
+                              "[fields.NAME] (one table per chemical field, ch. 6)\n",
+                              "measures (output.metrics, cellmatrix analyze --measures)\n"}) {
+    EXPECT_NE(r.out.find(heading), std::string::npos) << heading;
+  }
+  EXPECT_NE(r.out.find("    branch_length_thesis "), std::string::npos);
+  EXPECT_NE(r.out.find("motor_velocity"), std::string::npos);
+  auto characters = [](const std::string& text) {
+    std::size_t n = 0;
+    for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0u) != 0x80u;
+    return n;
+  };
+  std::size_t lines_checked = 0;
+  for (const std::string& line : lines_of(r.out)) {
+    const std::size_t unit = line.find(" unit: ");
+    const std::size_t bounds = line.find(" bounds: ");
+    // Lines whose key, type and unit fit their columns (4 + 20 + 1 + 24 characters before
+    // "unit", a unit of at most 10).
+    if (unit == std::string::npos || bounds == std::string::npos ||
+        characters(line.substr(0, unit)) != 49) {
+      continue;
+    }
+    const std::string unit_text = line.substr(unit + 7, bounds - unit - 7);
+    if (characters(unit_text.substr(0, unit_text.find_last_not_of(' ') + 1)) > 10) continue;
+    EXPECT_EQ(characters(line.substr(0, bounds)), 66u) << line;
+    ++lines_checked;
+  }
+  EXPECT_GT(lines_checked, 50u);
+  const Result one = run_cli({"describe", "fields"}, dir);
+  EXPECT_EQ(one.status, 0) << one.err;
+  EXPECT_NE(one.out.find("[fields.NAME]"), std::string::npos);
+}
+
+TEST(CliDescribe, UnknownTypeSuggestsTheNearestOne) {
+  const fs::path dir = test_dir();
+  const Result r = run_cli({"describe", "adhesons"}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("error: unknown type 'adhesons' (did you mean 'adhesions'?)"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(CliDescribe, OneType) {
   const fs::path dir = test_dir();
   const Result r = run_cli({"describe", "scatter"}, dir);

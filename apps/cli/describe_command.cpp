@@ -1,12 +1,18 @@
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
+#include "cellmatrix/morphometry/measures.hpp"
+#include "cellmatrix/scenario/adhesions_section.hpp"
+#include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
+#include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
 #include "commands.hpp"
 
@@ -23,6 +29,14 @@ std::string bounds_text(const ParamSpec& p) {
   return "[" + (p.min ? number(*p.min) : "-inf") + ", " + (p.max ? number(*p.max) : "inf") + "]";
 }
 
+// `text` padded with spaces to `width` characters (UTF-8 code points, so that "µm" counts 2
+// like "um": printf's %-10s counts bytes and misaligns the columns after it).
+std::string padded(const std::string& text, std::size_t width) {
+  std::size_t characters = 0;
+  for (const char c : text) characters += (static_cast<unsigned char>(c) & 0xC0u) != 0x80u;
+  return characters >= width ? text : text + std::string(width - characters, ' ');
+}
+
 void print_object(const std::string& heading, const ObjectSpec& spec) {
   std::printf("%s\n  %s\n", heading.c_str(), spec.doc.c_str());
   for (const ParamSpec& p : spec.params) {
@@ -32,12 +46,36 @@ void print_object(const std::string& heading, const ObjectSpec& spec) {
       for (std::size_t i = 0; i < p.choices.size(); ++i) kind += (i ? "|" : "") + p.choices[i];
       kind += "}";
     }
-    std::printf("    %-20s %-24s unit: %-10s bounds: %-14s default: %s\n", p.key.c_str(),
-                kind.c_str(), p.unit.empty() ? "-" : p.unit.c_str(), bounds_text(p).c_str(),
+    std::printf("    %s %s unit: %s bounds: %s default: %s\n", padded(p.key, 20).c_str(),
+                padded(kind, 24).c_str(), padded(p.unit.empty() ? "-" : p.unit, 10).c_str(),
+                padded(bounds_text(p), 14).c_str(),
                 p.default_toml.empty() ? "(required)" : p.default_toml.c_str());
     std::printf("      %s\n", p.doc.c_str());
   }
   std::printf("\n");
+}
+
+void print_measures() {
+  std::printf("measures (output.metrics, cellmatrix analyze --measures)\n");
+  for (const morphometry::ScalarMeasure& m : morphometry::scalar_measures()) {
+    std::printf("    %s unit: %s %s\n", padded(std::string(m.name), 28).c_str(),
+                padded(std::string(m.unit), 12).c_str(), std::string(m.definition).c_str());
+  }
+  std::printf("\n");
+}
+
+// Every word `describe TYPE` knows, for the did-you-mean of an unknown one.
+std::vector<std::string> known_types() {
+  std::vector<std::string> names = section_names();
+  for (const char* group : {"substrate", "nodal", "adhesions", "fields", "measures", "traction",
+                            "yield", "energy", "init"}) {
+    names.emplace_back(group);
+  }
+  for (const TractionFactory& f : traction_registry()) names.push_back(f.spec.type);
+  for (const YieldFactory& f : yield_registry()) names.push_back(f.spec.type);
+  for (const EnergyTermFactory& f : energy_term_registry()) names.push_back(f.spec.type);
+  for (const InitialiserFactory& f : initialiser_registry()) names.push_back(f.spec.type);
+  return names;
 }
 
 }  // namespace
@@ -57,6 +95,14 @@ int describe_command(const std::string& type) {
   }
   if (type.empty() || type == "nodal") {
     print_object("[nodal] (a Nodal/FurinA scenario, ch. 5: no other section)", nodal_spec());
+    found = true;
+  }
+  if (type.empty() || type == "adhesions") {
+    print_object("[adhesions] (focal adhesions, ch. 4)", adhesions_spec());
+    found = true;
+  }
+  if (type.empty() || type == "fields") {
+    print_object("[fields.NAME] (one table per chemical field, ch. 6)", field_spec());
     found = true;
   }
   for (const TractionFactory& f : traction_registry()) {
@@ -83,8 +129,14 @@ int describe_command(const std::string& type) {
       found = true;
     }
   }
+  if (type.empty() || type == "measures") {
+    print_measures();
+    found = true;
+  }
   if (!found) {
-    std::fprintf(stderr, "error: unknown type '%s' (try `cellmatrix describe`)\n", type.c_str());
+    const std::optional<std::string> near = closest_match(type, known_types());
+    const std::string hint = near ? "did you mean '" + *near + "'?" : "try `cellmatrix describe`";
+    std::fprintf(stderr, "error: unknown type '%s' (%s)\n", type.c_str(), hint.c_str());
     return 2;
   }
   return 0;
