@@ -1,5 +1,5 @@
 # cellmatrix — the two quick-start commands and friends.
-#   make run    install missing Debian packages, build (Release), run the default scenario
+#   make run    install missing Debian packages, build the CLI (Release), run the default scenario
 #   make test   the same install and build, then the whole test suite
 #   make bench  build and run the benchmarks (prints `bench: NAME VALUE UNIT` lines)
 BUILD ?= build
@@ -18,7 +18,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# Only the CLI: a newcomer's first result should not wait for the test suite to compile.
+run: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	./$(BUILD)/cellmatrix run --out runs/default
 
 test: build
