@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts" / "figures"))
 
 from catalogue import msd_dispersion, pair_separation  # noqa: E402
-from figlib import read_csv, stat  # noqa: E402
+from figlib import cell_rows, read_csv, stat  # noqa: E402
 
 CONDITIONS = {
     "published": [],
@@ -66,16 +66,17 @@ def main() -> int:
     binary = (REPO / args.build / "cellmatrix").resolve()
     out = (REPO / args.out).resolve()
     singles = sweep(binary, "scenarios/ch2/single_cell.toml", out / "singles", [], args)
-    d_single = stat([msd_dispersion(r["dir"]) for r in singles])
+    d_single = stat([msd_dispersion(cell_rows(r["dir"])) for r in singles])
     table = []
     for name, sets in CONDITIONS.items():
         if args.only and name not in args.only:
             continue
         pairs = sweep(binary, "scenarios/ch2/cell_pair.toml", out / name, sets, args)
         times = [t for t in (500, 1000, 2000) if t <= args.mcs]
-        sep = {t: stat([pair_separation(r["dir"], t) for r in pairs]) for t in times}
-        d_pair = stat([0.5 * (msd_dispersion(r["dir"], "1") + msd_dispersion(r["dir"], "2"))
-                       for r in pairs])
+        tables = [cell_rows(r["dir"]) for r in pairs]  # read once
+        sep = {t: stat([pair_separation(cells, t) for cells in tables]) for t in times}
+        d_pair = stat([0.5 * (msd_dispersion(cells, "1") + msd_dispersion(cells, "2"))
+                       for cells in tables])
         line = [name, " ".join(sets)] + [v for t in times for v in (sep[t].mean, sep[t].sd)] + \
             [d_pair.mean, d_pair.sem, d_single.mean, d_single.sem, d_pair.n]
         table.append(line)

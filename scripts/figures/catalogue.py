@@ -102,28 +102,28 @@ def fig_2_1(ctx: Context) -> Verdict:
                    f" (worst {worst:.0f}°)")
 
 
-def cell_track(run_dir, cell_id: str = "1"):
-    """(t, x, y) of one cell's centroid (sites) from cells.csv."""
-    cell = [r for r in cell_rows(run_dir) if r["cell"] == cell_id]
+def cell_track(cells: list[dict], cell_id: str = "1"):
+    """(t, x, y) of one cell's centroid (sites) from the rows of a run's cells.csv."""
+    cell = [r for r in cells if r["cell"] == cell_id]
     return column(cell, "mcs"), column(cell, "centroid_x_px"), column(cell, "centroid_y_px")
 
 
-def msd_dispersion(run_dir, cell_id: str = "1") -> float:
+def msd_dispersion(cells: list[dict], cell_id: str = "1") -> float:
     """D (sites²/MCS) from the time-averaged MSD(τ) = 4Dτ (every pair of samples τ apart),
-    fitted over lags up to a quarter of the track."""
-    t, x, y = cell_track(run_dir, cell_id)
+    fitted over lags up to a quarter of the track; `cells`: the rows of cells.csv."""
+    t, x, y = cell_track(cells, cell_id)
     lags = range(1, max(2, len(t) // 4))
     msd = [np.mean((x[k:] - x[:-k]) ** 2 + (y[k:] - y[:-k]) ** 2) for k in lags]
     tau = [t[k] - t[0] for k in lags]
     return float(np.polyfit(tau, msd, 1)[0] / 4.0)
 
 
-def origin_dispersion(run_dir, cell_id: str = "1") -> float:
+def origin_dispersion(cells: list[dict], cell_id: str = "1") -> float:
     """D (sites²/MCS) from the thesis's MSD from the origin, eq. 2.10: the slope/4 of a linear
     fit (with intercept: the CPM's shape fluctuations add a constant) of (C(t) − C(0))² over
     the whole track. Least squares is linear in the data, so the mean of these per-track
     slopes is the slope of the fit to the ensemble's MSD(t), eq. 2.13's D."""
-    t, x, y = cell_track(run_dir, cell_id)
+    t, x, y = cell_track(cells, cell_id)
     sq = (x - x[0]) ** 2 + (y - y[0]) ** 2
     return float(np.polyfit(t - t[0], sq, 1)[0] / 4.0)
 
@@ -160,7 +160,7 @@ def fig_2_3(ctx: Context) -> Verdict:
         "area_px": shape_mean("area_px"),
         "length_px": shape_mean("length_px"),
         "eccentricity": lambda r: caption_eccentricity(shapes[r["run"]]),
-        "dispersion": lambda r: msd_dispersion(r["dir"])})
+        "dispersion": lambda r: msd_dispersion(tables[r["run"]])})
     area, length, ecc = s["area_px"], s["length_px"], s["eccentricity"]
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png", {"length (sites)": (kpa, [length[m] for m in moduli]),
@@ -207,9 +207,11 @@ def fig_2_8(ctx: Context) -> Verdict:
                   replicates=40 if ctx.quick else 1000, mcs=1000 if ctx.quick else 2000,
                   sets=["output.cells_every=5", "output.frame_every=0"])
     rows = run_sweep(ctx, "sweep", sweep)
+    tables = {r["run"]: cell_rows(r["dir"]) for r in rows}  # read once
     s = per_value_table(ctx, rows, "substrate.youngs_modulus",
-                        {"D_origin_px2_per_mcs": lambda r: origin_dispersion(r["dir"]),
-                         "D_time_averaged_px2_per_mcs": lambda r: msd_dispersion(r["dir"])})
+                        {"D_origin_px2_per_mcs": lambda r: origin_dispersion(tables[r["run"]]),
+                         "D_time_averaged_px2_per_mcs":
+                             lambda r: msd_dispersion(tables[r["run"]])})
     d, d_avg = s["D_origin_px2_per_mcs"], s["D_time_averaged_px2_per_mcs"]
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png",
@@ -235,9 +237,10 @@ def fig_2_8(ctx: Context) -> Verdict:
                    f", {ratios(d_avg)}; pass: D(12) > D(0.5) > D(32), each by z > 2")
 
 
-def pair_separation(run_dir, mcs: int) -> float:
-    """Distance (sites) between the two cells' centroids at the sample taken at `mcs`."""
-    sample = [r for r in cell_rows(run_dir) if int(r["mcs"]) == mcs]
+def pair_separation(cells: list[dict], mcs: int) -> float:
+    """Distance (sites) between the two cells' centroids at the sample of cells.csv (`cells`)
+    taken at `mcs`."""
+    sample = [r for r in cells if int(r["mcs"]) == mcs]
     if len(sample) != 2:
         return math.nan
     x, y = column(sample, "centroid_x_px"), column(sample, "centroid_y_px")
@@ -277,9 +280,11 @@ def fig_2_4(ctx: Context) -> Verdict:
     singles = run_sweep(ctx, "singles_5000", Sweep("scenarios/ch2/single_cell.toml", long_vary,
                                                    long_reps, 5000, track_sets))
     key = "substrate.youngs_modulus"
-    d_single = group(singles, key, lambda r: msd_dispersion(r["dir"]))
-    d_pair = group(pairs_long, key, lambda r: 0.5 * (msd_dispersion(r["dir"], "1") +
-                                                     msd_dispersion(r["dir"], "2")))
+    d_single = group(singles, key, lambda r: msd_dispersion(cell_rows(r["dir"])))
+    long_tables = {r["run"]: cell_rows(r["dir"]) for r in pairs_long}  # read once
+    d_pair = group(pairs_long, key,
+                   lambda r: 0.5 * (msd_dispersion(long_tables[r["run"]], "1") +
+                                    msd_dispersion(long_tables[r["run"]], "2")))
     pair_metrics = {r["run"]: read_csv(r["dir"] / "metrics.csv") for r in pairs}  # read once
     contacts = group(pairs, key, lambda r: contact_events(pair_metrics[r["run"]]))
     obtuse = group(pairs, key, lambda r: obtuse_fraction(pair_metrics[r["run"]]))
@@ -314,7 +319,7 @@ def fig_2_4(ctx: Context) -> Verdict:
     passed = slower and more_contacts and aligned
     # Whether the pairs stay together decides B–D: their centroid separation (sites) over time.
     at_mid = [r for r in pairs_long if r[key] == mid]
-    separation = {t: stat([pair_separation(r["dir"], t) for r in at_mid])
+    separation = {t: stat([pair_separation(long_tables[r["run"]], t) for r in at_mid])
                   for t in (500, 1000, 2000, 5000)}
     # The authors' original ch. 2 code on the same set-up (one rank of its public MPI port,
     # 14 seeds; docs/validation-notes.md) separates its pairs the same way.
@@ -616,8 +621,7 @@ def fig_6_5(ctx: Context) -> Verdict:
     order2 = branch_shape(branching_sweep(ctx, key, ends, BRANCH_METRICS, "order2",
                                           ["energy.adhesion.order=2"], reps), key)
     gamma = {v: float(j) - 10.0 for v, j in zip(values, j01)}
-    thickness, length, polyline = (shape["branch_thickness"], shape["branch_length_thesis"],
-                                   shape["branch_length_mean"])
+    thickness, length = shape["branch_thickness"], shape["branch_length_thesis"]
     write_table(ctx.out / "figure.csv", ["gamma01", "order", "thickness_mean", "thickness_sd",
                                          "length_thesis_mean", "length_thesis_sd",
                                          "length_polyline_mean", "length_polyline_sd", "n"],
