@@ -64,11 +64,28 @@ void print_measures() {
   std::printf("\n");
 }
 
+// The sections whose spec lives beside their own builder, not in section_spec().
+struct SectionEntry {
+  std::string name;  // what `describe NAME` takes
+  std::string heading;
+  const ObjectSpec& spec;
+};
+
+const std::vector<SectionEntry>& sections_with_own_spec() {
+  static const std::vector<SectionEntry> entries = {
+      {"substrate", "[substrate]", substrate_spec()},
+      {"nodal", "[nodal] (a Nodal/FurinA scenario, ch. 5: no other section)", nodal_spec()},
+      {"adhesions", "[adhesions] (focal adhesions, ch. 4)", adhesions_spec()},
+      {"fields", "[fields.NAME] (one table per chemical field, ch. 6)", field_spec()},
+  };
+  return entries;
+}
+
 // Every word `describe TYPE` knows, for the did-you-mean of an unknown one.
 std::vector<std::string> known_types() {
   std::vector<std::string> names = section_names();
-  for (const char* group : {"substrate", "nodal", "adhesions", "fields", "measures", "traction",
-                            "yield", "energy", "init"}) {
+  for (const SectionEntry& s : sections_with_own_spec()) names.push_back(s.name);
+  for (const char* group : {"measures", "traction", "yield", "energy", "init"}) {
     names.emplace_back(group);
   }
   for (const TractionFactory& f : traction_registry()) names.push_back(f.spec.type);
@@ -89,21 +106,11 @@ int describe_command(const std::string& type) {
       found = true;
     }
   }
-  if (type.empty() || type == "substrate") {
-    print_object("[substrate]", substrate_spec());
-    found = true;
-  }
-  if (type.empty() || type == "nodal") {
-    print_object("[nodal] (a Nodal/FurinA scenario, ch. 5: no other section)", nodal_spec());
-    found = true;
-  }
-  if (type.empty() || type == "adhesions") {
-    print_object("[adhesions] (focal adhesions, ch. 4)", adhesions_spec());
-    found = true;
-  }
-  if (type.empty() || type == "fields") {
-    print_object("[fields.NAME] (one table per chemical field, ch. 6)", field_spec());
-    found = true;
+  for (const SectionEntry& s : sections_with_own_spec()) {
+    if (type.empty() || type == s.name) {
+      print_object(s.heading, s.spec);
+      found = true;
+    }
   }
   for (const TractionFactory& f : traction_registry()) {
     if (type.empty() || type == f.spec.type || type == "traction") {

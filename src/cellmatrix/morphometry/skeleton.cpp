@@ -298,6 +298,10 @@ BranchStatistics branch_statistics(const SkeletonGraph& graph) {
 
 namespace {
 
+std::size_t pixel_index(const BinaryImage& image, PixelOffset p) {
+  return static_cast<std::size_t>(p.dx) + static_cast<std::size_t>(p.dy) * image.width();
+}
+
 bool within_disc(PixelOffset p, PixelOffset centre, int radius) {
   const int dx = p.dx - centre.dx, dy = p.dy - centre.dy;
   return dx * dx + dy * dy <= radius * radius;
@@ -309,15 +313,12 @@ bool within_disc(PixelOffset p, PixelOffset centre, int radius) {
 // those marks to 1 before returning.
 std::int64_t detached_size(const BinaryImage& skeleton, std::vector<std::uint8_t>& branch_pixels,
                            PixelOffset start, PixelOffset a, PixelOffset b, int radius) {
-  const auto index = [&](PixelOffset p) {
-    return static_cast<std::size_t>(p.dx) + static_cast<std::size_t>(p.dy) * skeleton.width();
-  };
   const auto removed = [&](PixelOffset p) {
     return within_disc(p, a, radius) || within_disc(p, b, radius);
   };
   std::vector<PixelOffset> stack{start};
   std::vector<PixelOffset> reached{start};
-  branch_pixels[index(start)] = 2;
+  branch_pixels[pixel_index(skeleton, start)] = 2;
   bool detached = true;
   while (!stack.empty() && detached) {
     const PixelOffset p = stack.back();
@@ -325,7 +326,7 @@ std::int64_t detached_size(const BinaryImage& skeleton, std::vector<std::uint8_t
     for (const PixelOffset& o : kRing) {
       const PixelOffset n{p.dx + o.dx, p.dy + o.dy};
       if (!skeleton.at_or(n.dx, n.dy, false) || removed(n)) continue;
-      std::uint8_t& mark = branch_pixels[index(n)];
+      std::uint8_t& mark = branch_pixels[pixel_index(skeleton, n)];
       if (mark == 0) {
         detached = false;
         break;
@@ -336,19 +337,16 @@ std::int64_t detached_size(const BinaryImage& skeleton, std::vector<std::uint8_t
       stack.push_back(n);
     }
   }
-  for (const PixelOffset& p : reached) branch_pixels[index(p)] = 1;
+  for (const PixelOffset& p : reached) branch_pixels[pixel_index(skeleton, p)] = 1;
   return detached ? static_cast<std::int64_t>(reached.size()) : -1;
 }
 
 // disc_removal_length with a scratch image of the branch's pixels (cleared again on return).
 double disc_removal_length(const BinaryImage& skeleton, const SkeletonBranch& branch,
                            std::vector<std::uint8_t>& branch_pixels) {
-  const auto index = [&](PixelOffset p) {
-    return static_cast<std::size_t>(p.dx) + static_cast<std::size_t>(p.dy) * skeleton.width();
-  };
   const auto pixel_count = static_cast<double>(branch.pixels.size() - (branch.loop ? 1 : 0));
   if (branch.loop || branch.pixels.size() < 2) return pixel_count;
-  for (const PixelOffset& p : branch.pixels) branch_pixels[index(p)] = 1;
+  for (const PixelOffset& p : branch.pixels) branch_pixels[pixel_index(skeleton, p)] = 1;
   const PixelOffset a = branch.pixels.front(), b = branch.pixels.back();
   double length = pixel_count;
   for (int w = 1;; ++w) {
@@ -362,7 +360,7 @@ double disc_removal_length(const BinaryImage& skeleton, const SkeletonBranch& br
       break;
     }
   }
-  for (const PixelOffset& p : branch.pixels) branch_pixels[index(p)] = 0;
+  for (const PixelOffset& p : branch.pixels) branch_pixels[pixel_index(skeleton, p)] = 0;
   return length;
 }
 
