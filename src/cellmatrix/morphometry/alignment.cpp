@@ -1,6 +1,7 @@
 #include "cellmatrix/morphometry/alignment.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 
@@ -17,10 +18,14 @@ double axial(double degrees) {
 
 }  // namespace
 
+bool has_pair_triangle(const CellShape& first, const CellShape& second) {
+  return first.centroid_x != second.centroid_x || first.centroid_y != second.centroid_y;
+}
+
 PairTriangle pair_triangle(const CellShape& first, const CellShape& second) {
   const double dx = second.centroid_x - first.centroid_x;
   const double dy = second.centroid_y - first.centroid_y;
-  if (dx == 0.0 && dy == 0.0) throw std::invalid_argument("pair_triangle: equal centroids");
+  if (!has_pair_triangle(first, second)) throw std::invalid_argument("pair_triangle: equal centroids");
   const double baseline = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
   const double phi_a = axial(first.orientation_deg - baseline);
   const double phi_b = axial(second.orientation_deg - baseline);
@@ -46,12 +51,16 @@ bool head_to_tail(const CellShape& first, const CellShape& second, AlignmentRule
 
 double head_to_tail_fraction(std::span<const ContactPair> pairs, std::span<const CellShape> shapes,
                              AlignmentRule rule) {
-  if (pairs.empty()) return 0.0;
-  int aligned = 0;
+  std::int64_t aligned = 0;
+  std::int64_t counted = 0;
   for (const ContactPair& p : pairs) {
-    aligned += head_to_tail(shapes[p.first], shapes[p.second], rule) ? 1 : 0;
+    const CellShape& a = shapes[p.first];
+    const CellShape& b = shapes[p.second];
+    if (!has_pair_triangle(a, b)) continue;
+    aligned += head_to_tail(a, b, rule) ? 1 : 0;
+    ++counted;
   }
-  return static_cast<double>(aligned) / static_cast<double>(pairs.size());
+  return counted > 0 ? static_cast<double>(aligned) / static_cast<double>(counted) : 0.0;
 }
 
 }  // namespace cellmatrix::morphometry

@@ -36,7 +36,12 @@ struct PairTriangle {
   double at_crossing = 0.0;  // θ_C
 };
 
-// The triangle of two cells' centroids and axes; centroids must differ.
+// Whether the two centroids differ, so that the line A → B and the triangle exist. Two
+// touching cells can share a centroid: with Moore connectivity the 2-site cells
+// {(0,0), (1,1)} and {(1,0), (0,1)} both have theirs at (0.5, 0.5).
+bool has_pair_triangle(const CellShape& first, const CellShape& second);
+
+// The triangle of two cells' centroids and axes; centroids must differ (has_pair_triangle).
 PairTriangle pair_triangle(const CellShape& first, const CellShape& second);
 
 enum class AlignmentRule { kObtuseAngle, kTriangle };
@@ -47,8 +52,8 @@ bool head_to_tail_obtuse(const CellShape& first, const CellShape& second);
 bool head_to_tail_triangle(const CellShape& first, const CellShape& second);
 bool head_to_tail(const CellShape& first, const CellShape& second, AlignmentRule rule);
 
-// Fraction of the contacting pairs that are head-to-tail; shapes indexed by CellId. 0 without
-// pairs.
+// Fraction of the contacting pairs that are head-to-tail, over the pairs with a triangle
+// (has_pair_triangle); shapes indexed by CellId. 0 without such pairs.
 double head_to_tail_fraction(std::span<const ContactPair> pairs, std::span<const CellShape> shapes,
                              AlignmentRule rule);
 

@@ -132,7 +132,7 @@ double all_pairs_head_to_tail_with(const MeasureContext& c, AlignmentRule rule) 
     for (std::size_t j = i + 1; j < ids.size(); ++j) {
       const CellShape& a = shapes[ids[i]];
       const CellShape& b = shapes[ids[j]];
-      if (a.centroid_x == b.centroid_x && a.centroid_y == b.centroid_y) continue;  // no triangle
+      if (!has_pair_triangle(a, b)) continue;
       aligned += head_to_tail(a, b, rule) ? 1 : 0;
       ++pairs;
     }

@@ -85,6 +85,31 @@ TEST(Measures, PairMeasuresCountEveryPairOfCells) {
   EXPECT_TRUE(std::isnan(measure(stacked, "pair_axis_angle")));  // three cells
 }
 
+// Two touching 2-site cells crossing on the diagonals share their centroid (the confluent
+// ch. 3 scenario makes them in its first MCS): no line of centroids, so the contact-pair
+// alignment skips the pair instead of failing, and counts the others. Beside them two bars
+// touch end to end (collinear: aligned by the triangle rule, not obtuse).
+TEST(Measures, ContactAlignmentSkipsPairsWithACommonCentroid) {
+  CpmState state = testing::make_state(60, 60);
+  const CellId first = state.add_cell(1);
+  const CellId second = state.add_cell(1);
+  testing::paint_cell(state, first, [](double x, double y) {
+    return (x == 10 && y == 10) || (x == 11 && y == 11);
+  });
+  testing::paint_cell(state, second, [](double x, double y) {
+    return (x == 11 && y == 10) || (x == 10 && y == 11);
+  });
+  const auto bar = [](int x0) {
+    return [=](double x, double y) { return x >= x0 && x < x0 + 11 && y >= 30 && y < 33; };
+  };
+  testing::paint_cell(state, state.add_cell(1), bar(5));
+  testing::paint_cell(state, state.add_cell(1), bar(16));
+  const MeasureContext context{state};
+  EXPECT_EQ(find_scalar_measure("contact_pairs")->evaluate(context), 2.0);
+  EXPECT_EQ(find_scalar_measure("head_to_tail_triangle")->evaluate(context), 1.0);
+  EXPECT_EQ(find_scalar_measure("head_to_tail_obtuse")->evaluate(context), 0.0);
+}
+
 TEST(Measures, UndefinedWithoutCells) {
   const CpmState state = testing::make_state(20, 20);
   const MeasureContext context{state};
