@@ -72,3 +72,15 @@ figure: build
 validate: build
 	/usr/bin/python3 scripts/figures/reproduce.py --all $(if $(RESUME),,--fresh) --size $(SIZE) \
 	  --build $(BUILD) --launcher "$(LAUNCHER)" --validation docs/validation.md
+
+# Every shipped scenario for 3 MCS with every output on, digested and compared with
+# tests/golden/scenario_outputs.json (scripts/scenario_snapshot.py; CI runs it). After a change
+# of output that is meant: `make snapshot-record` and commit the manifest with the change.
+.PHONY: snapshot-check snapshot-record
+snapshot-check:
+	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
+	/usr/bin/python3 scripts/scenario_snapshot.py check --build $(BUILD)
+
+snapshot-record:
+	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
+	/usr/bin/python3 scripts/scenario_snapshot.py record --build $(BUILD)

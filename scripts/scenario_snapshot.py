@@ -5,6 +5,8 @@ few MCS with one build, again with another, and compare the run folders.
   scripts/scenario_snapshot.py run --build build --out runs/snapshot/before [--mcs 3]
                                    [--every 1] [--only ch4/durotaxis ...]
   scripts/scenario_snapshot.py compare runs/snapshot/before runs/snapshot/after
+  scripts/scenario_snapshot.py record [--build build]   (rewrites tests/golden/scenario_outputs.json)
+  scripts/scenario_snapshot.py check  [--build build]   (CI: `make snapshot-check`)
 
 `run` writes OUT/<scenario path without .toml>/ for every scenarios/**/*.toml (the default
 scenario is scenarios/default.toml). With --every K (default 1) every output a scenario can
@@ -14,19 +16,35 @@ the comparison covers them all; keys a scenario cannot take are left at the file
 
 `compare` exits 0 when both trees hold the same files with the same bytes, except that in
 summary.json the wall-clock entries (keys ending in `seconds` or `_per_s`, and `wall_time_s`)
-and the build's `git_hash`, and in scenario.toml its `git_hash` line, are ignored; otherwise it lists every difference and exits 1.
+and the build's `git_hash`, and in scenario.toml its `git_hash` line, are ignored; otherwise it
+lists every difference and exits 1.
+
+`record` and `check` keep the comparison in the repo: `record` runs every scenario (3 MCS,
+every output every MCS) and writes one SHA-256 per output file to the golden manifest;
+`check` runs them again and compares. The digests are of the same normalised content
+`compare` compares (timings and git hash dropped; the checkout's path replaced by `<repo>` and
+the run folder's by `<out>`, so a fresh clone elsewhere digests alike), and a PNG is digested by
+its header and decompressed pixel rows, not its zlib bytes (which a zlib update may change
+without changing the image). A change of output that is meant is recorded again, in the same
+commit, so the manifest's diff shows which outputs it touched.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
+import shutil
+import struct
 import subprocess
 import sys
+import tempfile
 import tomllib
+import zlib
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+GOLDEN = REPO / "tests" / "golden" / "scenario_outputs.json"
 OUTPUT_KEYS = ["cells_every", "frame_every", "vti_every", "substrate_vti_every",
                "field_vti_every", "metrics_every"]
 
@@ -94,6 +112,85 @@ def same(a: Path, b: Path) -> bool:
     return a.read_bytes() == b.read_bytes()
 
 
+def png_pixels(data: bytes) -> bytes:
+    """A PNG's IHDR chunk and its decompressed IDAT stream (the filtered pixel rows)."""
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        return data
+    header, idat, at = b"", bytearray(), 8
+    while at + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + length]
+        if kind == b"IHDR":
+            header = body
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + length
+    return header + zlib.decompress(bytes(idat))
+
+
+def normalised(path: Path, out_root: Path) -> bytes:
+    """The bytes `record`/`check` digest: what `same` compares, with the checkout's and the
+    run folder's paths made relative."""
+    def relative(text: str) -> str:
+        return text.replace(str(out_root), "<out>").replace(str(REPO), "<repo>")
+    if path.name == "summary.json":
+        summary = without_timings(json.loads(relative(path.read_text())))
+        return json.dumps(summary, sort_keys=True).encode()
+    if path.name == "scenario.toml":
+        return "\n".join(without_build_line(relative(path.read_text()))).encode()
+    if path.suffix == ".png":
+        return png_pixels(path.read_bytes())
+    return path.read_bytes()
+
+
+def digests(root: Path) -> dict[str, str]:
+    return {str(p.relative_to(root)): hashlib.sha256(normalised(p, root)).hexdigest()
+            for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def snapshot_digests(args) -> dict[str, str] | None:
+    """Runs every scenario (3 MCS, every output every MCS) into a temporary folder and
+    returns the digests of what they wrote, or None when a run failed."""
+    work = Path(tempfile.mkdtemp(prefix="cellmatrix-snapshot-"))
+    try:
+        run_args = argparse.Namespace(build=args.build, out=str(work), mcs=3, every=1,
+                                      only=None)
+        return digests(work) if run_all(run_args) == 0 else None
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def record(args) -> int:
+    found = snapshot_digests(args)
+    if found is None:
+        return 1
+    GOLDEN.parent.mkdir(parents=True, exist_ok=True)
+    temporary = GOLDEN.with_suffix(".json.tmp")
+    temporary.write_text(json.dumps(found, indent=1, sort_keys=True) + "\n")
+    temporary.replace(GOLDEN)
+    print(f"recorded {len(found)} output digests in {GOLDEN.relative_to(REPO)}")
+    return 0
+
+
+def check(args) -> int:
+    expected = json.loads(GOLDEN.read_text())
+    found = snapshot_digests(args)
+    if found is None:
+        return 1
+    differences = [f"missing: {p}" for p in sorted(expected.keys() - found.keys())]
+    differences += [f"new: {p}" for p in sorted(found.keys() - expected.keys())]
+    differences += [f"differs: {p}" for p in sorted(expected.keys() & found.keys())
+                    if expected[p] != found[p]]
+    for line in differences:
+        print(line)
+    print(f"{len(found)} outputs of {len(scenarios(None))} scenarios checked against "
+          f"{GOLDEN.relative_to(REPO)}: {len(differences)} differences")
+    if differences:
+        print("an intended change of output: scripts/scenario_snapshot.py record, and commit "
+              "the manifest with the change")
+    return 1 if differences else 0
+
+
 def compare(args) -> int:
     a_root, b_root = Path(args.a), Path(args.b)
     a_files = {p.relative_to(a_root) for p in a_root.rglob("*") if p.is_file()}
@@ -122,8 +219,12 @@ def main() -> int:
     cmp = sub.add_parser("compare", help="compare two snapshots")
     cmp.add_argument("a")
     cmp.add_argument("b")
+    for name, text in (("record", "rewrite the golden manifest of output digests"),
+                       ("check", "compare every scenario's outputs with the golden manifest")):
+        sub.add_parser(name, help=text).add_argument("--build", default="build")
     args = parser.parse_args()
-    return run_all(args) if args.command == "run" else compare(args)
+    commands = {"run": run_all, "compare": compare, "record": record, "check": check}
+    return commands[args.command](args)
 
 
 if __name__ == "__main__":
