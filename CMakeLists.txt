@@ -33,6 +33,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 # Optional: `cellmatrix sweep` over MPI ranks (apps/cli/sweep_mpi.cpp); without MPI the sweep

@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake git pkg-config
   libtomlplusplus-dev libcli11-dev libfmt-dev libpng-dev zlib1g-dev nlohmann-json3-dev
+  libpugixml-dev
   libsuitesparse-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format

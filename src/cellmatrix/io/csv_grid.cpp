@@ -4,9 +4,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include "cellmatrix/core/error.hpp"
+#include "cellmatrix/io/csv_reader.hpp"
 
 namespace cellmatrix {
 
@@ -21,9 +21,9 @@ CsvGrid read_csv_grid(const std::filesystem::path& path,
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     std::vector<double> row;
-    std::stringstream fields(line);
-    std::string field;
-    while (std::getline(fields, field, ',')) {
+    // split_csv_line keeps a trailing empty field ("1,2," is three fields, the last not a
+    // number), where splitting with getline dropped it and read the row as two values.
+    for (const std::string& field : split_csv_line(line)) {
       char* end = nullptr;
       const double value = std::strtod(field.c_str(), &end);
       while (end && (*end == ' ' || *end == '\t')) ++end;

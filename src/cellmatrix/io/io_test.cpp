@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "cellmatrix/core/ids.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/io/base64.hpp"
+#include "cellmatrix/io/csv_grid.hpp"
 #include "cellmatrix/io/csv_reader.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/io/frame_renderer.hpp"
@@ -191,6 +193,34 @@ TEST_F(IoTest, CsvReaderReadsBackWhatCsvWriterWrites) {
   }
   EXPECT_EQ(split_csv_line(""), std::vector<std::string>{""});
   EXPECT_EQ(split_csv_line("\"a\"\"b\",c,"), (std::vector<std::string>{"a\"b", "c", ""}));
+}
+
+// A grid file's first line is the top row; a trailing comma is an empty, non-numeric field
+// (it was dropped, reading "1,2," as two values); the check's complaint names file and line.
+TEST_F(IoTest, CsvGridReadsTopRowFirstAndRefusesEmptyFields) {
+  std::ofstream(dir_ / "grid.csv") << "1,2,3\r\n\n4, 5 ,6\n";
+  const CsvGrid grid = read_csv_grid(dir_ / "grid.csv");
+  EXPECT_EQ(grid.width, 3);
+  EXPECT_EQ(grid.height, 2);
+  EXPECT_EQ(grid.values, (std::vector<double>{4, 5, 6, 1, 2, 3}));
+  const auto error_of = [&](const std::string& text, const auto& check) {
+    std::ofstream(dir_ / "bad.csv") << text;
+    try {
+      read_csv_grid(dir_ / "bad.csv", check);
+    } catch (const InputError& e) {
+      return e.located_message();
+    }
+    return std::string("no error");
+  };
+  const std::function<std::string(double)> any;
+  EXPECT_NE(error_of("1,2,3\n4,5,\n", any).find("bad.csv:2: not a number: ''"), std::string::npos);
+  EXPECT_NE(error_of("1,2\n4,5,6\n", any).find("bad.csv:2: row has 3 values, the first row 2"),
+            std::string::npos);
+  const std::function<std::string(double)> positive = [](double v) {
+    return v > 0 ? std::string() : std::string("not positive");
+  };
+  EXPECT_NE(error_of("1,2\n4,-5\n", positive).find("bad.csv:2: not positive: '-5'"),
+            std::string::npos);
 }
 
 TEST_F(IoTest, CsvDoublesRoundTrip) {

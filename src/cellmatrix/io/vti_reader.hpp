@@ -7,6 +7,7 @@
 // (whitespace-separated numbers) or "binary" (base64 of a UInt64 byte count, then the values,
 // little-endian). Anything else (another VTK layout, a truncated file, a wrong number of values,
 // bad base64) is a VtiReadError whose message starts with the file name and the line.
+// The XML itself is parsed by pugixml (Debian libpugixml-dev).
 #pragma once
 
 #include <cstdint>

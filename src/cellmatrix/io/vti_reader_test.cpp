@@ -1,9 +1,11 @@
 // The VTI reader against the writer: round trips in both encodings, and malformed files.
 #include "cellmatrix/io/vti_reader.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <filesystem>
@@ -162,8 +164,16 @@ TEST(VtiReader, OtherLayoutsAreRefused) {
             std::string::npos);
   EXPECT_NE(error_of(replaced(text, "format=\"ascii\"", "format=\"appended\"")).find("appended"),
             std::string::npos);
-  EXPECT_NE(error_of(replaced(text, "<CellData>", "<PointData>")).find("<CellData>"),
+  EXPECT_NE(error_of(replaced(replaced(text, "<CellData>", "<PointData>"), "</CellData>",
+                              "</PointData>"))
+                .find("expected <CellData>"),
             std::string::npos);
+  // Not well-formed XML: the parser's own diagnosis, at the line of the unmatched </CellData>
+  // (the last line but three).
+  const std::string mismatched = error_of(replaced(text, "<CellData>", "<PointData>"));
+  const auto lines = std::count(text.begin(), text.end(), '\n');
+  EXPECT_EQ(mismatched.rfind(fmt::format("frame.vti:{}: malformed XML", lines - 3), 0), 0u)
+      << mismatched;
   EXPECT_NE(error_of(replaced(text, "Name=\"v\"", "Name=\"cell_id\"")).find("given twice"),
             std::string::npos);
   EXPECT_NE(error_of(text + "<extra/>").find("after </VTKFile>"), std::string::npos);
