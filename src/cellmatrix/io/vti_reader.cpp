@@ -1,7 +1,6 @@
 #include "cellmatrix/io/vti_reader.hpp"
 
 #include <fmt/format.h>
-#include <pugixml.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -11,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <optional>
+#include <pugixml.hpp>
 #include <system_error>
 #include <type_traits>
 
@@ -113,10 +113,10 @@ class VtiParser {
     for (const pugi::xml_node child : parent.children()) {
       if (child.type() == pugi::node_declaration || child.type() == pugi::node_comment) continue;
       if (found) {
-        fail(child, parent.type() == pugi::node_document
-                        ? std::string("unexpected text after </VTKFile>")
-                        : fmt::format("{} has more than one child (expected <{}> alone)", where,
-                                      name));
+        fail(child,
+             parent.type() == pugi::node_document
+                 ? std::string("unexpected text after </VTKFile>")
+                 : fmt::format("{} has more than one child (expected <{}> alone)", where, name));
       }
       if (child.type() != pugi::node_element || std::string_view(child.name()) != name) {
         fail(child.type() == pugi::node_element ? child : parent,

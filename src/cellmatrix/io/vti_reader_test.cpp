@@ -164,10 +164,10 @@ TEST(VtiReader, OtherLayoutsAreRefused) {
             std::string::npos);
   EXPECT_NE(error_of(replaced(text, "format=\"ascii\"", "format=\"appended\"")).find("appended"),
             std::string::npos);
-  EXPECT_NE(error_of(replaced(replaced(text, "<CellData>", "<PointData>"), "</CellData>",
-                              "</PointData>"))
-                .find("expected <CellData>"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(replaced(replaced(text, "<CellData>", "<PointData>"), "</CellData>", "</PointData>"))
+          .find("expected <CellData>"),
+      std::string::npos);
   // Not well-formed XML: the parser's own diagnosis, at the line of the unmatched </CellData>
   // (the last line but three).
   const std::string mismatched = error_of(replaced(text, "<CellData>", "<PointData>"));

@@ -25,7 +25,8 @@ bool has_pair_triangle(const CellShape& first, const CellShape& second) {
 PairTriangle pair_triangle(const CellShape& first, const CellShape& second) {
   const double dx = second.centroid_x - first.centroid_x;
   const double dy = second.centroid_y - first.centroid_y;
-  if (!has_pair_triangle(first, second)) throw std::invalid_argument("pair_triangle: equal centroids");
+  if (!has_pair_triangle(first, second))
+    throw std::invalid_argument("pair_triangle: equal centroids");
   const double baseline = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
   const double phi_a = axial(first.orientation_deg - baseline);
   const double phi_b = axial(second.orientation_deg - baseline);
