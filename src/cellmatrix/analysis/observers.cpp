@@ -291,7 +291,7 @@ void SubstrateVtiObserver::observe(const Observation& observation) {
         for (auto [di, dj] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
           sum += displacement_[2 * static_cast<std::size_t>((x + di) + (y + dj) * (w + 1)) + c];
         }
-        displacement[2 * k + c] = 0.25 * sum * 1e6;
+        displacement[2 * k + c] = 0.25 * sum * kMicrometresPerMetre;
       }
     }
   }

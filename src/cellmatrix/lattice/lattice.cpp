@@ -1,5 +1,6 @@
 #include "cellmatrix/lattice/lattice.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -63,6 +64,13 @@ void Lattice::build_real_site_map() {
       image_sites_[fill[real]++] = static_cast<SiteIndex>(padded);
     }
   }
+}
+
+void Lattice::set_spacing_um(double spacing_um) {
+  if (!(spacing_um > 0.0) || !std::isfinite(spacing_um)) {
+    throw std::invalid_argument("Lattice: the spacing must be positive and finite");
+  }
+  spacing_um_ = spacing_um;
 }
 
 void Lattice::set(SiteIndex i, CellId cell) {

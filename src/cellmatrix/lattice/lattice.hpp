@@ -21,6 +21,11 @@ class CheckpointReader;
 
 enum class Boundary { kWall, kPeriodic };
 
+// Lengths are given in µm (the lattice spacing, the thesis's tables); the substrate, the
+// traction and the reaction–diffusion solve work in SI metres.
+inline constexpr double kMetresPerMicrometre = 1e-6;
+inline constexpr double kMicrometresPerMetre = 1e6;
+
 class Lattice {
  public:
   Lattice(int width, int height, Boundary boundary_x, Boundary boundary_y, int halo);
@@ -31,6 +36,11 @@ class Lattice {
   Boundary boundary_x() const { return boundary_x_; }
   Boundary boundary_y() const { return boundary_y_; }
   std::int64_t site_count() const { return static_cast<std::int64_t>(width_) * height_; }
+
+  // The side of a site, Δx (1 µm unless set): the one place µm becomes m.
+  double spacing_um() const { return spacing_um_; }
+  double spacing_m() const { return spacing_um_ * kMetresPerMicrometre; }
+  void set_spacing_um(double spacing_um);
 
   SiteIndex index(int x, int y) const { return (y + halo_) * stride_ + (x + halo_); }
   // Site of the n-th real site in row-major order (n < site_count()).
@@ -71,6 +81,7 @@ class Lattice {
   Boundary boundary_y_;
   int halo_;
   int stride_;
+  double spacing_um_ = 1.0;
   std::vector<CellId> cells_;
   std::vector<SiteIndex> real_site_;
   // Periodic images in the halo, as compressed rows: the images of real site i are

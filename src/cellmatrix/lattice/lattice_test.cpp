@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
+#include <stdexcept>
 
 namespace cellmatrix {
 namespace {
@@ -70,6 +72,21 @@ TEST(Lattice, PeriodicBothAxesCorners) {
 TEST(Lattice, StencilBeyondHaloIsRejected) {
   Lattice lattice(10, 10, Boundary::kWall, Boundary::kWall, 1);
   EXPECT_THROW(lattice.padded_offsets(Neighbourhood::of_order(3)), std::logic_error);
+}
+
+// The spacing is given in µm and read in m by the substrate, traction and fields (the
+// ch. 2 lattice: 2.5 µm = 2.5e-6 m); nonsense is refused.
+TEST(Lattice, SpacingInMicrometresAndMetres) {
+  Lattice lattice(4, 3, Boundary::kWall, Boundary::kWall, 1);
+  EXPECT_EQ(lattice.spacing_um(), 1.0);
+  lattice.set_spacing_um(2.5);
+  EXPECT_EQ(lattice.spacing_um(), 2.5);
+  EXPECT_DOUBLE_EQ(lattice.spacing_m(), 2.5e-6);
+  EXPECT_THROW(lattice.set_spacing_um(0.0), std::invalid_argument);
+  EXPECT_THROW(lattice.set_spacing_um(-1.0), std::invalid_argument);
+  EXPECT_THROW(lattice.set_spacing_um(std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+  EXPECT_EQ(lattice.spacing_um(), 2.5);
 }
 
 }  // namespace

@@ -34,13 +34,12 @@ const ObjectSpec& field_spec() {
 }
 
 std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValues& v,
-                                        const CpmState& state, double spacing_um,
-                                        FieldRegistry& fields) {
+                                        const CpmState& state, FieldRegistry& fields) {
   if (fields.has(name)) throw v.error("diffusion", "a field named '" + name + "' exists already");
   SiteField<double>& field = fields.add<double>(name, LatticeGeometry(state.lattice()), 0.0);
   ReactionDiffusionParams p;
   p.diffusion = v.real("diffusion");
-  p.spacing = spacing_um * 1e-6;
+  p.spacing = state.lattice().spacing_m();
   p.secretion = per_kind_values(v, "secretion", state.cells());
   p.decay = v.real("decay");
   const std::string region = v.text("decay_region");

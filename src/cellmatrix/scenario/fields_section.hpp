@@ -23,7 +23,6 @@ namespace cellmatrix {
 const ObjectSpec& field_spec();
 // Adds the field `name` to `fields` and returns its phase.
 std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValues& values,
-                                        const CpmState& state, double spacing_um,
-                                        FieldRegistry& fields);
+                                        const CpmState& state, FieldRegistry& fields);
 
 }  // namespace cellmatrix

@@ -506,6 +506,7 @@ Simulation build_simulation(const Scenario& s) {
   const bool periodic_y = s.lattice.text("boundary_y") == "periodic";
   Lattice lattice(width, height, periodic_x ? Boundary::kPeriodic : Boundary::kWall,
                   periodic_y ? Boundary::kPeriodic : Boundary::kWall, kLatticeHalo);
+  lattice.set_spacing_um(s.lattice.real("spacing"));
   CellRegistry cells(kinds, periodic_x ? width : 0, periodic_y ? height : 0);
 
   // A cell's perimeter counts unlike pairs at the adhesion neighbourhood (Moore without one).
@@ -533,8 +534,7 @@ Simulation build_simulation(const Scenario& s) {
       throw s.lattice.error(periodic_x ? "boundary_x" : "boundary_y",
                             "a substrate needs walls: the FEM mesh is not periodic");
     }
-    substrate = build_substrate(*s.substrate, state.lattice(), s.lattice.real("spacing"),
-                                s.directory, *fields);
+    substrate = build_substrate(*s.substrate, state.lattice(), s.directory, *fields);
   }
   // Focal adhesions next: they create the "adhesion_size" field the yield energy reads.
   std::unique_ptr<FocalAdhesionModel> adhesions;
@@ -552,8 +552,7 @@ Simulation build_simulation(const Scenario& s) {
   // Chemical fields before the terms that read them.
   std::vector<std::unique_ptr<FieldPhase>> field_phases;
   for (const NamedObject& f : s.fields) {
-    field_phases.push_back(
-        build_field(f.name, f.values, state, s.lattice.real("spacing"), *fields));
+    field_phases.push_back(build_field(f.name, f.values, state, *fields));
   }
   check_output_fields(s);
   Hamiltonian hamiltonian;
@@ -591,7 +590,8 @@ Simulation build_simulation(const Scenario& s) {
     model.initialise(simulation.state(), seeding);
     auto& stall = simulation.own(
         std::make_unique<std::vector<Vec2>>(traction_node_count(simulation.state().lattice())));
-    const TractionContext context{simulation.state().lattice(), s.lattice.real("spacing") * 1e-6,
+    const TractionContext context{simulation.state().lattice(),
+                                  simulation.state().lattice().spacing_m(),
                                   &simulation.hamiltonian()};
     // Per MCS (model-spec §5): stall forces → force build-up and cluster growth over t_FA →
     // solve with the built-up forces → strains and stresses → CPM sweep with the yield →
@@ -608,7 +608,8 @@ Simulation build_simulation(const Scenario& s) {
     Substrate& pulled = simulation.set_substrate(std::move(substrate));
     if (s.traction) {
       // Per MCS (§2.4.3): traction from the current cells → solve → strains → CPM sweep.
-      const TractionContext context{simulation.state().lattice(), s.lattice.real("spacing") * 1e-6,
+      const TractionContext context{simulation.state().lattice(),
+                                    simulation.state().lattice().spacing_m(),
                                     &simulation.hamiltonian()};
       simulation.add_phase(std::make_unique<TractionPhase>(
           find_traction(s.traction->type)->make(s.traction->values, context), pulled));

@@ -69,10 +69,9 @@ const ObjectSpec& substrate_spec() {
 }
 
 std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& lattice,
-                                           double spacing_um, const std::string& scenario_dir,
-                                           FieldRegistry& fields) {
+                                           const std::string& scenario_dir, FieldRegistry& fields) {
   ElasticProblem problem;
-  problem.mesh = {lattice.width(), lattice.height(), spacing_um * 1e-6};
+  problem.mesh = {lattice.width(), lattice.height(), lattice.spacing_m()};
   problem.poisson_ratio = v.real("poisson_ratio");
   const double e0 = v.real("youngs_modulus");
   const std::string modulus = v.text("modulus");
@@ -84,7 +83,7 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
       const double slope = v.real("gradient_slope"), origin = v.real("gradient_origin");
       for (int j = 0; j < lattice.height(); ++j) {
         for (int i = 0; i < lattice.width(); ++i) {
-          const double x_um = i * spacing_um;
+          const double x_um = i * lattice.spacing_um();
           problem.youngs_modulus[static_cast<std::size_t>(i + j * lattice.width())] =
               std::max(1.0, e0 + slope * (x_um - origin));
         }

@@ -32,7 +32,6 @@ const ObjectSpec& substrate_spec();
 
 // Builds the substrate for the lattice (fields are added to `fields`).
 std::unique_ptr<Substrate> build_substrate(const ParamValues& values, const Lattice& lattice,
-                                           double spacing_um, const std::string& scenario_dir,
-                                           FieldRegistry& fields);
+                                           const std::string& scenario_dir, FieldRegistry& fields);
 
 }  // namespace cellmatrix
