@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cellmatrix {
@@ -40,6 +41,9 @@ struct ObjectSpec {
   std::string type;
   std::string doc;  // one line: what it is, with the thesis equation
   std::vector<ParamSpec> params;
+  // Keys that were renamed (old name → new name), so that an old scenario gets told the new
+  // name instead of a bare "unknown key".
+  std::vector<std::pair<std::string, std::string>> renamed_keys = {};
 };
 
 const char* param_type_name(ParamType type);

@@ -487,7 +487,11 @@ void check_keys_and_values(const toml::table& table, const ObjectSpec& spec,
     }
     if (std::find(ignored_keys.begin(), ignored_keys.end(), key) != ignored_keys.end()) continue;
     std::string message = "unknown key '" + name + "'";
-    if (auto suggestion = closest_match(std::string(key), spec_keys)) {
+    const auto renamed = std::find_if(spec.renamed_keys.begin(), spec.renamed_keys.end(),
+                                      [&](const auto& r) { return r.first == key; });
+    if (renamed != spec.renamed_keys.end()) {
+      message += " (renamed '" + join_key(path, renamed->second) + "')";
+    } else if (auto suggestion = closest_match(std::string(key), spec_keys)) {
       message += " (did you mean '" + join_key(path, *suggestion) + "'?)";
     }
     throw error_at(*value, file, name, message);

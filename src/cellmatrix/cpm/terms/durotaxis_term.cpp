@@ -33,14 +33,14 @@ DurotaxisTerm::DurotaxisTerm(DurotaxisParams params, const SiteField<Principal>&
   if (!(params_.threshold > 0.0) || !(params_.saturation > 0.0) || !(params_.width > 0.0)) {
     throw std::invalid_argument("durotaxis: threshold, saturation and width must be > 0");
   }
-  if (modulus_ == nullptr && !(params_.youngs_modulus > 0.0)) {
+  if (modulus_ == nullptr && !(params_.perceived_modulus > 0.0)) {
     throw std::invalid_argument("durotaxis: Young's modulus must be > 0");
   }
   if (modulus_ != nullptr &&
       modulus_->geometry().padded_size() != strain_.geometry().padded_size()) {
     throw std::invalid_argument("durotaxis: modulus and strain fields differ in size");
   }
-  if (modulus_ == nullptr) base_response_ = response(params_.youngs_modulus);
+  if (modulus_ == nullptr) base_response_ = response(params_.perceived_modulus);
 }
 
 double DurotaxisTerm::response(double modulus) const {
@@ -79,7 +79,7 @@ double DurotaxisTerm::response_of_strain(double strain, double base_modulus) con
 
 double DurotaxisTerm::drive(SiteIndex site, int dx, int dy) const {
   const Principal& p = strain_[site];
-  const double base = modulus_ == nullptr ? params_.youngs_modulus : (*modulus_)[site];
+  const double base = modulus_ == nullptr ? params_.perceived_modulus : (*modulus_)[site];
   const double h1 = response_of_strain(p.first, base);
   const double h2 = response_of_strain(p.second, base);
   // v₁ = (cos, sin), v₂ = (−sin, cos); (v·v_m)² = (v·d)²/|d|².
@@ -164,10 +164,11 @@ EnergyTermFactory durotaxis_term_factory() {
        {}},
       string_spec("strain_field", "strain",
                   "SiteField<Principal> of principal strains and directions per site"),
-      real_spec("youngs_modulus", "Pa", 0.0, "0",
-                "E₀ perceived by the cells; 0 = the substrate's own E per site (modulus_field)"),
+      real_spec("perceived_modulus", "Pa", 0.0, "0",
+                "E₀ the cells perceive, overriding the substrate's; 0 = the substrate's own E "
+                "per site (modulus_field)"),
       string_spec("modulus_field", "youngs_modulus",
-                  "SiteField<double> of per-site E₀ in Pa, used when youngs_modulus = 0 (the "
+                  "SiteField<double> of per-site E₀ in Pa, read when perceived_modulus = 0 (the "
                   "substrate writes \"youngs_modulus\")"),
       choice_spec("stiffening", "stretch",
                   "perceived stiffening by stretch only (eq. 2.9) or also by compression (§3.5)",
@@ -193,11 +194,12 @@ EnergyTermFactory durotaxis_term_factory() {
   return {{"durotaxis",
            "strain-biased copies −g·λ·Σ h(E(εᵢ))(vᵢ·v_m)² (eq. 2.8, 2.9, 3.2); directional, not "
            "part of H",
-           std::move(params)},
+           std::move(params),
+           {{"youngs_modulus", "perceived_modulus"}}},
           [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
             DurotaxisParams p;
             p.lambda = per_kind_values(v, "lambda", ctx.cells);
-            p.youngs_modulus = v.real("youngs_modulus");
+            p.perceived_modulus = v.real("perceived_modulus");
             p.stiffening = choice_of<DurotaxisStiffening>(
                 v, "stiffening",
                 {{"stretch", DurotaxisStiffening::kStretch},
@@ -227,14 +229,16 @@ EnergyTermFactory durotaxis_term_factory() {
 
             const SiteField<Principal>& strain =
                 field_named<Principal>(v, "strain_field", ctx, "principal strains");
-            // An explicit E₀ wins; otherwise the per-site modulus of the substrate (so that
-            // substrate.youngs_modulus is the one key to vary, gradients included).
+            // By default the per-site modulus of the substrate (so that
+            // substrate.youngs_modulus is the one key to vary, gradients included); an explicit
+            // perceived_modulus overrides it, for cells that perceive another E₀ than the
+            // substrate's (or a term without a substrate).
             const SiteField<double>* modulus = nullptr;
-            if (!(p.youngs_modulus > 0.0)) {
+            if (!(p.perceived_modulus > 0.0)) {
               if (v.text("modulus_field").empty()) {
-                throw v.error("youngs_modulus", "'" + full_key(v, "youngs_modulus") +
-                                                    "' (Pa) is required when modulus_field is "
-                                                    "empty");
+                throw v.error("perceived_modulus", "'" + full_key(v, "perceived_modulus") +
+                                                       "' (Pa) is required when modulus_field "
+                                                       "is empty");
               }
               modulus = &field_named<double>(v, "modulus_field", ctx, "Young's moduli in Pa");
             }

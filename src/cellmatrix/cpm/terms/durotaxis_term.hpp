@@ -42,10 +42,11 @@
 //   lambda             λ_dur per cell kind, energy ≥ 0 (ch. 2: 10; ch. 3: 24; ch. 3
 //                      orientation analysis: 20)
 //   strain_field       name of the SiteField<Principal> of principal strains ("strain")
-//   youngs_modulus     E₀, Pa (ch. 2: 0.5–32 kPa, table 2.1; ch. 3: 12 kPa); required when
-//                      modulus_field is empty, not allowed with it
-//   modulus_field      name of a SiteField<double> of per-site E₀ in Pa (gradients, §4.4.5);
-//                      "" = the scalar youngs_modulus
+//   modulus_field      name of a SiteField<double> of per-site E₀ in Pa ("youngs_modulus",
+//                      which the substrate writes: its E, uniform or a gradient, §4.4.5)
+//   perceived_modulus  E₀, Pa, when > 0: the cells perceive this E₀ instead of the field's
+//                      (default 0 = read modulus_field); required when modulus_field is ""
+//                      (was `youngs_modulus`, which read like the substrate's own key)
 //   stiffening         "stretch" (eq. 2.9, default) | "stretch_and_compression" (§3.5)
 //   stiffening_strain  ε_st, 1 (0.1)
 //   response           "sigmoid" (default) | "saturating" | "linear" | "gaussian" |
@@ -62,7 +63,7 @@
 //   [energy.durotaxis]
 //   type = "durotaxis"
 //   lambda = 10
-//   youngs_modulus = 12000
+//   perceived_modulus = 12000   # or leave it out to perceive [substrate] youngs_modulus
 //   site_rule = "target_extension_source_retraction"   # ch. 2
 //
 // Not a term of H. ΔH_dir depends on the copy direction and on which neighbour is the source,
@@ -97,8 +98,8 @@ enum class DurotaxisCellCell { kCancel, kBoth };
 
 // All moduli in Pa, β in 1/Pa.
 struct DurotaxisParams {
-  std::vector<double> lambda;   // λ_dur per KindId (medium entry unused)
-  double youngs_modulus = 0.0;  // E₀, Pa; used when the term gets no modulus field
+  std::vector<double> lambda;      // λ_dur per KindId (medium entry unused)
+  double perceived_modulus = 0.0;  // E₀, Pa; used when the term gets no modulus field
   DurotaxisStiffening stiffening = DurotaxisStiffening::kStretch;
   double stiffening_strain = 0.1;  // ε_st
   DurotaxisResponse response = DurotaxisResponse::kSigmoid;

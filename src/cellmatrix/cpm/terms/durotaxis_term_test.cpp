@@ -78,14 +78,15 @@ struct Bench {
   }
 };
 
-const std::string kBasic = "lambda = 10\nyoungs_modulus = 12000";
+const std::string kBasic = "lambda = 10\nperceived_modulus = 12000";
 
 TEST(Durotaxis, IsRegisteredWithEveryParameter) {
   const EnergyTermFactory* factory = find_energy_term("durotaxis");
   ASSERT_NE(factory, nullptr);
-  for (const char* key : {"lambda", "strain_field", "youngs_modulus", "modulus_field", "stiffening",
-                          "stiffening_strain", "response", "threshold", "steepness", "saturation",
-                          "peak", "width", "site_rule", "retraction_factor", "cell_cell"}) {
+  for (const char* key :
+       {"lambda", "strain_field", "perceived_modulus", "modulus_field", "stiffening",
+        "stiffening_strain", "response", "threshold", "steepness", "saturation", "peak", "width",
+        "site_rule", "retraction_factor", "cell_cell"}) {
     bool found = false;
     for (const ParamSpec& p : factory->spec.params) found = found || p.key == key;
     EXPECT_TRUE(found) << key;
@@ -181,7 +182,7 @@ TEST(Durotaxis, ExtensionRetractionCellCellIndicator) {
   Bench s;
   s.strain->at(6, 4) = Principal{0.1, 0.0, 1.0, 0.0};
   const double d = sigmoid(24e3);  // copies along x
-  const std::string per_kind = "lambda = { kind1 = 10, kind2 = 4 }\nyoungs_modulus = 12000";
+  const std::string per_kind = "lambda = { kind1 = 10, kind2 = 4 }\nperceived_modulus = 12000";
   EXPECT_NEAR(s.delta(per_kind, s.copy(6, 4, -1, 0, s.a, kMediumCell)), -10.0 * d, 1e-12);
   EXPECT_NEAR(s.delta(per_kind, s.copy(6, 4, -1, 0, s.b, kMediumCell)), -4.0 * d, 1e-12);
   EXPECT_NEAR(s.delta(per_kind, s.copy(6, 4, -1, 0, kMediumCell, s.a)), 10.0 * d, 1e-12);
@@ -276,7 +277,7 @@ TEST(Durotaxis, ResponseFunctions) {
   EXPECT_DOUBLE_EQ(response("response = \"linear\"", 60e3), 1.0);
   // And through ΔH: linear response, stretch along x, λ = 20 (fig. 2.11C).
   s.strain->at(6, 4) = Principal{0.05, 0.0, 1.0, 0.0};
-  EXPECT_NEAR(s.delta("lambda = 20\nyoungs_modulus = 12000\nresponse = \"linear\"",
+  EXPECT_NEAR(s.delta("lambda = 20\nperceived_modulus = 12000\nresponse = \"linear\"",
                       s.copy(6, 4, 1, 0, s.a, kMediumCell)),
               -20.0 * 18e3 / 30e3, 1e-12);
 }
@@ -326,13 +327,24 @@ TEST(Durotaxis, FactoryErrors) {
   EXPECT_EQ(error_key(kBasic + "\nstrain_field = \"modulus\""), "energy.durotaxis.strain_field");
   // Without an explicit E₀ the substrate's "youngs_modulus" field is required (absent here).
   EXPECT_EQ(error_key("lambda = 10"), "energy.durotaxis.modulus_field");
-  EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"\""), "energy.durotaxis.youngs_modulus");
+  EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"\""), "energy.durotaxis.perceived_modulus");
   // An explicit E₀ wins over a field.
   EXPECT_EQ(error_key(kBasic + "\nmodulus_field = \"modulus\""), "(no error)");
   EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"nothing\""),
             "energy.durotaxis.modulus_field");
   EXPECT_EQ(error_key("lambda = 10\nmodulus_field = \"strain\""), "energy.durotaxis.modulus_field");
-  EXPECT_EQ(error_key("lambda = { kind1 = 3 }\nyoungs_modulus = 12000"), "energy.durotaxis.lambda");
+  EXPECT_EQ(error_key("lambda = { kind1 = 3 }\nperceived_modulus = 12000"),
+            "energy.durotaxis.lambda");
+  // The old name of perceived_modulus is refused with the new one.
+  try {
+    s.term("lambda = 10\nyoungs_modulus = 12000");
+    ADD_FAILURE() << "the old key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'energy.durotaxis.youngs_modulus' (renamed "
+                                         "'energy.durotaxis.perceived_modulus')"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(s.term(kBasic + "\nresponse = \"cubic\""), InputError);
   EXPECT_THROW(s.term(kBasic + "\nwidth = 0"), InputError);
 
@@ -419,7 +431,7 @@ TEST(Durotaxis, ConstructorRejectsBadParameters) {
   DurotaxisParams p;
   p.lambda = {0.0, 10.0, 10.0};
   EXPECT_THROW(DurotaxisTerm(p, *s.strain), std::invalid_argument);  // no E₀, no field
-  p.youngs_modulus = kE0;
+  p.perceived_modulus = kE0;
   EXPECT_NO_THROW(DurotaxisTerm(p, *s.strain));
   DurotaxisParams with_field;
   with_field.lambda = {0.0, 1.0, 1.0};
