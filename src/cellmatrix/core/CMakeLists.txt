@@ -6,4 +6,5 @@ configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/cellmatrix/core
                @ONLY)
 target_include_directories(cellmatrix_core PUBLIC ${PROJECT_BINARY_DIR}/generated)
 cellmatrix_add_test(core_test LABEL fast SOURCES random_test.cpp checkpoint_archive_test.cpp
+                    preconditioned_cg_test.cpp
                     LIBS cellmatrix_core)

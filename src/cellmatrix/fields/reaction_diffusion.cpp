@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "cellmatrix/core/checkpoint_archive.hpp"
+#include "cellmatrix/core/preconditioned_cg.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -235,56 +236,85 @@ double ReactionDiffusion::dot(const double* a, const double* b) const {
   return combine(lanes);
 }
 
+// The backward-Euler system A c¹ = b for preconditioned_cg (core/preconditioned_cg.hpp) on
+// the real sites: Jacobi preconditioner (A's diagonal 1 + 4r + dt·k), stop on
+// ‖b − Ac‖₂ ≤ tol·‖b‖₂.
+class ReactionDiffusion::ImplicitStepSpace {
+ public:
+  ImplicitStepSpace(ReactionDiffusion& rd, double dt) : rd_(rd), dt_(dt) {
+    for_real([&](SiteIndex i) { b_[i] = x_[i] + dt * rd.source_[static_cast<std::size_t>(i)]; });
+    rd.apply_operator(x_, q_, dt);
+    for_real([&](SiteIndex i) { res_[i] = b_[i] - q_[i]; });
+    limit_ = rd.params_.cg_tolerance * std::sqrt(rd.dot(b_, b_));
+  }
+
+  const double* b() const { return b_; }
+  double* q() { return q_; }
+
+  bool converged() const { return !(std::sqrt(rd_.dot(res_, res_)) > limit_); }
+  void precondition() {
+    for_real([&](SiteIndex i) { z_[i] = res_[i] / (1.0 + 4.0 * r_ + dt_ * k_[i]); });
+  }
+  double residual_dot_preconditioned() const { return rd_.dot(res_, z_); }
+  bool converged_at(double) const { return false; }
+  double direction_and_apply(double beta, bool restart) {
+    if (restart) {
+      for_real([&](SiteIndex i) { p_[i] = z_[i]; });
+    } else {
+      for_real([&](SiteIndex i) { p_[i] = z_[i] + beta * p_[i]; });
+    }
+    rd_.apply_operator(p_, q_, dt_);
+    return rd_.dot(p_, q_);
+  }
+  void step(double alpha) {
+    for_real([&](SiteIndex i) {
+      x_[i] += alpha * p_[i];
+      res_[i] -= alpha * q_[i];
+    });
+  }
+  bool restart_after_step() const { return false; }
+
+ private:
+  template <typename F>
+  void for_real(F&& f) const {
+    for (int row = 0; row < rd_.geometry_.height; ++row) {
+      const SiteIndex base = rd_.geometry_.index(0, row);
+      for (int col = 0; col < rd_.geometry_.width; ++col) f(base + col);
+    }
+  }
+
+  ReactionDiffusion& rd_;
+  double dt_;
+  double r_ = rd_.d_over_h2_ * dt_;
+  const double* k_ = rd_.rate_.data();
+  double* x_ = &rd_.field_[0];
+  double* b_ = rd_.cg_b_.data();
+  double* res_ = rd_.cg_r_.data();
+  double* z_ = rd_.cg_z_.data();
+  double* p_ = rd_.cg_p_.data();
+  double* q_ = rd_.cg_q_.data();
+  double limit_ = 0.0;
+};
+
 // One backward-Euler step, (1 + dt·k − D·dt∇²) c¹ = c⁰ + dt·α, by Jacobi-preconditioned CG
 // (A is symmetric positive definite for all three boundary kinds), started from c⁰.
 void ReactionDiffusion::implicit_step(double dt) {
+  ImplicitStepSpace space(*this, dt);
+  const CgOutcome outcome = preconditioned_cg(space, params_.cg_max_iterations);
+  if (outcome.reached_limit) {
+    std::ostringstream msg;
+    msg << "reaction-diffusion: CG did not converge in " << outcome.iterations
+        << " iterations (dt = " << dt << " s)";
+    throw std::runtime_error(msg.str());
+  }
+  last_cg_iterations_ = outcome.iterations;
   double* x = &field_[0];
-  double* b = cg_b_.data();
-  double* res = cg_r_.data();
-  double* z = cg_z_.data();
-  double* p = cg_p_.data();
-  double* q = cg_q_.data();
-  const double r = d_over_h2_ * dt;
+  const double* b = space.b();
+  double* q = space.q();
   const double* k = rate_.data();
   const int w = geometry_.width;
   const int h = geometry_.height;
-  auto for_real = [&](auto&& f) {
-    for (int row = 0; row < h; ++row) {
-      const SiteIndex base = geometry_.index(0, row);
-      for (int col = 0; col < w; ++col) f(base + col);
-    }
-  };
-  for_real([&](SiteIndex i) { b[i] = x[i] + dt * source_[static_cast<std::size_t>(i)]; });
-  apply_operator(x, q, dt);
-  for_real([&](SiteIndex i) {
-    res[i] = b[i] - q[i];
-    z[i] = res[i] / (1.0 + 4.0 * r + dt * k[i]);
-    p[i] = z[i];
-  });
-  const double limit = params_.cg_tolerance * std::sqrt(dot(b, b));
-  double rz = dot(res, z);
-  int it = 0;
-  while (std::sqrt(dot(res, res)) > limit) {
-    if (it == params_.cg_max_iterations) {
-      std::ostringstream msg;
-      msg << "reaction-diffusion: CG did not converge in " << it << " iterations (dt = " << dt
-          << " s)";
-      throw std::runtime_error(msg.str());
-    }
-    apply_operator(p, q, dt);
-    const double alpha = rz / dot(p, q);
-    for_real([&](SiteIndex i) {
-      x[i] += alpha * p[i];
-      res[i] -= alpha * q[i];
-      z[i] = res[i] / (1.0 + 4.0 * r + dt * k[i]);
-    });
-    const double rz_new = dot(res, z);
-    const double beta = rz_new / rz;
-    rz = rz_new;
-    for_real([&](SiteIndex i) { p[i] = z[i] + beta * p[i]; });
-    ++it;
-  }
-  last_cg_iterations_ = it;
+  const double r = d_over_h2_ * dt;
   // Ledger from the accepted c¹; the true residual b − Ac¹ is the part of the balance that
   // the solver, not the model, accounts for.
   apply_operator(x, q, dt);

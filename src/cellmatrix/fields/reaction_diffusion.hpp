@@ -102,6 +102,7 @@ class ReactionDiffusion {
   double sink_edge_sum(const double* c) const;
   void explicit_step(double* in, double* out, double dt);
   void implicit_step(double dt);
+  class ImplicitStepSpace;  // the preconditioned_cg space of implicit_step()
   void apply_operator(double* x, double* y, double dt);  // y = A x (fills x's ghosts)
   double dot(const double* a, const double* b) const;
 

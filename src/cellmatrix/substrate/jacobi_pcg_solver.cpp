@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cellmatrix/core/preconditioned_cg.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 
 namespace cellmatrix {
@@ -36,38 +37,15 @@ class JacobiPcgSolver final : public LinearSolver {
       if (fixed[d]) u[d] = 0.0;
     }
     apply_stiffness(*problem_, unit_, u, product_);
-    double load_norm = 0.0, rz = 0.0;
+    load_norm_ = 0.0;
     for (std::size_t d = 0; d < n; ++d) {
       const double f = fixed[d] ? 0.0 : load[d];
       residual_[d] = fixed[d] ? 0.0 : f - product_[d];
-      preconditioned_[d] = inverse_diagonal_[d] * residual_[d];
-      direction_[d] = preconditioned_[d];
-      load_norm += f * inverse_diagonal_[d] * f;
-      rz += residual_[d] * preconditioned_[d];
+      load_norm_ += f * inverse_diagonal_[d] * f;
     }
-    int iterations = 0;
-    while (rz > params_.tolerance * load_norm && iterations < params_.max_iterations) {
-      apply_stiffness(*problem_, unit_, direction_, product_);
-      double pkp = 0.0;
-      for (std::size_t d = 0; d < n; ++d) {
-        if (fixed[d]) product_[d] = 0.0;
-        pkp += direction_[d] * product_[d];
-      }
-      const double alpha = rz / pkp;
-      double rz_next = 0.0;
-      for (std::size_t d = 0; d < n; ++d) {
-        u[d] += alpha * direction_[d];
-        residual_[d] -= alpha * product_[d];
-        preconditioned_[d] = inverse_diagonal_[d] * residual_[d];
-        rz_next += residual_[d] * preconditioned_[d];
-      }
-      const double beta = rz_next / rz;
-      rz = rz_next;
-      for (std::size_t d = 0; d < n; ++d) direction_[d] = preconditioned_[d] + beta * direction_[d];
-      ++iterations;
-    }
+    solution_ = u;
     SolveReport report;
-    report.iterations = iterations;
+    report.iterations = preconditioned_cg(*this, params_.max_iterations).iterations;
     report.relative_residual = relative_residual(*problem_, load, u);
     report.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -75,10 +53,49 @@ class JacobiPcgSolver final : public LinearSolver {
   }
 
  private:
+  friend CgOutcome cellmatrix::preconditioned_cg<>(JacobiPcgSolver&, int);
+
+  // The preconditioned_cg space (core/preconditioned_cg.hpp); the original's rule stops on
+  // rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f, tested on r·z.
+  bool converged() const { return false; }
+  void precondition() {
+    for (std::size_t d = 0; d < residual_.size(); ++d) {
+      preconditioned_[d] = inverse_diagonal_[d] * residual_[d];
+    }
+  }
+  double residual_dot_preconditioned() const {
+    double rz = 0.0;
+    for (std::size_t d = 0; d < residual_.size(); ++d) rz += residual_[d] * preconditioned_[d];
+    return rz;
+  }
+  bool converged_at(double rz) const { return !(rz > params_.tolerance * load_norm_); }
+  double direction_and_apply(double beta, bool restart) {
+    const std::size_t n = direction_.size();
+    for (std::size_t d = 0; d < n; ++d) {
+      direction_[d] = restart ? preconditioned_[d] : preconditioned_[d] + beta * direction_[d];
+    }
+    apply_stiffness(*problem_, unit_, direction_, product_);
+    double pkp = 0.0;
+    for (std::size_t d = 0; d < n; ++d) {
+      if (problem_->fixed[d]) product_[d] = 0.0;
+      pkp += direction_[d] * product_[d];
+    }
+    return pkp;
+  }
+  void step(double alpha) {
+    for (std::size_t d = 0; d < direction_.size(); ++d) {
+      solution_[d] += alpha * direction_[d];
+      residual_[d] -= alpha * product_[d];
+    }
+  }
+  bool restart_after_step() const { return false; }
+
   IterativeSolverParams params_;
   const ElasticProblem* problem_ = nullptr;
   ElementMatrix unit_{};
   std::vector<double> inverse_diagonal_, residual_, preconditioned_, direction_, product_;
+  std::span<double> solution_;  // the displacement being solved for
+  double load_norm_ = 0.0;      // fᵀD⁻¹f
 };
 
 }  // namespace

@@ -41,6 +41,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellmatrix/core/preconditioned_cg.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 
 namespace cellmatrix {
@@ -1057,48 +1058,59 @@ class MultigridSolver final : public LinearSolver {
   }
 
   SolveReport conjugate_gradients(double load_norm) {
-    Level& fine = levels_.front();
-    const std::size_t n = fine.padded_dofs;
-    double* x = fine.x.data();
-    double* r = r_.data();
-    double* z = z_.data();
-    double* p = p_.data();
-    double* q = fine.d.data();  // A p; level 0's smoother direction is free meanwhile
-    const double tolerance = params_.tolerance * load_norm;
+    cg_tolerance_ = params_.tolerance * load_norm;
+    cg_residual_ = true_residual();
     SolveReport report;
-    double residual = true_residual();
-    bool restart = true;  // p ← z (first iteration, or after replacing r by the true residual)
-    double rz = 0.0;
-    while (residual > tolerance && report.iterations < params_.max_iterations) {
-      if (deflation_.active()) {
-        deflation_.precondition(fine, r, z,
-                                [&](const double* rr, double* zz) { vcycle(0, rr, zz); });
-      } else {
-        vcycle(0, r, z);
-      }
-      const double rz_next = dot(n, r, z);
-      const double beta = restart ? 0.0 : rz_next / rz;
-      rz = rz_next;
-      restart = false;
-      const double pq = update_and_apply(fine, z, beta, p, q);
-      if (!(pq > 0.0) || !(rz > 0.0)) break;  // breakdown: nothing left to gain
-      const double alpha = rz / pq;
-      double norm2 = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        x[k] += alpha * p[k];
-        r[k] -= alpha * q[k];
-        norm2 += r[k] * r[k];
-      }
-      ++report.iterations;
-      residual = std::sqrt(norm2);
-      if (residual <= tolerance) {
-        // Confirm with the true residual; go on from it (restarted) if rounding drifted.
-        residual = true_residual();
-        restart = true;
-      }
-    }
-    report.relative_residual = (restart ? residual : true_residual()) / load_norm;
+    const CgOutcome outcome = preconditioned_cg(*this, params_.max_iterations);
+    report.iterations = outcome.iterations;
+    report.relative_residual =
+        (outcome.ended_on_restart ? cg_residual_ : true_residual()) / load_norm;
     return report;
+  }
+
+  // The preconditioned_cg space (core/preconditioned_cg.hpp) on level 0: stop on ‖r‖₂ ≤
+  // tolerance·‖f‖₂, confirmed with the true residual.
+  friend CgOutcome cellmatrix::preconditioned_cg<>(MultigridSolver&, int);
+  bool converged() const { return !(cg_residual_ > cg_tolerance_); }
+  void precondition() {
+    Level& fine = levels_.front();
+    if (deflation_.active()) {
+      deflation_.precondition(fine, r_.data(), z_.data(),
+                              [&](const double* rr, double* zz) { vcycle(0, rr, zz); });
+    } else {
+      vcycle(0, r_.data(), z_.data());
+    }
+  }
+  double residual_dot_preconditioned() const {
+    return dot(levels_.front().padded_dofs, r_.data(), z_.data());
+  }
+  bool converged_at(double) const { return false; }
+  // p ← z + βp (β = 0 on a restart) and q ← A p in one sweep; q is level 0's smoother
+  // direction, free while CG runs.
+  double direction_and_apply(double beta, bool) {
+    Level& fine = levels_.front();
+    return update_and_apply(fine, z_.data(), beta, p_.data(), fine.d.data());
+  }
+  void step(double alpha) {
+    Level& fine = levels_.front();
+    double* x = fine.x.data();
+    const double* p = p_.data();
+    const double* q = fine.d.data();
+    double* r = r_.data();
+    double norm2 = 0.0;
+    for (std::size_t k = 0; k < fine.padded_dofs; ++k) {
+      x[k] += alpha * p[k];
+      r[k] -= alpha * q[k];
+      norm2 += r[k] * r[k];
+    }
+    cg_residual_ = std::sqrt(norm2);
+  }
+  // Confirm a converged recurrence with the true residual; go on from it (restarted) if
+  // rounding drifted.
+  bool restart_after_step() {
+    if (!(cg_residual_ <= cg_tolerance_)) return false;
+    cg_residual_ = true_residual();
+    return true;
   }
 
   // x ≈ A⁻¹ b on level l by one V-cycle from x = 0 (padded vectors of that level).
@@ -1123,6 +1135,8 @@ class MultigridSolver final : public LinearSolver {
   BandedCholesky coarsest_;
   RigidModeDeflation deflation_;
   std::vector<double> r_, z_, p_;  // CG residual, preconditioned residual, direction
+  double cg_tolerance_ = 0.0;      // on ‖r‖₂
+  double cg_residual_ = 0.0;       // ‖r‖₂ of the current r
 };
 
 }  // namespace

@@ -42,7 +42,7 @@ const std::multimap<std::string, std::string> kSamples = {
     {"area_relative", "lambda = 500"},
     {"compression", "lambda = { kind1 = 2e-4, kind2 = 1e-2 }"},
     {"cell_matrix_adhesion", "lambda = 600\nhalf_area = { kind1 = 1000, kind2 = 20 }"},
-    {"durotaxis", "lambda = 10\nyoungs_modulus = 12000"},
+    {"durotaxis", "lambda = 10\nperceived_modulus = 12000"},
     {"durotaxis",
      R"(lambda = { kind1 = 24, kind2 = 5 }
         modulus_field = "modulus"
