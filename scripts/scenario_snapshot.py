@@ -20,7 +20,8 @@ and the build's `git_hash`, and in scenario.toml its `git_hash` line, are ignore
 lists every difference and exits 1.
 
 `record` and `check` keep the comparison in the repo: `record` runs every scenario (3 MCS,
-every output every MCS) and writes one SHA-256 per output file to the golden manifest;
+every output every MCS), and the VARIANTS below (solvers and schemes no shipped scenario
+uses), and writes one SHA-256 per output file to the golden manifest;
 `check` runs them again and compares. The digests are of the same normalised content
 `compare` compares (timings and git hash dropped; the checkout's path replaced by `<repo>` and
 the run folder's by `<out>`, so a fresh clone elsewhere digests alike), and a PNG is digested by
@@ -45,6 +46,14 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 GOLDEN = REPO / "tests" / "golden" / "scenario_outputs.json"
+# Code paths no shipped scenario takes, run by `record`/`check` as extra runs under
+# variants/NAME: the other substrate solvers and the implicit reaction–diffusion scheme.
+VARIANTS = {
+    "network_jacobi_pcg": ("ch2/network", ["substrate.solver=jacobi_pcg"]),
+    "m1_spreading_multigrid": ("ch4/m1_spreading", ["substrate.solver=multigrid"]),
+    "branching_implicit": ("ch6/branching", ["fields.inhibitor.scheme=implicit",
+                                             "fields.inhibitor.start_mcs=0"]),
+}
 OUTPUT_KEYS = ["cells_every", "frame_every", "vti_every", "substrate_vti_every",
                "field_vti_every", "metrics_every"]
 
@@ -68,14 +77,23 @@ def output_sets(binary: Path, scenario: Path, every: int) -> list[str]:
             if accepted(binary, scenario, [f"output.{k}={every}"])]
 
 
+def runs(only: list[str] | None, variants: bool) -> list[tuple[str, Path, list[str]]]:
+    """(output name, scenario file, extra --set values) of every run."""
+    found = [(str(p.relative_to(REPO / "scenarios"))[:-5], p, []) for p in scenarios(only)]
+    if variants:
+        found += [(f"variants/{name}", REPO / "scenarios" / f"{base}.toml", sets)
+                  for name, (base, sets) in VARIANTS.items()]
+    return found
+
+
 def run_all(args) -> int:
     binary = (REPO / args.build / "cellmatrix").resolve()
     out = Path(args.out).resolve()
-    for scenario in scenarios(args.only):
-        name = str(scenario.relative_to(REPO / "scenarios"))[:-5]
+    for name, scenario, variant_sets in runs(args.only, getattr(args, "variants", False)):
         with open(scenario, "rb") as f:
             whole_run = "nodal" in tomllib.load(f)  # ch. 5: minutes of model time, no MCS
         sets = [] if whole_run or args.every == 0 else output_sets(binary, scenario, args.every)
+        sets = variant_sets + sets
         target = out / name
         cmd = [str(binary), "run", str(scenario), "--out", str(target), "--quiet"]
         cmd += [] if whole_run else ["--mcs", str(args.mcs)]
@@ -154,7 +172,7 @@ def snapshot_digests(args) -> dict[str, str] | None:
     work = Path(tempfile.mkdtemp(prefix="cellmatrix-snapshot-"))
     try:
         run_args = argparse.Namespace(build=args.build, out=str(work), mcs=3, every=1,
-                                      only=None)
+                                      only=None, variants=True)
         return digests(work) if run_all(run_args) == 0 else None
     finally:
         shutil.rmtree(work, ignore_errors=True)
@@ -183,7 +201,7 @@ def check(args) -> int:
                     if expected[p] != found[p]]
     for line in differences:
         print(line)
-    print(f"{len(found)} outputs of {len(scenarios(None))} scenarios checked against "
+    print(f"{len(found)} outputs of {len(runs(None, True))} runs checked against "
           f"{GOLDEN.relative_to(REPO)}: {len(differences)} differences")
     if differences:
         print("an intended change of output: scripts/scenario_snapshot.py record, and commit "
