@@ -62,6 +62,7 @@ nlohmann::json sweep_statistics(const Simulation& simulation, const CpmSweep& sw
   j["acceptance_rate_between_cells"] =
       t.evaluated ? static_cast<double>(t.accepted) / t.evaluated : 0.0;
   j["accepted_delta_energy"] = t.accepted_delta_energy;
+  j["accepted_bias_work"] = t.accepted_bias_work;
   double sweep_seconds = 0;
   for (const PhaseTiming& p : simulation.phase_timings()) {
     if (p.name == "cpm_sweep") sweep_seconds = p.seconds;

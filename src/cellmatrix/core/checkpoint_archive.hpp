@@ -32,7 +32,8 @@
 
 namespace cellmatrix {
 
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+// 2: SweepStatistics gained accepted_bias_work (copy biases apart from ΔH).
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
 struct CheckpointHeader {
   std::uint32_t format_version = kCheckpointFormatVersion;

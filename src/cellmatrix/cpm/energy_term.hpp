@@ -1,4 +1,5 @@
-// The extension points of the Hamiltonian: energy terms, constraints and the yield energy.
+// The extension points of the Hamiltonian: energy terms, copy biases, constraints and the
+// yield energy.
 #pragma once
 
 #include <string_view>
@@ -17,6 +18,20 @@ class EnergyTerm {
   virtual std::string_view name() const = 0;
   virtual double delta_energy(const CopyAttempt& attempt, const CpmState& state) const = 0;
   virtual double total_energy(const CpmState& state) const = 0;
+};
+
+// A directional contribution to the cost of a copy that is no difference H(after) − H(before)
+// of any state function: it depends on the copy direction or on which neighbour is the source
+// ("additional energy changes associated with the copy direction", thesis §3.4.1). Durotaxis
+// (eq. 2.8/3.2), chemotaxis and chemoinhibition (eq. 6.2) are biases, and so is the ch. 4
+// original's count of the target site in the adhesion sum. The sampler accepts on
+// ΔH + bias + Y; the energy ledger keeps Σ ΔH (= H(t) − H(0)) and the bias work apart.
+// bias() must not change any state.
+class CopyBias {
+ public:
+  virtual ~CopyBias() = default;
+  virtual std::string_view name() const = 0;
+  virtual double bias(const CopyAttempt& attempt, const CpmState& state) const = 0;
 };
 
 // A hard veto, never an energy (e.g. the connectivity constraint).

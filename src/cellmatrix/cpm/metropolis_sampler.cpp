@@ -18,13 +18,14 @@ inline bool try_copy(CpmState& state, const Hamiltonian& hamiltonian, double tem
     ++stats.vetoed;
     return false;
   }
-  const double delta = hamiltonian.delta_energy(attempt, state);
+  const CopyCost cost = hamiltonian.copy_cost(attempt, state);
   const double yield = hamiltonian.yield_energy(attempt, state);
-  if (!metropolis_accepts(delta + yield, temperature, random)) return false;
+  if (!metropolis_accepts(cost.total + yield, temperature, random)) return false;
   state.copy_site(attempt.target, attempt.source_cell);
   hamiltonian.notify_accepted(attempt, state);
   ++stats.accepted;
-  stats.accepted_delta_energy += delta;
+  stats.accepted_delta_energy += cost.delta_energy;
+  stats.accepted_bias_work += cost.bias;
   return true;
 }
 
@@ -43,6 +44,7 @@ SweepStatistics& SweepStatistics::operator+=(const SweepStatistics& o) {
   vetoed += o.vetoed;
   accepted += o.accepted;
   accepted_delta_energy += o.accepted_delta_energy;
+  accepted_bias_work += o.accepted_bias_work;
   return *this;
 }
 

@@ -40,6 +40,7 @@ struct SweepStatistics {
   std::uint64_t vetoed = 0;     // evaluated attempts vetoed by a constraint
   std::uint64_t accepted = 0;
   double accepted_delta_energy = 0.0;  // Σ ΔH of accepted copies (the energy ledger)
+  double accepted_bias_work = 0.0;     // Σ copy bias of accepted copies (CopyBias)
 
   SweepStatistics& operator+=(const SweepStatistics& o);
 };

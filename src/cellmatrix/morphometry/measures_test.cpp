@@ -9,6 +9,7 @@
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/cpm/terms/adhesion_term.hpp"
 #include "cellmatrix/cpm/terms/area_terms.hpp"
+#include "cellmatrix/cpm/terms/chemical_terms.hpp"
 #include "cellmatrix/cpm/testing.hpp"
 #include "cellmatrix/morphometry/adhesion_histogram.hpp"
 #include "cellmatrix/morphometry/compactness.hpp"
@@ -171,6 +172,40 @@ TEST(CumulativeEnergy, MatchesTheChangeOfTheTotalEnergy) {
   EXPECT_EQ(ledger.series()[0].cumulative, 0.0);
   EXPECT_NEAR(ledger.current(), change, 1e-9 * std::abs(start));
   EXPECT_NE(change, 0.0);
+}
+
+// With a copy bias (chemotaxis up a linear gradient, eq. 6.2's kind) the cells' copies are
+// biased, yet the ledger of accepted ΔH is still the change of H exactly, and the bias work
+// is kept apart: negative, since the accepted copies go mostly up the gradient.
+TEST(CumulativeEnergy, StaysTheChangeOfTheTotalEnergyWithACopyBias) {
+  cellmatrix::testing::TestLatticeOptions o;
+  o.width = o.height = 40;
+  o.cells = 12;
+  o.kinds = 1;
+  CpmState state = cellmatrix::testing::make_random_state(o, 8);
+  SiteField<double> gradient(LatticeGeometry(state.lattice()), 0.0);
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 40; ++x) gradient.at(x, y) = 0.1 * x;
+  }
+  Hamiltonian h;
+  std::vector<double> j{0.0, 2.0, 2.0, 4.0};
+  h.add_term(std::make_unique<AdhesionTerm>(AdhesionParams{j, Neighbourhood::of_order(2)},
+                                            state.lattice(), state.cells().kind_count()));
+  h.add_bias(std::make_unique<ChemotaxisBias>(20.0, false, gradient));
+  h.add_term(std::make_unique<CellAreaTerm<RelativeAreaLaw>>(
+      RelativeAreaLaw{std::vector<double>(2, 20.0)}));
+  PlainSampler sampler(state.lattice(), Neighbourhood::of_order(2));
+  const double start = h.total_energy(state);
+  CumulativeEnergy ledger;
+  SweepStatistics totals;
+  ledger.record(0, totals);
+  for (int mcs = 1; mcs <= 20; ++mcs) {
+    RandomStream random(3, 1, static_cast<std::uint64_t>(mcs));
+    totals += sampler.sweep(state, h, 4.0, random);
+    ledger.record(mcs, totals);
+  }
+  EXPECT_NEAR(ledger.current(), h.total_energy(state) - start, 1e-9 * std::abs(start));
+  EXPECT_LT(totals.accepted_bias_work, 0.0);
 }
 
 }  // namespace

@@ -558,7 +558,7 @@ Simulation build_simulation(const Scenario& s) {
   Hamiltonian hamiltonian;
   if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
   for (const NamedObject& e : s.energy) {
-    hamiltonian.add_term(
+    hamiltonian.add(
         find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
   }
   if (s.yield) {

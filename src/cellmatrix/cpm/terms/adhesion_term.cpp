@@ -12,9 +12,6 @@ AdhesionTerm::AdhesionTerm(AdhesionParams params, const Lattice& lattice, KindId
   if (contact_energy_.size() != static_cast<std::size_t>(kind_count) * kind_count) {
     throw std::invalid_argument("adhesion: J must be kind_count × kind_count");
   }
-  // The target itself as one more offset: delta_energy() then adds J(τ_s, τ_t) (the centre
-  // holds σ_t, which differs from σ_s and equals σ_t), total_energy() skips it (a like pair).
-  if (params.include_centre) offsets_.push_back(0);
 }
 
 double AdhesionTerm::delta_energy(const CopyAttempt& attempt, const CpmState& state) const {

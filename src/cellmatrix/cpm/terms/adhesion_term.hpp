@@ -18,13 +18,11 @@
 //   J(τ_s, τ_t)·(1 − δ(s, t)) − J(τ_t, τ_t)·(1 − δ(t, t)) = J(τ_s, τ_t)
 //
 // to every evaluated copy (σ_s ≠ σ_t always): a constant cost per copy type (e.g. J(cell,
-// medium) for every extension and retraction of the single ch. 4 cell). With include_centre =
-// true, delta_energy() adds exactly that (the centre is one more stencil offset, 0, which
-// total_energy() skips as a like pair), so H itself is unchanged but ΔH ≠ H(after) −
-// H(before) by J(τ_s, τ_t): that configuration is excluded from the generic ΔH invariant and
-// checked as ΔH(plain) + J(τ_s, τ_t) instead (energy_term_test.cpp). As with the directional
-// durotaxis term, the sampler's energy ledger then exceeds H(end) − H(start) by Σ J(τ_s, τ_t)
-// over the accepted copies. Default false.
+// medium) for every extension and retraction of the single ch. 4 cell). It is no difference
+// of H, so include_centre = true adds it as a copy bias (AdhesionCentreBias, right after the
+// adhesion term: the acceptance sums ΔH_adhesion + J(τ_s, τ_t) first, as the original's loop
+// did), and the energy ledger keeps ΔH exact with Σ J(τ_s, τ_t) over the accepted copies in
+// the bias work. Default false.
 //
 //   [energy.adhesion]
 //   order = 2
@@ -38,6 +36,7 @@
 #pragma once
 
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "cellmatrix/cpm/energy_term.hpp"
@@ -47,7 +46,6 @@ namespace cellmatrix {
 struct AdhesionParams {
   std::vector<double> contact_energy;  // J, kind_count × kind_count, symmetric
   Neighbourhood neighbourhood = Neighbourhood::of_order(2);
-  bool include_centre = false;  // ΔH also counts the target site (the ch. 4 original, above)
 };
 
 class AdhesionTerm final : public EnergyTerm {
@@ -63,6 +61,24 @@ class AdhesionTerm final : public EnergyTerm {
   std::vector<double> contact_energy_;
   KindId kind_count_;
   std::vector<SiteIndex> offsets_;
+};
+
+// include_centre: the original's visit of the target site x′ in the ΔH loop, which adds
+// J(τ_s, τ_t)·(1 − δ(s, t)) − J(τ_t, τ_t)·(1 − δ(t, t)) = J(τ_s, τ_t) to every copy.
+class AdhesionCentreBias final : public CopyBias {
+ public:
+  AdhesionCentreBias(std::vector<double> contact_energy, KindId kind_count)
+      : contact_energy_(std::move(contact_energy)), kind_count_(kind_count) {}
+  std::string_view name() const override { return "adhesion_centre"; }
+  double bias(const CopyAttempt& attempt, const CpmState& state) const override {
+    const KindId* kind_of = state.cells().kind_table();
+    return contact_energy_[kind_of[attempt.source_cell] * kind_count_ +
+                           kind_of[attempt.target_cell]];
+  }
+
+ private:
+  std::vector<double> contact_energy_;
+  KindId kind_count_;
 };
 
 }  // namespace cellmatrix

@@ -20,10 +20,10 @@ EnergyTermFactory chemoinhibition_term_factory() {
                        "χ (ch. 6: 250)"),
             make_param("cell_cell", ParamType::kBoolean, "", std::nullopt, std::nullopt, "false",
                        "also inhibit extensions into other cells (§6.3.3)")}},
-          [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
-            return std::make_unique<ChemoinhibitionTerm>(
-                v.real("chi"), v.boolean("cell_cell"),
-                field_named<double>(v, "field", ctx, "concentrations"));
+          [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
+            return {nullptr, std::make_unique<ChemoinhibitionBias>(
+                                 v.real("chi"), v.boolean("cell_cell"),
+                                 field_named<double>(v, "field", ctx, "concentrations"))};
           }};
 }
 
@@ -35,10 +35,10 @@ EnergyTermFactory chemotaxis_term_factory() {
                        std::nullopt, "", "λ_c (negative: chemorepulsion)"),
             make_param("contact_inhibited", ParamType::kBoolean, "", std::nullopt, std::nullopt,
                        "false", "only extensions into the medium count")}},
-          [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
-            return std::make_unique<ChemotaxisTerm>(
-                v.real("lambda"), v.boolean("contact_inhibited"),
-                field_named<double>(v, "field", ctx, "concentrations"));
+          [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
+            return {nullptr, std::make_unique<ChemotaxisBias>(
+                                 v.real("lambda"), v.boolean("contact_inhibited"),
+                                 field_named<double>(v, "field", ctx, "concentrations"))};
           }};
 }
 

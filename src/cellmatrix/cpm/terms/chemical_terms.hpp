@@ -1,6 +1,6 @@
 // CPM terms that read a chemical field c (a SiteField<double> written by a reaction–diffusion
 // phase). Both are directional — they depend on which site is the source — and have no H:
-// total_energy() is 0 and they are excluded from the ΔH = ΔTotal invariant (like durotaxis).
+// copy biases (energy_term.hpp), like durotaxis.
 //
 // chemoinhibition (thesis eq. 6.2/6.11): an extension of a cell into the medium costs
 //   ΔH = +χ·c(x′)
@@ -25,17 +25,16 @@
 
 namespace cellmatrix {
 
-class ChemoinhibitionTerm final : public EnergyTerm {
+class ChemoinhibitionBias final : public CopyBias {
  public:
-  ChemoinhibitionTerm(double chi, bool cell_cell, const SiteField<double>& field)
+  ChemoinhibitionBias(double chi, bool cell_cell, const SiteField<double>& field)
       : chi_(chi), cell_cell_(cell_cell), field_(field) {}
   std::string_view name() const override { return "chemoinhibition"; }
-  double delta_energy(const CopyAttempt& a, const CpmState&) const override {
+  double bias(const CopyAttempt& a, const CpmState&) const override {
     if (!a.is_extension()) return 0.0;
     if (a.target_cell != kMediumCell && !cell_cell_) return 0.0;
     return chi_ * field_[a.target];
   }
-  double total_energy(const CpmState&) const override { return 0.0; }
 
  private:
   double chi_;
@@ -43,18 +42,17 @@ class ChemoinhibitionTerm final : public EnergyTerm {
   const SiteField<double>& field_;
 };
 
-class ChemotaxisTerm final : public EnergyTerm {
+class ChemotaxisBias final : public CopyBias {
  public:
-  ChemotaxisTerm(double lambda, bool contact_inhibited, const SiteField<double>& field)
+  ChemotaxisBias(double lambda, bool contact_inhibited, const SiteField<double>& field)
       : lambda_(lambda), contact_inhibited_(contact_inhibited), field_(field) {}
   std::string_view name() const override { return "chemotaxis"; }
-  double delta_energy(const CopyAttempt& a, const CpmState& state) const override {
+  double bias(const CopyAttempt& a, const CpmState& state) const override {
     if (!a.is_extension()) return 0.0;
     if (contact_inhibited_ && a.target_cell != kMediumCell) return 0.0;
     const SiteIndex source = state.lattice().real_site(a.source);
     return -lambda_ * (field_[a.target] - field_[source]);
   }
-  double total_energy(const CpmState&) const override { return 0.0; }
 
  private:
   double lambda_;

@@ -34,13 +34,12 @@ TEST(ChemicalTerms, ChemoinhibitionByHand) {
   Bench s;
   s.field.at(5, 5) = 0.2;
   s.field.at(4, 5) = 0.9;
-  const ChemoinhibitionTerm medium_only(250.0, false, s.field);
-  const ChemoinhibitionTerm also_cells(250.0, true, s.field);
-  EXPECT_DOUBLE_EQ(medium_only.delta_energy(s.copy(4, 5, 5, 5, s.a, kMediumCell), s.state), 50.0);
-  EXPECT_EQ(medium_only.delta_energy(s.copy(4, 5, 5, 5, kMediumCell, s.a), s.state), 0.0);
-  EXPECT_EQ(medium_only.delta_energy(s.copy(4, 5, 5, 5, s.a, s.b), s.state), 0.0);
-  EXPECT_DOUBLE_EQ(also_cells.delta_energy(s.copy(4, 5, 5, 5, s.a, s.b), s.state), 50.0);
-  EXPECT_EQ(medium_only.total_energy(s.state), 0.0);
+  const ChemoinhibitionBias medium_only(250.0, false, s.field);
+  const ChemoinhibitionBias also_cells(250.0, true, s.field);
+  EXPECT_DOUBLE_EQ(medium_only.bias(s.copy(4, 5, 5, 5, s.a, kMediumCell), s.state), 50.0);
+  EXPECT_EQ(medium_only.bias(s.copy(4, 5, 5, 5, kMediumCell, s.a), s.state), 0.0);
+  EXPECT_EQ(medium_only.bias(s.copy(4, 5, 5, 5, s.a, s.b), s.state), 0.0);
+  EXPECT_DOUBLE_EQ(also_cells.bias(s.copy(4, 5, 5, 5, s.a, s.b), s.state), 50.0);
 }
 
 // ΔH = −λ_c·(c(x′) − c(x)) for extensions; contact inhibition drops cell–cell extensions.
@@ -48,22 +47,22 @@ TEST(ChemicalTerms, ChemotaxisByHand) {
   Bench s;
   s.field.at(5, 5) = 0.7;  // target
   s.field.at(4, 5) = 0.2;  // source
-  const ChemotaxisTerm free(10.0, false, s.field);
-  const ChemotaxisTerm inhibited(10.0, true, s.field);
-  EXPECT_DOUBLE_EQ(free.delta_energy(s.copy(4, 5, 5, 5, s.a, kMediumCell), s.state), -5.0);
-  EXPECT_DOUBLE_EQ(free.delta_energy(s.copy(4, 5, 5, 5, s.a, s.b), s.state), -5.0);
-  EXPECT_EQ(inhibited.delta_energy(s.copy(4, 5, 5, 5, s.a, s.b), s.state), 0.0);
-  EXPECT_EQ(free.delta_energy(s.copy(4, 5, 5, 5, kMediumCell, s.a), s.state), 0.0);
+  const ChemotaxisBias free(10.0, false, s.field);
+  const ChemotaxisBias inhibited(10.0, true, s.field);
+  EXPECT_DOUBLE_EQ(free.bias(s.copy(4, 5, 5, 5, s.a, kMediumCell), s.state), -5.0);
+  EXPECT_DOUBLE_EQ(free.bias(s.copy(4, 5, 5, 5, s.a, s.b), s.state), -5.0);
+  EXPECT_EQ(inhibited.bias(s.copy(4, 5, 5, 5, s.a, s.b), s.state), 0.0);
+  EXPECT_EQ(free.bias(s.copy(4, 5, 5, 5, kMediumCell, s.a), s.state), 0.0);
 }
 
 // Fields change between MCS; the terms read them live.
 TEST(ChemicalTerms, ReadTheFieldLive) {
   Bench s;
-  const ChemoinhibitionTerm term(2.0, false, s.field);
+  const ChemoinhibitionBias bias(2.0, false, s.field);
   const CopyAttempt attempt = s.copy(4, 5, 5, 5, s.a, kMediumCell);
-  EXPECT_EQ(term.delta_energy(attempt, s.state), 0.0);
+  EXPECT_EQ(bias.bias(attempt, s.state), 0.0);
   s.field.at(5, 5) = 3.0;
-  EXPECT_DOUBLE_EQ(term.delta_energy(attempt, s.state), 6.0);
+  EXPECT_DOUBLE_EQ(bias.bias(attempt, s.state), 6.0);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 
 namespace cellmatrix {
 
-DurotaxisTerm::DurotaxisTerm(DurotaxisParams params, const SiteField<Principal>& strain,
+DurotaxisBias::DurotaxisBias(DurotaxisParams params, const SiteField<Principal>& strain,
                              const SiteField<double>* modulus)
     : params_(std::move(params)),
       strain_(strain),
@@ -43,7 +43,7 @@ DurotaxisTerm::DurotaxisTerm(DurotaxisParams params, const SiteField<Principal>&
   if (modulus_ == nullptr) base_response_ = response(params_.perceived_modulus);
 }
 
-double DurotaxisTerm::response(double modulus) const {
+double DurotaxisBias::response(double modulus) const {
   switch (params_.response) {
     case DurotaxisResponse::kSigmoid:
       return 1.0 / (1.0 + std::exp(-params_.steepness * (modulus - params_.threshold)));
@@ -65,19 +65,19 @@ double DurotaxisTerm::response(double modulus) const {
   return 0.0;  // unreachable
 }
 
-double DurotaxisTerm::perceived_modulus(double strain, double base_modulus) const {
+double DurotaxisBias::perceived_modulus(double strain, double base_modulus) const {
   if (!stiffens(strain)) return base_modulus;
   return base_modulus * (1.0 + std::abs(strain) * inverse_stiffening_strain_);
 }
 
-double DurotaxisTerm::response_of_strain(double strain, double base_modulus) const {
+double DurotaxisBias::response_of_strain(double strain, double base_modulus) const {
   if (stiffens(strain)) {
     return response(base_modulus * (1.0 + std::abs(strain) * inverse_stiffening_strain_));
   }
   return modulus_ == nullptr ? base_response_ : response(base_modulus);
 }
 
-double DurotaxisTerm::drive(SiteIndex site, int dx, int dy) const {
+double DurotaxisBias::drive(SiteIndex site, int dx, int dy) const {
   const Principal& p = strain_[site];
   const double base = modulus_ == nullptr ? params_.perceived_modulus : (*modulus_)[site];
   const double h1 = response_of_strain(p.first, base);
@@ -90,7 +90,7 @@ double DurotaxisTerm::drive(SiteIndex site, int dx, int dy) const {
   return (h1 * along1 * along1 + h2 * along2 * along2) / (x * x + y * y);
 }
 
-double DurotaxisTerm::delta_energy(const CopyAttempt& attempt, const CpmState& state) const {
+double DurotaxisBias::bias(const CopyAttempt& attempt, const CpmState& state) const {
   const bool extension = attempt.source_cell != kMediumCell;
   const bool retraction = attempt.target_cell != kMediumCell;
   if (extension == retraction) {
@@ -196,7 +196,7 @@ EnergyTermFactory durotaxis_term_factory() {
            "part of H",
            std::move(params),
            {{"youngs_modulus", "perceived_modulus"}}},
-          [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
+          [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
             DurotaxisParams p;
             p.lambda = per_kind_values(v, "lambda", ctx.cells);
             p.perceived_modulus = v.real("perceived_modulus");
@@ -242,7 +242,7 @@ EnergyTermFactory durotaxis_term_factory() {
               }
               modulus = &field_named<double>(v, "modulus_field", ctx, "Young's moduli in Pa");
             }
-            return std::make_unique<DurotaxisTerm>(std::move(p), strain, modulus);
+            return {nullptr, std::make_unique<DurotaxisBias>(std::move(p), strain, modulus)};
           }};
 }
 

@@ -66,15 +66,12 @@
 //   perceived_modulus = 12000   # or leave it out to perceive [substrate] youngs_modulus
 //   site_rule = "target_extension_source_retraction"   # ch. 2
 //
-// Not a term of H. ΔH_dir depends on the copy direction and on which neighbour is the source,
-// so it is no difference H(after) − H(before) of any state function ("additional energy
-// changes associated with the copy direction", §3.4.1, like chemotaxis). total_energy()
-// returns 0 and the term is excluded from the ΔH = H(after) − H(before) invariant of the
-// generic term test (its directional list). Consequences: Hamiltonian::total_energy() and
-// energy_breakdown() do not contain it (they report 0 for "durotaxis"), and the sampler's
-// accepted_delta_energy ledger, which sums the full ΔH including ΔH_dir, no longer balances
-// against H(end) − H(start) in a run with this term: the difference is the work of the
-// directional bias.
+// A copy bias, not a term of H. ΔH_dir depends on the copy direction and on which neighbour is
+// the source, so it is no difference H(after) − H(before) of any state function ("additional
+// energy changes associated with the copy direction", §3.4.1, like chemotaxis). The sampler
+// accepts on ΔH + ΔH_dir + Y; Hamiltonian::total_energy() and energy_breakdown() hold only
+// the energy terms, the ledger's accepted_delta_energy stays H(end) − H(start), and the
+// durotaxis work is summed apart (SweepStatistics::accepted_bias_work).
 //
 // Cost per call: no allocation, no virtual call; two h(E) evaluations per site used (one exp
 // each for sigmoid/gaussian); a principal strain that does not stiffen uses h(E₀) computed
@@ -113,15 +110,13 @@ struct DurotaxisParams {
   DurotaxisCellCell cell_cell = DurotaxisCellCell::kCancel;
 };
 
-class DurotaxisTerm final : public EnergyTerm {
+class DurotaxisBias final : public CopyBias {
  public:
-  // strain (and modulus, if not null) must outlive the term; modulus = per-site E₀ in Pa.
-  DurotaxisTerm(DurotaxisParams params, const SiteField<Principal>& strain,
+  // strain (and modulus, if not null) must outlive the bias; modulus = per-site E₀ in Pa.
+  DurotaxisBias(DurotaxisParams params, const SiteField<Principal>& strain,
                 const SiteField<double>* modulus = nullptr);
   std::string_view name() const override { return "durotaxis"; }
-  double delta_energy(const CopyAttempt& attempt, const CpmState& state) const override;
-  // Always 0: ΔH_dir is directional, not a difference of H (see the header comment).
-  double total_energy(const CpmState&) const override { return 0.0; }
+  double bias(const CopyAttempt& attempt, const CpmState& state) const override;
 
   // The pieces, exposed for tests and plots (fig. 2.11).
   double response(double modulus) const;                               // h(E), E in Pa

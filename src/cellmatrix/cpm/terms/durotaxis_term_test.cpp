@@ -66,15 +66,19 @@ struct Bench {
     return {target + state.lattice().padded_offset({dx, dy}), target, from, into, dx, dy};
   }
 
-  std::unique_ptr<EnergyTerm> term(const std::string& body) const {
+  // The bias an [energy.durotaxis] table builds (durotaxis makes no energy term).
+  std::unique_ptr<CopyBias> term(const std::string& body) const {
     const EnergyTermFactory* factory = find_energy_term("durotaxis");
     if (factory == nullptr) throw std::logic_error("durotaxis is not registered");
     const ParamValues values =
         validate_object(toml::parse(body), factory->spec, "test.toml", "energy.durotaxis");
-    return factory->make(values, TermContext{state.lattice(), state.cells(), *fields});
+    HamiltonianParts parts =
+        factory->make(values, TermContext{state.lattice(), state.cells(), *fields});
+    if (parts.term) throw std::logic_error("durotaxis built an energy term");
+    return std::move(parts.bias);
   }
   double delta(const std::string& body, const CopyAttempt& attempt) const {
-    return term(body)->delta_energy(attempt, state);
+    return term(body)->bias(attempt, state);
   }
 };
 
@@ -152,8 +156,8 @@ TEST(Durotaxis, PerceivedModulusOfEquation2_9) {
   const auto both = s.term(kBasic +
                            "\nstiffening = \"stretch_and_compression\"\n"
                            "stiffening_strain = 0.2");
-  const auto& t1 = dynamic_cast<const DurotaxisTerm&>(*stretch);
-  const auto& t2 = dynamic_cast<const DurotaxisTerm&>(*both);
+  const auto& t1 = dynamic_cast<const DurotaxisBias&>(*stretch);
+  const auto& t2 = dynamic_cast<const DurotaxisBias&>(*both);
   EXPECT_DOUBLE_EQ(t1.perceived_modulus(0.05, kE0), kE0 * 1.5);
   EXPECT_DOUBLE_EQ(t1.perceived_modulus(0.0, kE0), kE0);
   EXPECT_DOUBLE_EQ(t1.perceived_modulus(-0.05, kE0), kE0);
@@ -167,12 +171,11 @@ TEST(Durotaxis, IsotropicStrainHasNoDirection) {
   Bench s;
   s.strain->at(6, 4) = Principal{0.03, 0.03, 0.6, 0.8};
   const auto term = s.term(kBasic);
-  const double axis = term->delta_energy(s.copy(6, 4, 1, 0, s.a, kMediumCell), s.state);
+  const double axis = term->bias(s.copy(6, 4, 1, 0, s.a, kMediumCell), s.state);
   EXPECT_NEAR(axis, -10.0 * sigmoid(kE0 * 1.3), 1e-12);
   const Neighbourhood order3 = Neighbourhood::of_order(3);
   for (const Offset d : order3.offsets()) {
-    EXPECT_NEAR(term->delta_energy(s.copy(6, 4, d.dx, d.dy, s.a, kMediumCell), s.state), axis,
-                1e-12);
+    EXPECT_NEAR(term->bias(s.copy(6, 4, d.dx, d.dy, s.a, kMediumCell), s.state), axis, 1e-12);
   }
 }
 
@@ -250,7 +253,7 @@ TEST(Durotaxis, ResponseFunctions) {
   Bench s;
   auto response = [&](const std::string& extra, double e) {
     const auto term = s.term(kBasic + "\n" + extra);
-    return dynamic_cast<const DurotaxisTerm&>(*term).response(e);
+    return dynamic_cast<const DurotaxisBias&>(*term).response(e);
   };
   for (double e : {0.0, 5e3, 15e3, 17e3, 30e3, 45e3}) {
     SCOPED_TRACE(e);
@@ -298,17 +301,17 @@ TEST(Durotaxis, ModulusField) {
   // The field is read at evaluation time: the substrate may rewrite it every MCS.
   const auto term = s.term(body);
   s.modulus->at(6, 4) = 30e3;
-  EXPECT_NEAR(term->delta_energy(s.copy(6, 4, 0, 1, s.a, kMediumCell), s.state),
-              -10.0 * sigmoid(30e3), 1e-12);
+  EXPECT_NEAR(term->bias(s.copy(6, 4, 0, 1, s.a, kMediumCell), s.state), -10.0 * sigmoid(30e3),
+              1e-12);
 }
 
 TEST(Durotaxis, ReadsTheStrainFieldLive) {
   Bench s;
   const auto term = s.term(kBasic);
   const CopyAttempt attempt = s.copy(6, 4, 1, 0, s.a, kMediumCell);
-  EXPECT_NEAR(term->delta_energy(attempt, s.state), -10.0 * sigmoid(12e3), 1e-12);
+  EXPECT_NEAR(term->bias(attempt, s.state), -10.0 * sigmoid(12e3), 1e-12);
   s.strain->at(6, 4) = Principal{0.1, 0.0, 1.0, 0.0};
-  EXPECT_NEAR(term->delta_energy(attempt, s.state), -10.0 * sigmoid(24e3), 1e-12);
+  EXPECT_NEAR(term->bias(attempt, s.state), -10.0 * sigmoid(24e3), 1e-12);
 }
 
 // Errors name their key.
@@ -375,7 +378,7 @@ TEST(Durotaxis, EvaluationChangesNoState) {
   double sum = 0.0;
   for (CellId from : {kMediumCell, s.a, s.b}) {
     for (CellId into : {kMediumCell, s.a, s.b}) {
-      sum += term->delta_energy(s.copy(6, 4, -1, 1, from, into), s.state);
+      sum += term->bias(s.copy(6, 4, -1, 1, from, into), s.state);
     }
   }
   EXPECT_TRUE(std::isfinite(sum));
@@ -390,10 +393,11 @@ TEST(Durotaxis, EvaluationChangesNoState) {
   EXPECT_EQ(s.modulus->snapshot(), modulus);
 }
 
-// The documented energy bookkeeping: the term is in every ΔH but in no H. total_energy() and
-// the breakdown report 0 for it, so with durotaxis the sampler's ledger (Σ accepted ΔH) exceeds
-// H(end) − H(start) by the accepted ΔH_dir (durotaxis_term.hpp).
-TEST(Durotaxis, IsInDeltaButNotInTheEnergyLedger) {
+// The documented energy bookkeeping: durotaxis is a copy bias, in the cost the sampler accepts
+// on but in no H and no ΔH: total_energy(), the breakdown and delta_energy() hold the adhesion
+// term alone, so the ledger of accepted ΔH stays H(end) − H(start), and the bias is reported
+// apart (durotaxis_term.hpp).
+TEST(Durotaxis, IsInTheCopyCostButNotInTheEnergyLedger) {
   Bench s;
   s.strain->at(6, 4) = Principal{0.1, 0.0, 1.0, 0.0};
   Hamiltonian with;
@@ -406,41 +410,43 @@ TEST(Durotaxis, IsInDeltaButNotInTheEnergyLedger) {
         validate_object(toml::parse(adhesion), adhesion_factory->spec, "t", "energy.adhesion"),
         TermContext{s.state.lattice(), s.state.cells(), *s.fields});
   };
-  with.add_term(adhesion_term());
-  with.add_term(s.term(kBasic));
-  without.add_term(adhesion_term());
+  with.add(adhesion_term());
+  with.add_bias(s.term(kBasic));
+  without.add(adhesion_term());
 
   const CopyAttempt attempt = s.copy(6, 4, -1, 0, s.b, kMediumCell);
   const double duro = -10.0 * sigmoid(24e3);
-  EXPECT_NEAR(with.delta_energy(attempt, s.state), without.delta_energy(attempt, s.state) + duro,
-              1e-12);
+  const double delta = without.delta_energy(attempt, s.state);
+  const CopyCost cost = with.copy_cost(attempt, s.state);
+  EXPECT_EQ(cost.delta_energy, delta);
+  EXPECT_NEAR(cost.bias, duro, 1e-12);
+  EXPECT_EQ(cost.total, delta + cost.bias);  // the acceptance's sum, in the order added
+  EXPECT_EQ(with.delta_energy(attempt, s.state), delta);
   EXPECT_DOUBLE_EQ(with.total_energy(s.state), without.total_energy(s.state));
   const auto breakdown = with.energy_breakdown(s.state);
-  ASSERT_EQ(breakdown.size(), 2u);
-  EXPECT_EQ(breakdown[1].first, "durotaxis");
-  EXPECT_EQ(breakdown[1].second, 0.0);
+  ASSERT_EQ(breakdown.size(), 1u);
+  EXPECT_EQ(breakdown[0].first, "adhesion");
 
   const double before = with.total_energy(s.state);
-  const double ledger = with.delta_energy(attempt, s.state);
   s.state.copy_site(attempt.target, attempt.source_cell);
-  EXPECT_NEAR(ledger - (with.total_energy(s.state) - before), duro, 1e-12);
+  EXPECT_NEAR(cost.delta_energy, with.total_energy(s.state) - before, 1e-12);
 }
 
 TEST(Durotaxis, ConstructorRejectsBadParameters) {
   Bench s;
   DurotaxisParams p;
   p.lambda = {0.0, 10.0, 10.0};
-  EXPECT_THROW(DurotaxisTerm(p, *s.strain), std::invalid_argument);  // no E₀, no field
+  EXPECT_THROW(DurotaxisBias(p, *s.strain), std::invalid_argument);  // no E₀, no field
   p.perceived_modulus = kE0;
-  EXPECT_NO_THROW(DurotaxisTerm(p, *s.strain));
+  EXPECT_NO_THROW(DurotaxisBias(p, *s.strain));
   DurotaxisParams with_field;
   with_field.lambda = {0.0, 1.0, 1.0};
-  EXPECT_NO_THROW(DurotaxisTerm(with_field, *s.strain, s.modulus));  // E₀ from the field
+  EXPECT_NO_THROW(DurotaxisBias(with_field, *s.strain, s.modulus));  // E₀ from the field
   p.stiffening_strain = 0.0;
-  EXPECT_THROW(DurotaxisTerm(p, *s.strain), std::invalid_argument);
+  EXPECT_THROW(DurotaxisBias(p, *s.strain), std::invalid_argument);
   p.stiffening_strain = 0.1;
   p.width = 0.0;
-  EXPECT_THROW(DurotaxisTerm(p, *s.strain), std::invalid_argument);
+  EXPECT_THROW(DurotaxisBias(p, *s.strain), std::invalid_argument);
 }
 
 }  // namespace

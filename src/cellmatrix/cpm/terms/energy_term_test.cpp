@@ -1,10 +1,11 @@
-// The generic energy-term test: for every registered term, on random configurations with
-// walls and periodic boundaries and many random copy attempts, delta_energy() equals
-// total_energy(after) − total_energy(before), and evaluating changes nothing. A new term
-// only needs a sample configuration in kSamples below (the test fails until it has one).
-// Directional terms (kDirectionalTerms) have no H; they get the weaker check_directional_term.
-// Adhesion with include_centre = true (the ch. 4 original) is also no difference of H: its
-// samples live in kCentreSamples and are checked as ΔH(plain) + J(τ_s, τ_t) instead.
+// The generic test of what [energy.NAME] tables build: for every registered type, on random
+// configurations with walls and periodic boundaries and many random copy attempts, every
+// energy term's delta_energy() equals total_energy(after) − total_energy(before), with no
+// exceptions, and evaluating changes nothing. Copy biases (directional, no H: durotaxis,
+// chemotaxis, chemoinhibition, the adhesion centre of the ch. 4 original) have no H to check
+// against; check_bias checks what holds for them (evaluation changes nothing, finite,
+// repeatable, not always 0) and their values are checked by hand in their own tests. A new
+// type only needs a sample configuration in kSamples below (the test fails until it has one).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -53,21 +54,17 @@ const std::multimap<std::string, std::string> kSamples = {
         cell_cell = "both")"},
     {"chemoinhibition", "field = \"modulus\"\nchi = 0.01\ncell_cell = true"},
     {"chemotaxis", "field = \"modulus\"\nlambda = 0.001"},
+    {"adhesion",
+     R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
+                    neighbourhood = "disc"
+                    radius = 1.5
+                    include_centre = true)"},
 };
 
-// Terms whose ΔH depends on the copy direction, not only on the configurations before and
-// after ("additional energy changes associated with the copy direction", thesis §3.4.1): no
-// H(after) − H(before) can equal it, so their total_energy() is 0 and they are EXCLUDED from
-// DeltaEqualsDifferenceOfTotals. check_directional_term checks what still holds (no H,
-// evaluation changes nothing, ΔH finite and not always 0); their ΔH values are checked by hand
-// in their own tests (durotaxis_term_test.cpp).
-const std::set<std::string> kDirectionalTerms = {"durotaxis", "chemoinhibition", "chemotaxis"};
-
 // Adhesion configurations with include_centre = true (model-spec §2: the original FA code's
-// disc r² ≤ 100 also visits the target site). ΔH = ΔH(plain) + J(τ_s, τ_t) ≠ H(after) −
-// H(before), so they are EXCLUDED from DeltaEqualsDifferenceOfTotals (like kDirectionalTerms)
-// and checked by AdhesionWithCentreIsPlainPlusCentrePair and AdhesionWithCentreByHand, with
-// the J of kSampleJBody (sample_j).
+// disc r² ≤ 100 also visits the target site): the adhesion term plus the centre bias
+// J(τ_s, τ_t), checked by AdhesionWithCentreIsPlainPlusCentrePair and
+// AdhesionWithCentreByHand with the J of kSampleJBody (sample_j).
 const char kSampleJBody[] =
     R"(J = { "kind1:medium" = 1, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 })";
 double sample_j(KindId a, KindId b) {
@@ -103,18 +100,21 @@ std::unique_ptr<FieldRegistry> sample_fields(const CpmState& state, std::uint64_
   return fields;
 }
 
-// `fields` must outlive the term (terms keep references to the fields they read).
-std::unique_ptr<EnergyTerm> build(const std::string& type, const std::string& body,
-                                  const CpmState& state, FieldRegistry& fields) {
+// A Hamiltonian of what the table builds (its delta_energy and total_energy are the energy
+// term's, copy_cost adds the bias). `fields` must outlive it (terms and biases keep
+// references to the fields they read).
+Hamiltonian build(const std::string& type, const std::string& body, const CpmState& state,
+                  FieldRegistry& fields) {
   const EnergyTermFactory* factory = find_energy_term(type);
   if (factory == nullptr) throw std::logic_error("no term " + type);
   const ParamValues values =
       validate_object(toml::parse(body), factory->spec, "sample", "energy." + type);
-  return factory->make(values, TermContext{state.lattice(), state.cells(), fields});
+  Hamiltonian hamiltonian;
+  hamiltonian.add(factory->make(values, TermContext{state.lattice(), state.cells(), fields}));
+  return hamiltonian;
 }
 
-std::unique_ptr<EnergyTerm> build(const std::string& type, const std::string& body,
-                                  const CpmState& state) {
+Hamiltonian build(const std::string& type, const std::string& body, const CpmState& state) {
   static FieldRegistry no_fields;
   return build(type, body, state, no_fields);
 }
@@ -154,9 +154,9 @@ void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
   EXPECT_GT(checked, 100);
 }
 
-// For kDirectionalTerms: no H (total_energy ≡ 0), evaluation changes nothing, ΔH finite and
-// not always 0, on the same random walk of copies as check_term.
-void check_directional_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
+// For copy biases: evaluation changes nothing, the bias is finite, repeatable and not always
+// 0, on the same random walk of copies as check_term.
+void check_bias(const CopyBias& bias, CpmState state, std::uint64_t seed) {
   RandomStream random(seed, 99, 0);
   const Lattice& lattice = state.lattice();
   const auto copy_offsets = Neighbourhood::of_order(2).offsets();
@@ -174,14 +174,13 @@ void check_directional_term(const EnergyTerm& term, CpmState state, std::uint64_
 
     const auto before_lattice = lattice.snapshot();
     const auto before_version = state.version();
-    ASSERT_EQ(term.total_energy(state), 0.0) << term.name() << " is directional: no H";
-    const double delta = term.delta_energy(attempt, state);
+    const double delta = bias.bias(attempt, state);
     ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
     ASSERT_EQ(state.version(), before_version);
     ASSERT_TRUE(std::isfinite(delta))
-        << term.name() << " attempt " << i << " target (" << lattice.x_of(target) << ","
+        << bias.name() << " attempt " << i << " target (" << lattice.x_of(target) << ","
         << lattice.y_of(target) << ") source offset (" << d.dx << "," << d.dy << ")";
-    ASSERT_EQ(term.delta_energy(attempt, state), delta) << "evaluation is not repeatable";
+    ASSERT_EQ(bias.bias(attempt, state), delta) << "evaluation is not repeatable";
     nonzero += delta != 0.0 ? 1 : 0;
     ++checked;
     state.copy_site(target, source_cell);
@@ -200,8 +199,6 @@ TEST(EnergyTerms, EveryRegisteredTermHasASample) {
 TEST(EnergyTerms, DeltaEqualsDifferenceOfTotals) {
   std::uint64_t seed = 1;
   for (const auto& [type, body] : kSamples) {
-    ASSERT_EQ(body.find("include_centre = true"), std::string::npos)
-        << "ΔH with the centre is no difference of H: put the sample in kCentreSamples";
     for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
       TestLatticeOptions o;
       o.boundary_x = b;
@@ -209,13 +206,11 @@ TEST(EnergyTerms, DeltaEqualsDifferenceOfTotals) {
       o.width = 26;
       CpmState state = make_random_state(o, seed++);
       const auto fields = sample_fields(state, seed);
-      const auto term = build(type, body, state, *fields);
+      const Hamiltonian built = build(type, body, state, *fields);
       SCOPED_TRACE(type + (b == Boundary::kWall ? " walls" : " periodic-x"));
-      if (kDirectionalTerms.count(type)) {
-        check_directional_term(*term, state, seed);  // excluded: see kDirectionalTerms
-      } else {
-        check_term(*term, state, seed);
-      }
+      ASSERT_FALSE(built.terms().empty() && built.biases().empty()) << "builds nothing";
+      for (const auto& term : built.terms()) check_term(*term, state, seed);
+      for (const auto& bias : built.biases()) check_bias(*bias, state, seed);
     }
   }
 }
@@ -233,7 +228,7 @@ TEST(EnergyTerms, AdhesionAtEveryOrder) {
               std::to_string(order),
           state);
       SCOPED_TRACE("order " + std::to_string(order));
-      check_term(*term, state, 7);
+      check_term(*term.terms().at(0), state, 7);
     }
   }
 }
@@ -251,15 +246,16 @@ TEST(EnergyTerms, AdhesionByHand) {
       R"(J = { "kind1:medium" = 2, "kind2:medium" = 2, "kind1:kind1" = 3,"kind1:kind2" = 4, "kind2:kind2" = 5 }
                              order = 1)",
       state);
-  EXPECT_DOUBLE_EQ(term->total_energy(state), 8.0);
+  EXPECT_DOUBLE_EQ(term.total_energy(state), 8.0);
   const CopyAttempt attempt{
       state.lattice().index(5, 5), state.lattice().index(6, 5), c, kMediumCell, -1, 0};
-  EXPECT_DOUBLE_EQ(term->delta_energy(attempt, state), 4.0);
+  EXPECT_DOUBLE_EQ(term.delta_energy(attempt, state), 4.0);
 }
 
-// include_centre = true: on random walks of copies (walls and periodic), ΔH is the plain ΔH
-// (verified against H by the disc sample of kSamples) plus J(τ_s, τ_t), H is unchanged, and
-// evaluating changes nothing.
+// include_centre = true: on random walks of copies (walls and periodic), the adhesion term is
+// the plain one (the same ΔH and H: verified against H in DeltaEqualsDifferenceOfTotals), the
+// centre bias is J(τ_s, τ_t), and the cost the sampler accepts on is ΔH(plain) + J(τ_s, τ_t)
+// to the last bit, as the original's loop over the disc and its centre summed it.
 TEST(EnergyTerms, AdhesionWithCentreIsPlainPlusCentrePair) {
   std::uint64_t seed = 200;
   for (const std::string& stencil : kCentreSamples) {
@@ -294,14 +290,16 @@ TEST(EnergyTerms, AdhesionWithCentreIsPlainPlusCentrePair) {
         const auto before_lattice = lattice.snapshot();
         const auto before_version = state.version();
         if (checked % 50 == 0) {  // H is the same (totals are slow for r = 10 in Debug)
-          ASSERT_EQ(centre->total_energy(state), plain->total_energy(state));
+          ASSERT_EQ(centre.total_energy(state), plain.total_energy(state));
         }
-        const double delta = centre->delta_energy(attempt, state);
+        const CopyCost cost = centre.copy_cost(attempt, state);
         ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
         ASSERT_EQ(state.version(), before_version);
-        const double expected = plain->delta_energy(attempt, state) +
-                                sample_j(kind_of[source_cell], kind_of[target_cell]);
-        ASSERT_NEAR(delta, expected, 1e-12 * (1.0 + std::abs(expected)))
+        const double plain_delta = plain.delta_energy(attempt, state);
+        const double j = sample_j(kind_of[source_cell], kind_of[target_cell]);
+        ASSERT_EQ(cost.delta_energy, plain_delta);
+        ASSERT_EQ(cost.bias, j);
+        ASSERT_EQ(cost.total, plain_delta + j)
             << "attempt " << i << " target (" << lattice.x_of(target) << "," << lattice.y_of(target)
             << ")";
         ++checked;
@@ -327,16 +325,16 @@ TEST(EnergyTerms, AdhesionWithCentreByHand) {
   const auto plain = build("adhesion", disc, state);
   const auto centre = build("adhesion", disc + "\ninclude_centre = true", state);
   // One site with 316 medium neighbours, J(kind1, medium) = 1.
-  EXPECT_DOUBLE_EQ(plain->total_energy(state), 316.0);
-  EXPECT_DOUBLE_EQ(centre->total_energy(state), 316.0);
+  EXPECT_DOUBLE_EQ(plain.total_energy(state), 316.0);
+  EXPECT_DOUBLE_EQ(centre.total_energy(state), 316.0);
   // Retraction of the site (medium from (16,15)): H → 0.
   const CopyAttempt retract{lattice.index(16, 15), lattice.index(15, 15), kMediumCell, c, 1, 0};
-  EXPECT_DOUBLE_EQ(plain->delta_energy(retract, state), -316.0);
-  EXPECT_DOUBLE_EQ(centre->delta_energy(retract, state), -316.0 + 1.0);
+  EXPECT_DOUBLE_EQ(plain.delta_energy(retract, state), -316.0);
+  EXPECT_DOUBLE_EQ(centre.copy_cost(retract, state).total, -316.0 + 1.0);
   // Extension into (16,15): two sites with 315 medium neighbours each, H = 630.
   const CopyAttempt extend{lattice.index(15, 15), lattice.index(16, 15), c, kMediumCell, -1, 0};
-  EXPECT_DOUBLE_EQ(plain->delta_energy(extend, state), 630.0 - 316.0);
-  EXPECT_DOUBLE_EQ(centre->delta_energy(extend, state), 630.0 - 316.0 + 1.0);
+  EXPECT_DOUBLE_EQ(plain.delta_energy(extend, state), 630.0 - 316.0);
+  EXPECT_DOUBLE_EQ(centre.copy_cost(extend, state).total, 630.0 - 316.0 + 1.0);
 
   // Cell–cell with the disc r = 1 (von Neumann): kind-1 a at (5,5), kind-2 b at (6,5).
   // H = 3·J(1,m) + J(1,2) + 3·J(2,m) = 3 + 4 + 6 = 13; b copied into (5,5): H = 6·J(2,m) = 12.
@@ -348,10 +346,10 @@ TEST(EnergyTerms, AdhesionWithCentreByHand) {
   const std::string small = std::string(kSampleJBody) + "\nneighbourhood = \"disc\"\nradius = 1";
   const auto small_plain = build("adhesion", small, pair);
   const auto small_centre = build("adhesion", small + "\ninclude_centre = true", pair);
-  EXPECT_DOUBLE_EQ(small_centre->total_energy(pair), 13.0);
+  EXPECT_DOUBLE_EQ(small_centre.total_energy(pair), 13.0);
   const CopyAttempt invade{pair.lattice().index(6, 5), pair.lattice().index(5, 5), b, a, 1, 0};
-  EXPECT_DOUBLE_EQ(small_plain->delta_energy(invade, pair), -1.0);
-  EXPECT_DOUBLE_EQ(small_centre->delta_energy(invade, pair), -1.0 + 4.0);  // + J(kind2, kind1)
+  EXPECT_DOUBLE_EQ(small_plain.delta_energy(invade, pair), -1.0);
+  EXPECT_DOUBLE_EQ(small_centre.copy_cost(invade, pair).total, -1.0 + 4.0);  // + J(kind2, kind1)
 }
 
 // include_centre is the disc's option: with an order stencil it is an error, not a no-op.
@@ -378,7 +376,7 @@ TEST(EnergyTerms, AreaTermsByHand) {
   const CopyAttempt grow{
       state.lattice().index(0, 3), state.lattice().index(0, 4), c, kMediumCell, 0, -1};
   auto delta = [&](const std::string& type, const std::string& body) {
-    return build(type, body, state)->delta_energy(grow, state);
+    return build(type, body, state).delta_energy(grow, state);
   };
   EXPECT_DOUBLE_EQ(delta("area_absolute", "lambda = 2"), 2.0 * (11 * 11 - 10 * 10));
   EXPECT_DOUBLE_EQ(delta("area_relative", "lambda = 900"), 900.0 * (121.0 - 100.0) / 900.0);

@@ -16,10 +16,10 @@ ParamSpec lambda_spec(const std::string& doc) {
 template <class Law>
 EnergyTermFactory area_factory(std::string doc, std::string lambda_doc) {
   return {{std::string(Law::kName), std::move(doc), {lambda_spec(lambda_doc)}},
-          [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
+          [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
             Law law;
             law.lambda = per_kind_values(v, "lambda", ctx.cells);
-            return std::make_unique<CellAreaTerm<Law>>(std::move(law));
+            return {std::make_unique<CellAreaTerm<Law>>(std::move(law)), nullptr};
           }};
 }
 
@@ -49,19 +49,25 @@ std::vector<EnergyTermFactory> build_registry() {
   registry.push_back(
       {{"adhesion", "contact energy Σ J(τ,τ′)(1−δ(σ,σ′)) over neighbour pairs (eq. 1.1, 2.1, 4.2)",
         std::move(adhesion_params)},
-       [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
-         AdhesionParams params{kind_pair_matrix(v, "J", ctx.cells), neighbourhood_from(v),
-                               v.boolean("include_centre")};
+       [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
+         AdhesionParams params{kind_pair_matrix(v, "J", ctx.cells), neighbourhood_from(v)};
+         const bool include_centre = v.boolean("include_centre");
          if (params.neighbourhood.reach() > ctx.lattice.halo()) {
            throw v.error("order", "neighbourhood reaches beyond the lattice halo");
          }
-         if (params.include_centre && v.text("neighbourhood") != "disc") {
+         if (include_centre && v.text("neighbourhood") != "disc") {
            throw v.error("include_centre",
                          "include_centre = true needs neighbourhood = \"disc\" (the ch. 4 "
                          "original's disc with its centre)");
          }
-         return std::make_unique<AdhesionTerm>(std::move(params), ctx.lattice,
-                                               ctx.cells.kind_count());
+         HamiltonianParts parts;
+         if (include_centre) {
+           parts.bias =
+               std::make_unique<AdhesionCentreBias>(params.contact_energy, ctx.cells.kind_count());
+         }
+         parts.term =
+             std::make_unique<AdhesionTerm>(std::move(params), ctx.lattice, ctx.cells.kind_count());
+         return parts;
        }});
 
   registry.push_back(area_factory<AbsoluteAreaLaw>(
@@ -82,11 +88,11 @@ std::vector<EnergyTermFactory> build_registry() {
           "1000",
           "A_h, the area at which the adhesion energy is half its maximum (ch. 4: 1000)",
           {}}}},
-       [](const ParamValues& v, const TermContext& ctx) -> std::unique_ptr<EnergyTerm> {
+       [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
          CellMatrixAdhesionLaw law;
          law.lambda = per_kind_values(v, "lambda", ctx.cells);
          law.half_area = per_kind_values(v, "half_area", ctx.cells);
-         return std::make_unique<CellAreaTerm<CellMatrixAdhesionLaw>>(std::move(law));
+         return {std::make_unique<CellAreaTerm<CellMatrixAdhesionLaw>>(std::move(law)), nullptr};
        }});
   registry.push_back(durotaxis_term_factory());
   registry.push_back(chemoinhibition_term_factory());

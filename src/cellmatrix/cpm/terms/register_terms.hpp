@@ -1,5 +1,7 @@
-// The explicit registry of energy terms: one entry per `type` of an [energy.NAME] table.
-// Adding a term = its files + one entry in register_terms.cpp.
+// The explicit registry of what [energy.NAME] tables build: one entry per `type`, making an
+// energy term of H, a copy bias (directional, no H: durotaxis, chemotaxis, chemoinhibition),
+// or both (adhesion with include_centre). Adding a term or a bias = its files + one entry in
+// register_terms.cpp.
 #pragma once
 
 #include <functional>
@@ -9,6 +11,7 @@
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
 #include "cellmatrix/cpm/energy_term.hpp"
+#include "cellmatrix/cpm/hamiltonian.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
@@ -23,7 +26,7 @@ struct TermContext {
 
 struct EnergyTermFactory {
   ObjectSpec spec;
-  std::function<std::unique_ptr<EnergyTerm>(const ParamValues&, const TermContext&)> make;
+  std::function<HamiltonianParts(const ParamValues&, const TermContext&)> make;
 };
 
 const std::vector<EnergyTermFactory>& energy_term_registry();
