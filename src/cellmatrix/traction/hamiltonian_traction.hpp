@@ -42,8 +42,10 @@
 // walls the forces balance exactly (Σ f = 0 up to rounding) for the area terms: along every
 // lattice line the membrane terms telescope. Adhesion balances on smooth shapes but leaves a
 // small net force (≈ 1e-4 of Σ|f| on ragged test patterns); at a wall the membrane has no
-// partner site and border nodes drop their share; terms that read an external field
-// (durotaxis, chemotaxis) can leave a genuine net force. Nothing is rebalanced.
+// partner site and border nodes drop their share; terms that read an external field can leave
+// a genuine net force. Nothing is rebalanced. The force is −∇H: ΔĤ is the energy terms' ΔH
+// (Hamiltonian::delta_energy), so copy biases (durotaxis, chemotaxis, the ch. 4 adhesion
+// centre) exert none.
 #pragma once
 
 #include <functional>
