@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -835,6 +836,93 @@ TEST(CliDescribe, OneType) {
   EXPECT_NE(r.out.find("[[init]] type = \"scatter\""), std::string::npos);
   EXPECT_EQ(r.out.find("adhesion"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("density"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// [[outputs]] tables (the output registry)
+
+// Runs `text` from DIR/NAME.toml into DIR/NAME and returns the run folder.
+fs::path run_text(const fs::path& dir, const std::string& name, const std::string& text) {
+  write_file(dir / (name + ".toml"), text);
+  const fs::path out = dir / name;
+  const Result r =
+      run_cli({"run", (dir / (name + ".toml")).string(), "--quiet", "--out", out.string()}, dir);
+  EXPECT_EQ(r.status, 0) << describe({"run"}, r);
+  return out;
+}
+
+std::vector<std::string> files_under(const fs::path& folder) {
+  std::vector<std::string> names;
+  if (!fs::exists(folder)) return names;
+  for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// An [[outputs]] table writes exactly what the [output] shorthand writes for the same settings.
+TEST(CliOutputs, TablesWriteWhatTheShorthandWrites) {
+  const fs::path dir = test_dir();
+  const fs::path shorthand = run_text(
+      dir, "shorthand", base_with(22, "frame_every = 2\nvti_every = 3\npixels_per_site = 2"));
+  const fs::path tables = run_text(dir, "tables",
+                                   base_text() +
+                                       "[[outputs]]\ntype = \"frames\"\nevery = 2\n"
+                                       "pixels_per_site = 2\n"
+                                       "[[outputs]]\ntype = \"lattice_vti\"\nevery = 3\n");
+  for (const char* folder : {"frames", "lattice"}) {
+    const std::vector<std::string> names = files_under(shorthand / folder);
+    EXPECT_EQ(names, files_under(tables / folder)) << folder;
+    for (const std::string& name : names) {
+      EXPECT_EQ(read_file(shorthand / folder / name), read_file(tables / folder / name))
+          << folder << "/" << name;
+    }
+  }
+  EXPECT_EQ(files_under(tables / "frames"),
+            (std::vector<std::string>{"mcs_000000.png", "mcs_000002.png", "mcs_000004.png",
+                                      "mcs_000005.png"}));
+  EXPECT_EQ(read_file(shorthand / "cells.csv"), read_file(tables / "cells.csv"));
+  // The resolved scenario keeps the tables.
+  EXPECT_NE(read_file(tables / "scenario.toml").find("[[outputs]]"), std::string::npos);
+}
+
+// A table replaces the shorthand's output of its type: cells every 2 MCS, not every 10.
+TEST(CliOutputs, ATableReplacesTheShorthandOfItsType) {
+  const fs::path dir = test_dir();
+  const fs::path run =
+      run_text(dir, "cells", base_text() + "[[outputs]]\ntype = \"cells\"\nevery = 2\n");
+  std::set<std::string> sampled;
+  for (const std::string& line : lines_of(read_file(run / "cells.csv"))) {
+    if (!line.empty() && line != kCellsHeader) sampled.insert(fields_of(line)[0]);
+  }
+  EXPECT_EQ(sampled, (std::set<std::string>{"0", "2", "4", "5"}));
+}
+
+TEST(CliOutputs, DescribeListsEveryOutputType) {
+  const fs::path dir = test_dir();
+  const Result r = run_cli({"describe", "outputs"}, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* type :
+       {"cells", "adhesions", "metrics", "frames", "lattice_vti", "substrate_vti", "field_vti"}) {
+    EXPECT_NE(r.out.find(std::string("[[outputs]] type = \"") + type + "\""), std::string::npos)
+        << type;
+  }
+}
+
+TEST(CliOutputs, BadTablesAreInputErrors) {
+  const std::string base = base_text();  // 22 lines; the table starts on line 23
+  expect_file_error(base + "[[outputs]]\ntype = \"frame\"\nevery = 2\n", 24, "'outputs.0'",
+                    {"unknown type 'frame'", "did you mean 'frames'?"});
+  expect_file_error(base + "[[outputs]]\ntype = \"frames\"\nevry = 2\n", 25, "outputs.0.evry",
+                    {"did you mean 'outputs.0.every'?"});
+  expect_file_error(base + "[[outputs]]\ntype = \"frames\"\n", 23, "outputs.0.every",
+                    {"missing required key"});
+  expect_file_error(base + "[[outputs]]\ntype = \"substrate_vti\"\nevery = 2\n", 24,
+                    "outputs.0.type", {"needs [substrate]"});
+  expect_file_error(base + "[[outputs]]\ntype = \"frames\"\nevery = 2\nframe_field = \"nothing\"\n",
+                    26, "outputs.0.frame_field", {"unknown chemical field 'nothing'"});
+  expect_file_error(
+      base + "[[outputs]]\ntype = \"cells\"\nevery = 2\n[[outputs]]\ntype = \"cells\"\nevery = 3\n",
+      27, "outputs.1.type", {"a second output of type 'cells'"});
 }
 
 }  // namespace

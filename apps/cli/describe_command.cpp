@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cellmatrix/analysis/output_registry.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
@@ -85,13 +86,14 @@ const std::vector<SectionEntry>& sections_with_own_spec() {
 std::vector<std::string> known_types() {
   std::vector<std::string> names = section_names();
   for (const SectionEntry& s : sections_with_own_spec()) names.push_back(s.name);
-  for (const char* group : {"measures", "traction", "yield", "energy", "init"}) {
+  for (const char* group : {"measures", "traction", "yield", "energy", "init", "outputs"}) {
     names.emplace_back(group);
   }
   for (const TractionFactory& f : traction_registry()) names.push_back(f.spec.type);
   for (const YieldFactory& f : yield_registry()) names.push_back(f.spec.type);
   for (const EnergyTermFactory& f : energy_term_registry()) names.push_back(f.spec.type);
   for (const InitialiserFactory& f : initialiser_registry()) names.push_back(f.spec.type);
+  for (const OutputFactory& f : output_registry()) names.push_back(f.spec.type);
   return names;
 }
 
@@ -133,6 +135,12 @@ int describe_command(const std::string& type) {
   for (const InitialiserFactory& f : initialiser_registry()) {
     if (type.empty() || type == f.spec.type || type == "init") {
       print_object("[[init]] type = \"" + f.spec.type + "\"", f.spec);
+      found = true;
+    }
+  }
+  for (const OutputFactory& f : output_registry()) {
+    if (type.empty() || type == f.spec.type || type == "outputs") {
+      print_object("[[outputs]] type = \"" + f.spec.type + "\"", f.spec);
       found = true;
     }
   }

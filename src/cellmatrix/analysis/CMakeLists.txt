@@ -1,6 +1,6 @@
 # Observers (cells.csv, frames, VTI, metrics.csv). metrics.csv evaluates the measures of
 # cellmatrix_morphometry, which links only the layers below (cpm, adhesions): no cycle.
-add_library(cellmatrix_analysis STATIC observers.cpp metrics_observer.cpp)
+add_library(cellmatrix_analysis STATIC observers.cpp metrics_observer.cpp output_registry.cpp)
 target_link_libraries(cellmatrix_analysis PUBLIC cellmatrix_cpm cellmatrix_io cellmatrix_adhesions
                                                  cellmatrix_morphometry)
 cellmatrix_add_test(observers_test LABEL fast SOURCES observers_test.cpp LIBS cellmatrix_analysis)

@@ -14,6 +14,7 @@
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/adhesions_section.hpp"
 #include "cellmatrix/scenario/fields_section.hpp"
+#include "cellmatrix/scenario/outputs_section.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
@@ -74,60 +75,7 @@ const std::map<std::string, ObjectSpec>& sections() {
                 "connectivity constraint: cells stay 8- or 4-connected, or unconstrained"),
          integer("frozen_border", "sites", 0, std::nullopt, "0",
                  "sites next to a wall that never change (original code: 1)")}}},
-      {"output",
-       {"output",
-        "what the run folder receives",
-        {integer("cells_every", "MCS", 0, std::nullopt, "10",
-                 "cells.csv sampling interval (0 = never; MCS 0 and the last MCS always)"),
-         integer("frame_every", "MCS", 0, std::nullopt, "100", "PNG frame interval (0 = none)"),
-         integer("vti_every", "MCS", 0, std::nullopt, "0", "VTK lattice interval (0 = none)"),
-         integer("pixels_per_site", "pixels", 1, 32, "3", "frame magnification"),
-         real("scale_bar_um", "µm", 0, std::nullopt, "0",
-              "scale bar length in frames (0 = a round length about 1/5 of the width)"),
-         {"strain_lines",
-          ParamType::kBoolean,
-          "",
-          std::nullopt,
-          std::nullopt,
-          "true",
-          "draw principal-strain line pieces in frames (with a substrate)",
-          {}},
-         integer("strain_line_every", "sites", 1, 100, "3",
-                 "spacing of the strain line pieces and traction arrows"),
-         choice("frame_background",
-                {"none", "principal_strain", "hydrostatic_stress", "youngs_modulus"}, "none",
-                "colour map of a substrate field under the cells in frames"),
-         {"traction_arrows",
-          ParamType::kBoolean,
-          "",
-          std::nullopt,
-          std::nullopt,
-          "false",
-          "draw the nodal traction forces as arrows in frames",
-          {}},
-         integer("substrate_vti_every", "MCS", 0, std::nullopt, "0",
-                 "VTK substrate fields interval: strain, stress, E, displacement (0 = none)"),
-         make_param("frame_field", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
-                    "chemical field ([fields.NAME]) drawn under the cells in frames, cells "
-                    "semi-transparent on top (\"\" = none; not with frame_background)"),
-         choice("field_colour_map", {"grey", "colour"}, "grey",
-                "frame_field map: grey (white = 0 → black = max, as fig. 6.2) or colour "
-                "(viridis-like, purple → yellow)"),
-         real("field_scale_max", "concentration", 0, std::nullopt, "0",
-              "concentration at the top of the frame_field map (0 = each frame's maximum; a "
-              "fixed value makes the frames of a movie comparable)"),
-         integer("field_vti_every", "MCS", 0, std::nullopt, "0",
-                 "VTK chemical fields interval: every [fields.NAME] and cell_id per site "
-                 "(0 = none)"),
-         real("order_radius", "µm", 0, std::nullopt, "0",
-              "radius r of the order_parameter S(r) in metrics.csv and analyze (§3.5: 100 µm "
-              "local, 0 = the global S over the whole lattice)"),
-         integer("metrics_every", "MCS", 0, std::nullopt, "0",
-                 "metrics.csv sampling interval: the measures of `metrics` (0 = none)"),
-         make_param("metrics", ParamType::kStringArray, "", std::nullopt, std::nullopt, "[]",
-                    "measures in metrics.csv (cellmatrix_morphometry scalar measures, e.g. "
-                    "\"compactness\", and \"H_cum\"); [] = all (mean_adhesion_size only with "
-                    "[adhesions])")}}},
+      {"output", output_shorthand_spec()},
   };
   return specs;
 }
@@ -201,8 +149,8 @@ const ObjectSpec& kind_spec() {
 }
 
 const std::vector<std::string> kTopLevel = {
-    "simulation", "lattice",  "cpm",   "kinds",     "energy", "init",      "output",
-    "substrate",  "traction", "yield", "adhesions", "fields", "provenance"};
+    "simulation", "lattice",   "cpm",      "kinds", "energy",    "init",   "output",
+    "outputs",    "substrate", "traction", "yield", "adhesions", "fields", "provenance"};
 
 // Values given with --set come from a one-line snippet: they have no meaningful line.
 int line_of(const toml::node& node) {
@@ -298,6 +246,7 @@ Scenario validate_root(const toml::table& root, const std::string& file,
              std::nullopt,
              std::nullopt,
              std::nullopt,
+             {},
              {}};
   if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
     for (std::size_t i = 0; i < kinds->size(); ++i) {
@@ -397,6 +346,24 @@ Scenario validate_root(const toml::table& root, const std::string& file,
     s.yield = NamedObject{
         "yield", type, validate_object(*node->as_table(), find_yield(type)->spec, file, "yield")};
   }
+  std::vector<std::string> output_types;
+  for (const auto& f : output_registry()) output_types.push_back(f.spec.type);
+  if (const toml::array* outputs = array_of_tables(root, "outputs", file)) {
+    for (std::size_t i = 0; i < outputs->size(); ++i) {
+      const std::string path = "outputs." + std::to_string(i);
+      const toml::table& table = *(*outputs)[i].as_table();
+      const std::string type = type_of(table, path, "", file, output_types);
+      ParamValues values = validate_object(table, find_output(type)->spec, file, path);
+      for (const NamedObject& earlier : s.outputs) {
+        if (earlier.type == type) {
+          throw values.error("type", "'" + path + ".type': a second output of type '" + type +
+                                         "' (outputs." + earlier.name +
+                                         " has it; they would write the same files)");
+        }
+      }
+      s.outputs.push_back({std::to_string(i), type, std::move(values)});
+    }
+  }
   std::vector<std::string> init_types;
   for (const auto& f : initialiser_registry()) init_types.push_back(f.spec.type);
   if (const toml::array* inits = array_of_tables(root, "init", file)) {
@@ -483,6 +450,13 @@ toml::table Scenario::resolved() const {
     root.insert((*object)->name, std::move(t));
   }
   root.insert("output", output.table());
+  toml::array output_tables;
+  for (const NamedObject& o : outputs) {
+    toml::table t = o.values.table();
+    t.insert_or_assign("type", o.type);
+    output_tables.push_back(std::move(t));
+  }
+  if (!output_tables.empty()) root.insert("outputs", std::move(output_tables));
   return root;
 }
 
@@ -630,6 +604,7 @@ Simulation build_simulation(const Scenario& s) {
   if (FocalAdhesionModel* model = simulation.adhesions()) {
     simulation.add_phase(std::make_unique<AdhesionReseedPhase>(*model));
   }
+  check_outputs(simulation, s);
   return simulation;
 }
 

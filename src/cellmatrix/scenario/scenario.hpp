@@ -51,6 +51,7 @@ struct Scenario {
   std::optional<NamedObject> yield;      // [yield], the yield energy Y of eq. 4.1, if any
   std::optional<ParamValues> adhesions;  // [adhesions], focal adhesions (ch. 4), if any
   std::vector<NamedObject> fields;       // [fields.NAME], chemical fields (ch. 6)
+  std::vector<NamedObject> outputs;      // [[outputs]] beyond the [output] shorthand
 
   std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation.integer("seed")); }
   std::int64_t mcs() const { return simulation.integer("mcs"); }

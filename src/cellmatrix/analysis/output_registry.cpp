@@ -1,0 +1,248 @@
+#include "cellmatrix/analysis/output_registry.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "cellmatrix/analysis/metrics_observer.hpp"
+#include "cellmatrix/analysis/observers.hpp"
+
+namespace cellmatrix {
+namespace {
+
+ParamSpec every_spec(std::string doc) {
+  return make_param("every", ParamType::kInteger, "MCS", 1.0, std::nullopt, "", std::move(doc));
+}
+
+ParamSpec flag(std::string key, std::string def, std::string doc) {
+  return make_param(std::move(key), ParamType::kBoolean, "", std::nullopt, std::nullopt,
+                    std::move(def), std::move(doc));
+}
+
+void no_check(const ParamValues&, const OutputSources&) {}
+
+// The part an output reads must exist: an error at the table's `type` key otherwise.
+void require(bool present, const ParamValues& v, const std::string& type,
+             const std::string& what) {
+  if (!present) {
+    throw v.error("type", "'" + v.path() + ".type': output '" + type + "' needs " + what +
+                              " in the scenario");
+  }
+}
+
+OutputFactory cells_output() {
+  return {{"cells",
+           "cells.csv: per cell and sampled MCS the id, kind, area, perimeter, centroid, "
+           "length, eccentricity, orientation, time",
+           {every_spec("sampling interval (MCS 0 and the last MCS always)")}},
+          no_check,
+          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+            return std::make_unique<CellTableObserver>(out / "cells.csv", s.seconds_per_mcs);
+          }};
+}
+
+OutputFactory adhesions_output() {
+  return {{"adhesions", "adhesions.csv: focal-adhesion counts and sizes per cell (ch. 4)",
+           {every_spec("sampling interval")}},
+          [](const ParamValues& v, const OutputSources& s) {
+            require(s.adhesions != nullptr, v, "adhesions", "[adhesions]");
+          },
+          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+            return std::make_unique<AdhesionTableObserver>(out / "adhesions.csv", *s.adhesions);
+          }};
+}
+
+OutputFactory metrics_output() {
+  return {
+      {"metrics",
+       "metrics.csv: the tissue measures of `metrics` per sampled MCS",
+       {every_spec("sampling interval"),
+        make_param("metrics", ParamType::kStringArray, "", std::nullopt, std::nullopt, "[]",
+                   "measures in metrics.csv (cellmatrix_morphometry scalar measures, e.g. "
+                   "\"compactness\", and \"H_cum\"); [] = all (mean_adhesion_size only with "
+                   "[adhesions])"),
+        make_param("order_radius", ParamType::kReal, "µm", 0.0, std::nullopt, "0",
+                   "radius r of the order_parameter S(r) in metrics.csv and analyze (§3.5: "
+                   "100 µm local, 0 = the global S over the whole lattice)")}},
+      [](const ParamValues& v, const OutputSources&) {
+        const std::vector<std::string> known = metric_names();
+        for (const std::string& name : v.texts("metrics")) {
+          if (std::find(known.begin(), known.end(), name) == known.end()) {
+            throw v.error("metrics", "unknown measure '" + name + "' in '" + v.path() +
+                                         ".metrics' (`cellmatrix describe measures` lists them)");
+          }
+        }
+      },
+      [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
+        MetricsSettings settings;
+        settings.measures = v.texts("metrics");
+        if (settings.measures.empty()) settings.measures = default_metrics(s.adhesions != nullptr);
+        settings.seconds_per_mcs = s.seconds_per_mcs;
+        settings.closing_angle_deg = s.closing_angle_deg;
+        settings.order_radius = v.real("order_radius") / s.spacing_um;
+        return std::make_unique<MetricsObserver>(out / "metrics.csv", settings, s.fields,
+                                                 s.sweep_totals);
+      }};
+}
+
+std::vector<ParamSpec> frame_specs() {
+  return {
+      every_spec("PNG frame interval"),
+      make_param("pixels_per_site", ParamType::kInteger, "pixels", 1.0, 32.0, "3",
+                 "frame magnification"),
+      make_param("scale_bar_um", ParamType::kReal, "µm", 0.0, std::nullopt, "0",
+                 "scale bar length in frames (0 = a round length about 1/5 of the width)"),
+      flag("strain_lines", "true", "draw principal-strain line pieces in frames (with a substrate)"),
+      make_param("strain_line_every", ParamType::kInteger, "sites", 1.0, 100.0, "3",
+                 "spacing of the strain line pieces and traction arrows"),
+      make_param("frame_background", ParamType::kChoice, "", std::nullopt, std::nullopt,
+                 "\"none\"", "colour map of a substrate field under the cells in frames",
+                 {"none", "principal_strain", "hydrostatic_stress", "youngs_modulus"}),
+      flag("traction_arrows", "false", "draw the nodal traction forces as arrows in frames"),
+      make_param("frame_field", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
+                 "chemical field ([fields.NAME]) drawn under the cells in frames, cells "
+                 "semi-transparent on top (\"\" = none; not with frame_background)"),
+      make_param("field_colour_map", ParamType::kChoice, "", std::nullopt, std::nullopt,
+                 "\"grey\"",
+                 "frame_field map: grey (white = 0 → black = max, as fig. 6.2) or colour "
+                 "(viridis-like, purple → yellow)",
+                 {"grey", "colour"}),
+      make_param("field_scale_max", ParamType::kReal, "concentration", 0.0, std::nullopt, "0",
+                 "concentration at the top of the frame_field map (0 = each frame's maximum; a "
+                 "fixed value makes the frames of a movie comparable)")};
+}
+
+void check_frames(const ParamValues& v, const OutputSources& s) {
+  const std::string field = v.text("frame_field");
+  if (field.empty()) return;
+  const auto& names = s.chemical_fields;
+  if (std::find(names.begin(), names.end(), field) == names.end()) {
+    std::string message = "unknown chemical field '" + field + "' in '" + v.path() +
+                          ".frame_field'";
+    if (names.empty()) message += " (the scenario has no [fields.NAME] table)";
+    throw v.error("frame_field", message);
+  }
+  if (v.text("frame_background") != "none") {
+    throw v.error("frame_field", "'" + v.path() + ".frame_field' and '" + v.path() +
+                                     ".frame_background' are both set: a frame has one map "
+                                     "under the cells");
+  }
+}
+
+// The substrate's layers of a frame (strain lines, background map, adhesions, arrows).
+StrainOverlay substrate_overlay(const ParamValues& v, const OutputSources& s) {
+  StrainOverlay overlay;
+  if (s.substrate == nullptr) return overlay;
+  FieldRegistry& fields = *s.fields;
+  overlay.every = static_cast<int>(v.integer("strain_line_every"));
+  if (v.boolean("strain_lines")) overlay.strain = &fields.get<Principal>("strain");
+  const std::string background = v.text("frame_background");
+  if (background == "principal_strain") {
+    overlay.background = FrameBackground::kPrincipalStrain;
+    overlay.background_strain = &fields.get<Principal>("strain");
+  } else if (background == "hydrostatic_stress") {
+    overlay.background = FrameBackground::kHydrostaticStress;
+    overlay.background_scalar = &fields.get<double>("hydrostatic_stress");
+    s.substrate->set_stress_needed(true);
+  } else if (background == "youngs_modulus") {
+    overlay.background = FrameBackground::kYoungsModulus;
+    overlay.background_scalar = &fields.get<double>("youngs_modulus");
+  }
+  if (s.adhesions != nullptr) {
+    overlay.adhesion_size = &fields.get<double>("adhesion_size");
+    overlay.adhesion_max = s.adhesions->params().max_size;
+  }
+  if (v.boolean("traction_arrows")) overlay.nodal_force = s.nodal_force;
+  return overlay;
+}
+
+OutputFactory frames_output() {
+  return {{"frames", "frames/mcs_NNNNNN.png: the cells, with the substrate's or a field's layers",
+           frame_specs()},
+          check_frames,
+          [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
+            FrameStyle style;
+            style.pixels_per_site = static_cast<int>(v.integer("pixels_per_site"));
+            style.scale_bar_um = v.real("scale_bar_um");
+            FieldMap field_map;
+            if (const std::string name = v.text("frame_field"); !name.empty()) {
+              field_map.field = &s.fields->get<double>(name);
+              field_map.colour_map = v.text("field_colour_map") == "colour"
+                                         ? FieldColourMap::kColour
+                                         : FieldColourMap::kGrey;
+              field_map.scale_max = v.real("field_scale_max");
+            }
+            return std::make_unique<FrameObserver>(out / "frames", style, s.spacing_um,
+                                                   substrate_overlay(v, s), field_map);
+          }};
+}
+
+OutputFactory lattice_vti_output() {
+  return {{"lattice_vti", "lattice/mcs_NNNNNN.vti: cell id and kind per site (and FA sizes)",
+           {every_spec("VTK lattice interval")}},
+          no_check,
+          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+            const SiteField<double>* adhesion_size =
+                s.adhesions != nullptr ? &s.fields->get<double>("adhesion_size") : nullptr;
+            return std::make_unique<LatticeVtiObserver>(out / "lattice", s.spacing_um,
+                                                        adhesion_size);
+          }};
+}
+
+OutputFactory substrate_vti_output() {
+  return {{"substrate_vti",
+           "substrate/mcs_NNNNNN.vti: strain, stress, principal strain, E, displacement",
+           {every_spec("VTK substrate fields interval")}},
+          [](const ParamValues& v, const OutputSources& s) {
+            require(s.substrate != nullptr, v, "substrate_vti", "[substrate]");
+          },
+          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+            s.substrate->set_stress_needed(true);
+            return std::make_unique<SubstrateVtiObserver>(out / "substrate", s.spacing_um,
+                                                          *s.fields, s.substrate->displacement());
+          }};
+}
+
+OutputFactory field_vti_output() {
+  return {{"field_vti", "fields/mcs_NNNNNN.vti: every [fields.NAME] and cell_id per site",
+           {every_spec("VTK chemical fields interval")}},
+          [](const ParamValues& v, const OutputSources& s) {
+            require(!s.chemical_fields.empty(), v, "field_vti", "a [fields.NAME] table");
+          },
+          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+            std::vector<NamedField> fields;
+            for (const std::string& name : s.chemical_fields) {
+              fields.push_back({name, &s.fields->get<double>(name)});
+            }
+            return std::make_unique<FieldVtiObserver>(out / "fields", s.spacing_um,
+                                                      std::move(fields));
+          }};
+}
+
+}  // namespace
+
+const std::vector<OutputFactory>& output_registry() {
+  static const std::vector<OutputFactory> registry = {
+      cells_output(),       adhesions_output(),     metrics_output(),   frames_output(),
+      lattice_vti_output(), substrate_vti_output(), field_vti_output(),
+  };
+  return registry;
+}
+
+const OutputFactory* find_output(std::string_view type) {
+  for (const OutputFactory& f : output_registry()) {
+    if (f.spec.type == type) return &f;
+  }
+  return nullptr;
+}
+
+std::vector<ParamSpec> output_options(std::string_view type) {
+  std::vector<ParamSpec> options;
+  if (const OutputFactory* f = find_output(type)) {
+    for (const ParamSpec& p : f->spec.params) {
+      if (p.key != "every" && p.key != "type") options.push_back(p);
+    }
+  }
+  return options;
+}
+
+}  // namespace cellmatrix

@@ -1,0 +1,36 @@
+// What the run folder receives: the [output] shorthand (cells_every, frame_every, vti_every,
+// substrate_vti_every, field_vti_every, metrics_every and the frame and metrics options) and
+// the [[outputs]] tables, both built through the output registry (analysis/output_registry.hpp).
+// The shorthand's observers come first, in the order the run folder always had (cells,
+// adhesions, metrics, frames, field VTI, substrate VTI, lattice VTI), then [[outputs]] in file
+// order. An [[outputs]] table replaces the shorthand's output of its type (they would write
+// the same files), and a type appears in [[outputs]] at most once.
+#pragma once
+
+#include <filesystem>
+
+#include "cellmatrix/analysis/metrics_observer.hpp"
+#include "cellmatrix/analysis/output_registry.hpp"
+#include "cellmatrix/coupling/simulation.hpp"
+#include "cellmatrix/scenario/scenario.hpp"
+
+namespace cellmatrix {
+
+const ObjectSpec& output_shorthand_spec();
+
+// What the observers of `simulation` (built from `s`) may read.
+OutputSources output_sources(Simulation& simulation, const Scenario& s);
+
+// The problems of [[outputs]] that only the built simulation reveals (build_simulation calls
+// it, before any run folder exists).
+void check_outputs(Simulation& simulation, const Scenario& s);
+
+// Adds every observer of the scenario, writing under the run folder `out`.
+void add_outputs(Simulation& simulation, const Scenario& s, const std::filesystem::path& out);
+
+// The columns and context of metrics.csv for the [output] shorthand: output.metrics (or, when
+// empty, default_metrics()), seconds_per_mcs and the stretch angle. `cellmatrix analyze` uses
+// the same, so that analysis.csv matches metrics.csv.
+MetricsSettings metrics_settings(const Scenario& s);
+
+}  // namespace cellmatrix
