@@ -73,8 +73,10 @@ void coupled(const char* name, int size, const char* solver, double tolerance, i
   ScenarioOptions options;
   options.overrides = {"lattice.width=" + std::to_string(size),
                        "lattice.height=" + std::to_string(size),
-                       std::string("substrate.solver=") + solver,
-                       "substrate.tolerance=" + tolerance_text(tolerance)};
+                       std::string("substrate.solver=") + solver};
+  if (std::string(solver) != "direct") {
+    options.overrides.push_back("substrate.tolerance=" + tolerance_text(tolerance));
+  }
   const auto setup_start = std::chrono::steady_clock::now();
   Simulation simulation =
       build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));

@@ -21,8 +21,7 @@ ParamSpec flag(std::string key, std::string def, std::string doc) {
 void no_check(const ParamValues&, const OutputSources&) {}
 
 // The part an output reads must exist: an error at the table's `type` key otherwise.
-void require(bool present, const ParamValues& v, const std::string& type,
-             const std::string& what) {
+void require(bool present, const ParamValues& v, const std::string& type, const std::string& what) {
   if (!present) {
     throw v.error("type", "'" + v.path() + ".type': output '" + type + "' needs " + what +
                               " in the scenario");
@@ -41,7 +40,8 @@ OutputFactory cells_output() {
 }
 
 OutputFactory adhesions_output() {
-  return {{"adhesions", "adhesions.csv: focal-adhesion counts and sizes per cell (ch. 4)",
+  return {{"adhesions",
+           "adhesions.csv: focal-adhesion counts and sizes per cell (ch. 4)",
            {every_spec("sampling interval")}},
           [](const ParamValues& v, const OutputSources& s) {
             require(s.adhesions != nullptr, v, "adhesions", "[adhesions]");
@@ -52,36 +52,37 @@ OutputFactory adhesions_output() {
 }
 
 OutputFactory metrics_output() {
-  return {
-      {"metrics",
-       "metrics.csv: the tissue measures of `metrics` per sampled MCS",
-       {every_spec("sampling interval"),
-        make_param("metrics", ParamType::kStringArray, "", std::nullopt, std::nullopt, "[]",
-                   "measures in metrics.csv (cellmatrix_morphometry scalar measures, e.g. "
-                   "\"compactness\", and \"H_cum\"); [] = all (mean_adhesion_size only with "
-                   "[adhesions])"),
-        make_param("order_radius", ParamType::kReal, "µm", 0.0, std::nullopt, "0",
-                   "radius r of the order_parameter S(r) in metrics.csv and analyze (§3.5: "
-                   "100 µm local, 0 = the global S over the whole lattice)")}},
-      [](const ParamValues& v, const OutputSources&) {
-        const std::vector<std::string> known = metric_names();
-        for (const std::string& name : v.texts("metrics")) {
-          if (std::find(known.begin(), known.end(), name) == known.end()) {
-            throw v.error("metrics", "unknown measure '" + name + "' in '" + v.path() +
-                                         ".metrics' (`cellmatrix describe measures` lists them)");
-          }
-        }
-      },
-      [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
-        MetricsSettings settings;
-        settings.measures = v.texts("metrics");
-        if (settings.measures.empty()) settings.measures = default_metrics(s.adhesions != nullptr);
-        settings.seconds_per_mcs = s.seconds_per_mcs;
-        settings.closing_angle_deg = s.closing_angle_deg;
-        settings.order_radius = v.real("order_radius") / s.spacing_um;
-        return std::make_unique<MetricsObserver>(out / "metrics.csv", settings, s.fields,
-                                                 s.sweep_totals);
-      }};
+  return {{"metrics",
+           "metrics.csv: the tissue measures of `metrics` per sampled MCS",
+           {every_spec("sampling interval"),
+            make_param("metrics", ParamType::kStringArray, "", std::nullopt, std::nullopt, "[]",
+                       "measures in metrics.csv (cellmatrix_morphometry scalar measures, e.g. "
+                       "\"compactness\", and \"H_cum\"); [] = all (mean_adhesion_size only with "
+                       "[adhesions])"),
+            make_param("order_radius", ParamType::kReal, "µm", 0.0, std::nullopt, "0",
+                       "radius r of the order_parameter S(r) in metrics.csv and analyze (§3.5: "
+                       "100 µm local, 0 = the global S over the whole lattice)")}},
+          [](const ParamValues& v, const OutputSources&) {
+            const std::vector<std::string> known = metric_names();
+            for (const std::string& name : v.texts("metrics")) {
+              if (std::find(known.begin(), known.end(), name) == known.end()) {
+                throw v.error("metrics",
+                              "unknown measure '" + name + "' in '" + v.path() +
+                                  ".metrics' (`cellmatrix describe measures` lists them)");
+              }
+            }
+          },
+          [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
+            MetricsSettings settings;
+            settings.measures = v.texts("metrics");
+            if (settings.measures.empty())
+              settings.measures = default_metrics(s.adhesions != nullptr);
+            settings.seconds_per_mcs = s.seconds_per_mcs;
+            settings.closing_angle_deg = s.closing_angle_deg;
+            settings.order_radius = v.real("order_radius") / s.spacing_um;
+            return std::make_unique<MetricsObserver>(out / "metrics.csv", settings, s.fields,
+                                                     s.sweep_totals);
+          }};
 }
 
 std::vector<ParamSpec> frame_specs() {
@@ -91,18 +92,18 @@ std::vector<ParamSpec> frame_specs() {
                  "frame magnification"),
       make_param("scale_bar_um", ParamType::kReal, "µm", 0.0, std::nullopt, "0",
                  "scale bar length in frames (0 = a round length about 1/5 of the width)"),
-      flag("strain_lines", "true", "draw principal-strain line pieces in frames (with a substrate)"),
+      flag("strain_lines", "true",
+           "draw principal-strain line pieces in frames (with a substrate)"),
       make_param("strain_line_every", ParamType::kInteger, "sites", 1.0, 100.0, "3",
                  "spacing of the strain line pieces and traction arrows"),
-      make_param("frame_background", ParamType::kChoice, "", std::nullopt, std::nullopt,
-                 "\"none\"", "colour map of a substrate field under the cells in frames",
+      make_param("frame_background", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"none\"",
+                 "colour map of a substrate field under the cells in frames",
                  {"none", "principal_strain", "hydrostatic_stress", "youngs_modulus"}),
       flag("traction_arrows", "false", "draw the nodal traction forces as arrows in frames"),
       make_param("frame_field", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
                  "chemical field ([fields.NAME]) drawn under the cells in frames, cells "
                  "semi-transparent on top (\"\" = none; not with frame_background)"),
-      make_param("field_colour_map", ParamType::kChoice, "", std::nullopt, std::nullopt,
-                 "\"grey\"",
+      make_param("field_colour_map", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"grey\"",
                  "frame_field map: grey (white = 0 → black = max, as fig. 6.2) or colour "
                  "(viridis-like, purple → yellow)",
                  {"grey", "colour"}),
@@ -116,8 +117,8 @@ void check_frames(const ParamValues& v, const OutputSources& s) {
   if (field.empty()) return;
   const auto& names = s.chemical_fields;
   if (std::find(names.begin(), names.end(), field) == names.end()) {
-    std::string message = "unknown chemical field '" + field + "' in '" + v.path() +
-                          ".frame_field'";
+    std::string message =
+        "unknown chemical field '" + field + "' in '" + v.path() + ".frame_field'";
     if (names.empty()) message += " (the scenario has no [fields.NAME] table)";
     throw v.error("frame_field", message);
   }
@@ -177,7 +178,8 @@ OutputFactory frames_output() {
 }
 
 OutputFactory lattice_vti_output() {
-  return {{"lattice_vti", "lattice/mcs_NNNNNN.vti: cell id and kind per site (and FA sizes)",
+  return {{"lattice_vti",
+           "lattice/mcs_NNNNNN.vti: cell id and kind per site (and FA sizes)",
            {every_spec("VTK lattice interval")}},
           no_check,
           [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
@@ -203,7 +205,8 @@ OutputFactory substrate_vti_output() {
 }
 
 OutputFactory field_vti_output() {
-  return {{"field_vti", "fields/mcs_NNNNNN.vti: every [fields.NAME] and cell_id per site",
+  return {{"field_vti",
+           "fields/mcs_NNNNNN.vti: every [fields.NAME] and cell_id per site",
            {every_spec("VTK chemical fields interval")}},
           [](const ParamValues& v, const OutputSources& s) {
             require(!s.chemical_fields.empty(), v, "field_vti", "a [fields.NAME] table");

@@ -40,8 +40,8 @@ struct OutputSources {
   const std::vector<Vec2>* nodal_force = nullptr;  // the traction phase's (arrows in frames)
   const SweepStatistics* sweep_totals = nullptr;   // H_cum in metrics.csv
   double spacing_um = 1.0;
-  double seconds_per_mcs = 0.0;          // 0: time_s columns stay empty
-  double closing_angle_deg = 0.0;        // aggregates' closing line (the stretch axis, §3.5)
+  double seconds_per_mcs = 0.0;              // 0: time_s columns stay empty
+  double closing_angle_deg = 0.0;            // aggregates' closing line (the stretch axis, §3.5)
   std::vector<std::string> chemical_fields;  // the [fields.NAME] names, in scenario order
 };
 

@@ -12,8 +12,8 @@ namespace cellmatrix {
 namespace {
 
 ParamSpec cadence(std::string key, std::string def, std::string doc) {
-  return make_param(std::move(key), ParamType::kInteger, "MCS", 0.0, std::nullopt,
-                    std::move(def), std::move(doc));
+  return make_param(std::move(key), ParamType::kInteger, "MCS", 0.0, std::nullopt, std::move(def),
+                    std::move(doc));
 }
 
 struct Shorthand {
@@ -23,8 +23,8 @@ struct Shorthand {
 
 // In the order the run folder's observers have always been added.
 constexpr Shorthand kShorthands[] = {
-    {"cells", "cells_every"},      {"adhesions", "cells_every"},
-    {"metrics", "metrics_every"},  {"frames", "frame_every"},
+    {"cells", "cells_every"},         {"adhesions", "cells_every"},
+    {"metrics", "metrics_every"},     {"frames", "frame_every"},
     {"field_vti", "field_vti_every"}, {"substrate_vti", "substrate_vti_every"},
     {"lattice_vti", "vti_every"},
 };
@@ -116,8 +116,9 @@ void add_outputs(Simulation& simulation, const Scenario& s, const std::filesyste
   for (const Shorthand& shorthand : kShorthands) {
     if (!shorthand_wanted(shorthand, s, sources)) continue;
     // An [[outputs]] table of the type replaces the shorthand's (the same files).
-    const auto replaced = std::find_if(s.outputs.begin(), s.outputs.end(),
-                                       [&](const NamedObject& o) { return o.type == shorthand.type; });
+    const auto replaced =
+        std::find_if(s.outputs.begin(), s.outputs.end(),
+                     [&](const NamedObject& o) { return o.type == shorthand.type; });
     if (replaced != s.outputs.end()) continue;
     add_output(simulation, shorthand.type, shorthand_values(s, shorthand), sources, out);
   }

@@ -291,6 +291,7 @@ Scenario validate_root(const toml::table& root, const std::string& file,
                        "'substrate' must be a table");
     }
     s.substrate = validate_object(*node->as_table(), substrate_spec(), file, "substrate", {});
+    check_solver_keys(*node->as_table(), *s.substrate);
   }
   if (const toml::node* node = root.get("traction")) {
     if (!node->is_table()) {
@@ -438,7 +439,7 @@ toml::table Scenario::resolved() const {
     init_tables.push_back(std::move(t));
   }
   if (!init_tables.empty()) root.insert("init", std::move(init_tables));
-  if (substrate) root.insert("substrate", substrate->table());
+  if (substrate) root.insert("substrate", resolved_substrate(*substrate));
   if (adhesions) root.insert("adhesions", adhesions->table());
   toml::table field_tables;
   for (const NamedObject& f : fields) field_tables.insert(f.name, f.values.table());

@@ -109,6 +109,27 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
                "unknown cell kind 'x'", 6);
 }
 
+// A solver key the chosen solver does not read is refused (it was silently ignored), at its
+// line; the solvers that read it accept it.
+TEST(Scenario, SolverKeysMustBeReadByTheSolver) {
+  const std::string base = "[lattice]\nwidth = 10\nheight = 10\n[substrate]\n";
+  expect_error(base + "tolerance = 1e-6\n",
+               "bad.toml:5: 'substrate.tolerance' is not read by solver 'direct' (only by "
+               "multigrid, jacobi_pcg)",
+               5);
+  expect_error(base + "solver = \"direct\"\nmax_iterations = 5\n",
+               "'substrate.max_iterations' is not read by solver 'direct'", 6);
+  for (const char* solver : {"multigrid", "jacobi_pcg"}) {
+    EXPECT_NO_THROW(load_scenario_text(
+        base + "solver = \"" + solver + "\"\ntolerance = 1e-6\nmax_iterations = 50\n", "ok.toml",
+        "."))
+        << solver;
+  }
+  ScenarioOptions set;
+  set.overrides = {"substrate.tolerance=1e-6"};
+  EXPECT_THROW(load_scenario_text(base, "set.toml", ".", set), InputError);
+}
+
 const char* kSubstrate = R"(
 [lattice]
 width = 50

@@ -1,9 +1,11 @@
 #include "cellmatrix/scenario/substrate_section.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "cellmatrix/io/csv_grid.hpp"
 #include "cellmatrix/substrate/boundary_conditions.hpp"
+#include "cellmatrix/substrate/solver_registry.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -26,7 +28,42 @@ std::vector<double> read_modulus_csv(const ParamValues& v, const std::string& di
   return grid.values;
 }
 
+// "direct: …; multigrid: …; …" from the registry.
+std::string solver_doc() {
+  std::string doc = "linear solver of K u = f:";
+  for (const SolverEntry& s : solver_registry()) doc += " " + s.name + " (" + s.doc + ");";
+  doc.back() = '.';
+  return doc;
+}
+
 }  // namespace
+
+void check_solver_keys(const toml::table& table, const ParamValues& values) {
+  const SolverEntry* solver = find_solver(values.text("solver"));
+  for (const std::string& key : solver_keys()) {
+    if (!table.contains(key)) continue;
+    if (std::find(solver->keys.begin(), solver->keys.end(), key) != solver->keys.end()) continue;
+    std::string readers;
+    for (const SolverEntry& s : solver_registry()) {
+      if (std::find(s.keys.begin(), s.keys.end(), key) != s.keys.end()) {
+        readers += (readers.empty() ? "" : ", ") + s.name;
+      }
+    }
+    throw values.error(key, "'substrate." + key + "' is not read by solver '" + solver->name +
+                                "' (only by " + readers + ")");
+  }
+}
+
+toml::table resolved_substrate(const ParamValues& values) {
+  toml::table table = values.table();
+  const SolverEntry* solver = find_solver(values.text("solver"));
+  for (const std::string& key : solver_keys()) {
+    if (std::find(solver->keys.begin(), solver->keys.end(), key) == solver->keys.end()) {
+      table.erase(key);
+    }
+  }
+  return table;
+}
 
 const ObjectSpec& substrate_spec() {
   static const ObjectSpec s{
@@ -56,10 +93,8 @@ const ObjectSpec& substrate_spec() {
                   "uniaxial boundary stress σ of the stretch"),
        make_param("stretch_angle_deg", ParamType::kReal, "degrees", 0.0, 180.0, "0",
                   "stretch direction θ ∈ [0, 180): stress along (−sin θ, cos θ); 0° = along y"),
-       make_param(
-           "solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"direct\"",
-           "direct (CHOLMOD, default), multigrid (MG-preconditioned CG), jacobi_pcg (original)",
-           {"direct", "multigrid", "jacobi_pcg"}),
+       make_param("solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"direct\"",
+                  solver_doc(), solver_names()),
        make_param(
            "tolerance", ParamType::kReal, "1", 1e-16, 1.0, "1e-8",
            "multigrid: relative residual; jacobi_pcg: ψ of rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (original 1e-5)"),
@@ -98,13 +133,9 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   } else {
     problem.fixed = fixed_border(problem.mesh);
   }
-  const std::string solver_name = v.text("solver");
   const IterativeSolverParams iterative{v.real("tolerance"),
                                         static_cast<int>(v.integer("max_iterations"))};
-  std::unique_ptr<LinearSolver> solver = solver_name == "direct" ? make_direct_solver()
-                                         : solver_name == "multigrid"
-                                             ? make_multigrid_solver(iterative)
-                                             : make_jacobi_pcg_solver(iterative);
+  std::unique_ptr<LinearSolver> solver = find_solver(v.text("solver"))->make(iterative);
   SubstrateFields substrate_fields = add_substrate_fields(fields, LatticeGeometry(lattice));
   auto substrate = std::make_unique<Substrate>(std::move(problem), std::move(solver),
                                                substrate_fields, std::move(boundary_load));

@@ -30,6 +30,13 @@ namespace cellmatrix {
 
 const ObjectSpec& substrate_spec();
 
+// A solver key (tolerance, max_iterations) written in the [substrate] table `table` for a
+// solver that does not read it is an error, not silently ignored.
+void check_solver_keys(const toml::table& table, const ParamValues& values);
+// The [substrate] table of the resolved scenario: every key with its value, less the solver
+// keys the chosen solver does not read (so that the run folder's scenario.toml runs again).
+toml::table resolved_substrate(const ParamValues& values);
+
 // Builds the substrate for the lattice (fields are added to `fields`).
 std::unique_ptr<Substrate> build_substrate(const ParamValues& values, const Lattice& lattice,
                                            const std::string& scenario_dir, FieldRegistry& fields);

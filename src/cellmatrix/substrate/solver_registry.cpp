@@ -1,0 +1,50 @@
+#include "cellmatrix/substrate/solver_registry.hpp"
+
+#include <algorithm>
+
+namespace cellmatrix {
+
+const std::vector<SolverEntry>& solver_registry() {
+  static const std::vector<SolverEntry> registry = {
+      {"direct",
+       "sparse Cholesky (CHOLMOD, supernodal), factorised once: exact to rounding (default)",
+       {},
+       [](const IterativeSolverParams&) { return make_direct_solver(); }},
+      {"multigrid",
+       "CG preconditioned by matrix-free geometric multigrid, warm-started; stops at the "
+       "relative residual `tolerance`",
+       {"tolerance", "max_iterations"},
+       [](const IterativeSolverParams& p) { return make_multigrid_solver(p); }},
+      {"jacobi_pcg",
+       "Jacobi-preconditioned CG with the original code's rule rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (ψ = "
+       "`tolerance`, original 1e-5), warm-started: to reproduce the original numbers",
+       {"tolerance", "max_iterations"},
+       [](const IterativeSolverParams& p) { return make_jacobi_pcg_solver(p); }},
+  };
+  return registry;
+}
+
+const SolverEntry* find_solver(std::string_view name) {
+  for (const SolverEntry& s : solver_registry()) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> solver_names() {
+  std::vector<std::string> names;
+  for (const SolverEntry& s : solver_registry()) names.push_back(s.name);
+  return names;
+}
+
+std::vector<std::string> solver_keys() {
+  std::vector<std::string> keys;
+  for (const SolverEntry& s : solver_registry()) {
+    for (const std::string& k : s.keys) {
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    }
+  }
+  return keys;
+}
+
+}  // namespace cellmatrix
