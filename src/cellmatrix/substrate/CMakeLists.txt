@@ -4,7 +4,7 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 add_library(cellmatrix_substrate STATIC
   elastic_problem.cpp boundary_conditions.cpp substrate.cpp direct_solver.cpp jacobi_pcg_solver.cpp
-  multigrid_solver.cpp solver_registry.cpp)
+  multigrid/multigrid_solver.cpp solver_registry.cpp)
 target_include_directories(cellmatrix_substrate PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cellmatrix_substrate PUBLIC cellmatrix_lattice PRIVATE ${CHOLMOD_LIBRARY})
 cellmatrix_add_test(substrate_test LABEL fast

@@ -1,0 +1,248 @@
+// Conjugate gradients preconditioned by one V-cycle of a geometric multigrid on the structured
+// grid (linear_solver.hpp).
+//
+// Levels. Level 0 is the mesh itself; level l+1 coarsens level l by 2 in each direction: its
+// nodes sit at the fine nodes 0, 2, 4, … and always at the last fine node, so an odd number of
+// elements leaves one coarse element of width 1 at the end (ceil(n/2) coarse elements; the
+// border stays the border). Coarsening stops once a level has ≤ 2000 DOFs.
+//
+// Operators. Level 0 applies K matrix-free from the per-element moduli (8 bytes per element,
+// no stored matrix), with the element matrix split exactly into its one-point part and its
+// hourglass part (ElementOperator). Coarse levels are Galerkin products A_c = Pᵀ A P, 9-node
+// stencils (the 18 couplings of each DOF row) because every fine node interpolates from
+// adjacent coarse nodes, stored symmetric: 19 values per node. Galerkin coarse operators
+// follow moduli jumps and gradients without any averaging rule and make the two-grid
+// correction an A-orthogonal projection.
+//
+// Fixed DOFs. In the multigrid the operator of a level has the rows and columns of its fixed
+// DOFs removed (zero) and every vector keeps 0 there. A coarse DOF is fixed where the fine DOF
+// at the same node is fixed (a fixed border stays the fixed border). Prolongation P is
+// bilinear interpolation with the rows of fixed fine DOFs and the columns of fixed coarse DOFs
+// zeroed; restriction is exactly Pᵀ. A free coarse DOF interpolates at least onto the free
+// fine DOF at its node, so every coarse operator stays positive definite, also for a body held
+// only by a few pinned DOFs that fall between coarse nodes (their effect then reaches the
+// coarse grids through P). For such bodies (≤ 64 fixed DOFs) the preconditioner adds a
+// balancing correction with the three rigid-body modes (RigidModeDeflation below).
+//
+// Smoother: Chebyshev polynomial of degree 2 in D⁻¹A (D = diag A) on [λ/8, λ], λ = 1.1 × a
+// Rayleigh-quotient estimate of λ_max(D⁻¹A) after 20 power iterations at setup; the same
+// polynomial before and after the coarse correction (2 + 2 steps), so the V-cycle is a
+// symmetric positive definite preconditioner. Coarsest level: banded Cholesky factor (DOFs
+// numbered along the shorter side first), computed at setup.
+//
+// Layout. Vectors hold an x plane and a y plane of nodes padded with a ring of ghost nodes
+// kept at 0 (level 0's moduli likewise with ghost elements of modulus 0; coarse stencils one
+// such plane per coefficient), so that the loops along a node row have unit stride, need no
+//
+// The parts live beside this file: level.hpp (levels and layout), operators.hpp (level operators
+// and row kernels), smoother.hpp (Chebyshev), transfer.hpp (restriction, prolongation, Galerkin
+// coarsening), coarse_solve.hpp (banded Cholesky), deflation.hpp (rigid-mode correction).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "cellmatrix/core/preconditioned_cg.hpp"
+#include "cellmatrix/substrate/linear_solver.hpp"
+#include "cellmatrix/substrate/multigrid/coarse_solve.hpp"
+#include "cellmatrix/substrate/multigrid/deflation.hpp"
+#include "cellmatrix/substrate/multigrid/level.hpp"
+#include "cellmatrix/substrate/multigrid/operators.hpp"
+#include "cellmatrix/substrate/multigrid/smoother.hpp"
+#include "cellmatrix/substrate/multigrid/transfer.hpp"
+
+namespace cellmatrix {
+namespace {
+
+using namespace multigrid;  // NOLINT(google-build-using-namespace): the solver's own parts
+
+class MultigridSolver final : public LinearSolver {
+ public:
+  explicit MultigridSolver(const IterativeSolverParams& params) : params_(params) {}
+  std::string_view name() const override { return "multigrid"; }
+
+  void setup(const ElasticProblem& problem) override {
+    const StructuredMesh& mesh = problem.mesh;
+    if (mesh.nx < 1 || mesh.ny < 1) throw std::invalid_argument("multigrid: empty mesh");
+    if (problem.youngs_modulus.size() != static_cast<std::size_t>(mesh.element_count()) ||
+        problem.fixed.size() != static_cast<std::size_t>(mesh.dof_count())) {
+      throw std::invalid_argument("multigrid: moduli or fixed DOFs do not match the mesh");
+    }
+    levels_.clear();
+    transfers_.clear();
+    {
+      Level fine = make_level(mesh.nx, mesh.ny);
+      fine.fixed = problem.fixed;
+      fine.elementwise = true;
+      fine.unit = unit_element_stiffness(problem.poisson_ratio);
+      fine.poisson = problem.poisson_ratio;
+      for (ElementRow& row : fine.element_rows) row.resize(mesh.nx);
+      fine.moduli.assign(static_cast<std::size_t>(mesh.nx + 2) * (mesh.ny + 2), 0.0);
+      for (int j = 0; j < mesh.ny; ++j) {
+        for (int i = 0; i < mesh.nx; ++i) {
+          fine.moduli[(i + 1) + (j + 1) * (mesh.nx + 2)] = problem.youngs_modulus[i + j * mesh.nx];
+        }
+      }
+      finish_level(fine);
+      check_element_operator(fine.poisson, fine.unit);
+      levels_.push_back(std::move(fine));
+    }
+    while (levels_.back().dof_count() > kCoarsestMaxDofs &&
+           (levels_.back().nx > 1 || levels_.back().ny > 1)) {
+      transfers_.emplace_back(levels_.back().nx, levels_.back().ny);
+      Level coarse = coarsen(levels_.back(), transfers_.back().x, transfers_.back().y);
+      levels_.push_back(std::move(coarse));
+    }
+    for (std::size_t l = 0; l + 1 < levels_.size(); ++l) estimate_smoothing_interval(levels_[l]);
+    coarsest_.factor(levels_.back());
+    deflation_.setup(levels_.front());
+    const std::size_t n = levels_.front().padded_dofs;
+    r_.assign(n, 0.0);
+    z_.assign(n, 0.0);
+    p_.assign(n, 0.0);
+  }
+
+  SolveReport solve(std::span<const double> load, std::span<double> displacement) override {
+    const auto start = std::chrono::steady_clock::now();
+    if (levels_.empty()) throw std::logic_error("multigrid: solve() before setup()");
+    Level& fine = levels_.front();
+    if (load.size() != static_cast<std::size_t>(fine.dof_count()) ||
+        displacement.size() != load.size()) {
+      throw std::invalid_argument("multigrid: load or displacement size does not match the mesh");
+    }
+    // Level 0's b and x hold the load and the solution.
+    for (int j = 0; j <= fine.ny; ++j) {
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = fine.index(0, j, c);
+        const double* mask = fine.free_mask.data() + q;
+        for (int i = 0; i <= fine.nx; ++i) {
+          const std::size_t d = 2 * static_cast<std::size_t>(fine.node(i, j)) + c;
+          fine.b[q + i] = mask[i] * load[d];
+          fine.x[q + i] = mask[i] * displacement[d];
+        }
+      }
+    }
+    SolveReport report;
+    const double load_norm = std::sqrt(dot(fine.padded_dofs, fine.b.data(), fine.b.data()));
+    if (load_norm == 0.0) {
+      std::fill(fine.x.begin(), fine.x.end(), 0.0);
+    } else {
+      report = conjugate_gradients(load_norm);
+    }
+    for (int j = 0; j <= fine.ny; ++j) {
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = fine.index(0, j, c);
+        for (int i = 0; i <= fine.nx; ++i) {
+          displacement[2 * static_cast<std::size_t>(fine.node(i, j)) + c] = fine.x[q + i];
+        }
+      }
+    }
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+  }
+
+ private:
+  // r ← b − A x on level 0 (0 at fixed DOFs); returns ‖r‖₂.
+  double true_residual() {
+    Level& fine = levels_.front();
+    apply(fine, fine.x.data(), r_.data());
+    double norm2 = 0.0;
+    for (std::size_t k = 0; k < fine.padded_dofs; ++k) {
+      r_[k] = fine.free_mask[k] * fine.b[k] - r_[k];
+      norm2 += r_[k] * r_[k];
+    }
+    return std::sqrt(norm2);
+  }
+
+  SolveReport conjugate_gradients(double load_norm) {
+    cg_tolerance_ = params_.tolerance * load_norm;
+    cg_residual_ = true_residual();
+    SolveReport report;
+    const CgOutcome outcome = preconditioned_cg(*this, params_.max_iterations);
+    report.iterations = outcome.iterations;
+    report.relative_residual =
+        (outcome.ended_on_restart ? cg_residual_ : true_residual()) / load_norm;
+    return report;
+  }
+
+  // The preconditioned_cg space (core/preconditioned_cg.hpp) on level 0: stop on ‖r‖₂ ≤
+  // tolerance·‖f‖₂, confirmed with the true residual.
+  friend CgOutcome cellmatrix::preconditioned_cg<>(MultigridSolver&, int);
+  bool converged() const { return !(cg_residual_ > cg_tolerance_); }
+  void precondition() {
+    Level& fine = levels_.front();
+    if (deflation_.active()) {
+      deflation_.precondition(fine, r_.data(), z_.data(),
+                              [&](const double* rr, double* zz) { vcycle(0, rr, zz); });
+    } else {
+      vcycle(0, r_.data(), z_.data());
+    }
+  }
+  double residual_dot_preconditioned() const {
+    return dot(levels_.front().padded_dofs, r_.data(), z_.data());
+  }
+  bool converged_at(double) const { return false; }
+  // p ← z + βp (β = 0 on a restart) and q ← A p in one sweep; q is level 0's smoother
+  // direction, free while CG runs.
+  double direction_and_apply(double beta, bool) {
+    Level& fine = levels_.front();
+    return update_and_apply(fine, z_.data(), beta, p_.data(), fine.d.data());
+  }
+  void step(double alpha) {
+    Level& fine = levels_.front();
+    double* x = fine.x.data();
+    const double* p = p_.data();
+    const double* q = fine.d.data();
+    double* r = r_.data();
+    double norm2 = 0.0;
+    for (std::size_t k = 0; k < fine.padded_dofs; ++k) {
+      x[k] += alpha * p[k];
+      r[k] -= alpha * q[k];
+      norm2 += r[k] * r[k];
+    }
+    cg_residual_ = std::sqrt(norm2);
+  }
+  // Confirm a converged recurrence with the true residual; go on from it (restarted) if
+  // rounding drifted.
+  bool restart_after_step() {
+    if (!(cg_residual_ <= cg_tolerance_)) return false;
+    cg_residual_ = true_residual();
+    return true;
+  }
+
+  // x ≈ A⁻¹ b on level l by one V-cycle from x = 0 (padded vectors of that level).
+  void vcycle(std::size_t l, const double* b, double* x) {
+    Level& level = levels_[l];
+    if (l + 1 == levels_.size()) {
+      coarsest_.solve(level, b, x);
+      return;
+    }
+    Level& coarse = levels_[l + 1];
+    Transfer& transfer = transfers_[l];
+    smooth(level, b, x, true);
+    restrict_residual(level, transfer, b, x, coarse);
+    vcycle(l + 1, coarse.b.data(), coarse.x.data());
+    prolongate_add(coarse, transfer, level, x);
+    smooth(level, b, x, false);
+  }
+
+  IterativeSolverParams params_;
+  std::vector<Level> levels_;
+  std::vector<Transfer> transfers_;
+  BandedCholesky coarsest_;
+  RigidModeDeflation deflation_;
+  std::vector<double> r_, z_, p_;  // CG residual, preconditioned residual, direction
+  double cg_tolerance_ = 0.0;      // on ‖r‖₂
+  double cg_residual_ = 0.0;       // ‖r‖₂ of the current r
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_multigrid_solver(const IterativeSolverParams& params) {
+  return std::make_unique<MultigridSolver>(params);
+}
+
+}  // namespace cellmatrix
