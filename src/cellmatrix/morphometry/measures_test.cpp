@@ -144,8 +144,16 @@ TEST(AdhesionHistogram, CountsCellSitesBySize) {
   EXPECT_NEAR(find_scalar_measure("mean_adhesion_size")->evaluate(context), h.mean, 1e-12);
 }
 
-// The accumulated ΔH of the accepted copies equals H(t) − H(0) for terms with an energy.
-TEST(CumulativeEnergy, MatchesTheChangeOfTheTotalEnergy) {
+// Twelve cells of one kind on 40 × 40 with adhesion and a relative area term, the bias (if
+// any) between the two terms; 20 MCS of the plain sampler at T = 4, recorded by the ledger.
+struct LedgerRun {
+  double start = 0.0;   // H at MCS 0
+  double change = 0.0;  // H(20) − H(0)
+  CumulativeEnergy ledger;
+  SweepStatistics totals;
+};
+
+LedgerRun run_ledger(std::unique_ptr<CopyBias> (*make_bias)(const CpmState&)) {
   cellmatrix::testing::TestLatticeOptions o;
   o.width = o.height = 40;
   o.cells = 12;
@@ -155,57 +163,46 @@ TEST(CumulativeEnergy, MatchesTheChangeOfTheTotalEnergy) {
   std::vector<double> j{0.0, 2.0, 2.0, 4.0};  // medium–medium, medium–cell, cell–cell
   h.add_term(std::make_unique<AdhesionTerm>(AdhesionParams{j, Neighbourhood::of_order(2)},
                                             state.lattice(), state.cells().kind_count()));
+  if (make_bias != nullptr) h.add_bias(make_bias(state));
   h.add_term(std::make_unique<CellAreaTerm<RelativeAreaLaw>>(
       RelativeAreaLaw{std::vector<double>(2, 20.0)}));
   PlainSampler sampler(state.lattice(), Neighbourhood::of_order(2));
-  const double start = h.total_energy(state);
-  CumulativeEnergy ledger;
-  SweepStatistics totals;
-  ledger.record(0, totals);
+  LedgerRun run;
+  run.start = h.total_energy(state);
+  run.ledger.record(0, run.totals);
   for (int mcs = 1; mcs <= 20; ++mcs) {
     RandomStream random(3, 1, static_cast<std::uint64_t>(mcs));
-    totals += sampler.sweep(state, h, 4.0, random);
-    ledger.record(mcs, totals);
+    run.totals += sampler.sweep(state, h, 4.0, random);
+    run.ledger.record(mcs, run.totals);
   }
-  const double change = h.total_energy(state) - start;
-  ASSERT_EQ(ledger.series().size(), 21u);
-  EXPECT_EQ(ledger.series()[0].cumulative, 0.0);
-  EXPECT_NEAR(ledger.current(), change, 1e-9 * std::abs(start));
-  EXPECT_NE(change, 0.0);
+  run.change = h.total_energy(state) - run.start;
+  return run;
+}
+
+// The accumulated ΔH of the accepted copies equals H(t) − H(0) for terms with an energy.
+TEST(CumulativeEnergy, MatchesTheChangeOfTheTotalEnergy) {
+  const LedgerRun run = run_ledger(nullptr);
+  ASSERT_EQ(run.ledger.series().size(), 21u);
+  EXPECT_EQ(run.ledger.series()[0].cumulative, 0.0);
+  EXPECT_NEAR(run.ledger.current(), run.change, 1e-9 * std::abs(run.start));
+  EXPECT_NE(run.change, 0.0);
+  EXPECT_EQ(run.totals.accepted_bias_work, 0.0);
 }
 
 // With a copy bias (chemotaxis up a linear gradient, eq. 6.2's kind) the cells' copies are
 // biased, yet the ledger of accepted ΔH is still the change of H exactly, and the bias work
 // is kept apart: negative, since the accepted copies go mostly up the gradient.
 TEST(CumulativeEnergy, StaysTheChangeOfTheTotalEnergyWithACopyBias) {
-  cellmatrix::testing::TestLatticeOptions o;
-  o.width = o.height = 40;
-  o.cells = 12;
-  o.kinds = 1;
-  CpmState state = cellmatrix::testing::make_random_state(o, 8);
-  SiteField<double> gradient(LatticeGeometry(state.lattice()), 0.0);
-  for (int y = 0; y < 40; ++y) {
-    for (int x = 0; x < 40; ++x) gradient.at(x, y) = 0.1 * x;
-  }
-  Hamiltonian h;
-  std::vector<double> j{0.0, 2.0, 2.0, 4.0};
-  h.add_term(std::make_unique<AdhesionTerm>(AdhesionParams{j, Neighbourhood::of_order(2)},
-                                            state.lattice(), state.cells().kind_count()));
-  h.add_bias(std::make_unique<ChemotaxisBias>(20.0, false, gradient));
-  h.add_term(std::make_unique<CellAreaTerm<RelativeAreaLaw>>(
-      RelativeAreaLaw{std::vector<double>(2, 20.0)}));
-  PlainSampler sampler(state.lattice(), Neighbourhood::of_order(2));
-  const double start = h.total_energy(state);
-  CumulativeEnergy ledger;
-  SweepStatistics totals;
-  ledger.record(0, totals);
-  for (int mcs = 1; mcs <= 20; ++mcs) {
-    RandomStream random(3, 1, static_cast<std::uint64_t>(mcs));
-    totals += sampler.sweep(state, h, 4.0, random);
-    ledger.record(mcs, totals);
-  }
-  EXPECT_NEAR(ledger.current(), h.total_energy(state) - start, 1e-9 * std::abs(start));
-  EXPECT_LT(totals.accepted_bias_work, 0.0);
+  static std::unique_ptr<SiteField<double>> gradient;
+  const LedgerRun run = run_ledger([](const CpmState& state) -> std::unique_ptr<CopyBias> {
+    gradient = std::make_unique<SiteField<double>>(LatticeGeometry(state.lattice()), 0.0);
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 40; ++x) gradient->at(x, y) = 0.1 * x;
+    }
+    return std::make_unique<ChemotaxisBias>(20.0, false, *gradient);
+  });
+  EXPECT_NEAR(run.ledger.current(), run.change, 1e-9 * std::abs(run.start));
+  EXPECT_LT(run.totals.accepted_bias_work, 0.0);
 }
 
 }  // namespace
