@@ -1,0 +1,73 @@
+// frames/mcs_NNNNNN.png: cells coloured by kind, boundaries, scale bar, and the substrate's or
+// a chemical field's layers.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "cellmatrix/analysis/observer.hpp"
+#include "cellmatrix/analysis/observer_files.hpp"
+#include "cellmatrix/core/tensor.hpp"
+#include "cellmatrix/io/frame_renderer.hpp"
+#include "cellmatrix/lattice/site_field.hpp"
+
+namespace cellmatrix {
+
+// Optional substrate overlays of frames (thesis figures):
+//  * principal-strain line pieces: on every `every`-th site, a segment along the first
+//    principal direction with length ∝ |ε₁| (the largest |ε₁| of the frame spans `every`
+//    sites), black for stretch, red for compression;
+//  * a colour map under the cells (medium sites): |ε₁|, the hydrostatic stress or E, scaled
+//    from 0 to the frame's maximum (white → blue → dark red);
+//  * traction arrows: on every `every`-th node, the nodal force, the largest spanning `every`
+//    sites, blue.
+enum class FrameBackground { kNone, kPrincipalStrain, kHydrostaticStress, kYoungsModulus };
+
+struct StrainOverlay {
+  const SiteField<Principal>* strain = nullptr;  // line pieces (nullptr: none)
+  int every = 3;
+  FrameBackground background = FrameBackground::kNone;
+  const SiteField<Principal>* background_strain = nullptr;
+  const SiteField<double>* background_scalar = nullptr;  // stress or modulus
+  const std::vector<Vec2>* nodal_force = nullptr;        // traction arrows (nullptr: none)
+  // Focal-adhesion size per cell site, drawn as a dot coloured by N/N_max (nullptr: none).
+  const SiteField<double>* adhesion_size = nullptr;
+  double adhesion_max = 1.0;
+};
+
+// A chemical field drawn under the cells of frames (thesis fig. 6.2A: the inhibitor with the
+// tissue on top): every site takes the map's colour of c / scale_max, cells are blended over
+// it semi-transparently with their boundaries on top (FrameStyle::cell_opacity), and a colour
+// bar at the top right gives the scale.
+struct FieldMap {
+  const SiteField<double>* field = nullptr;  // nullptr: none
+  FieldColourMap colour_map = FieldColourMap::kGrey;
+  // Concentration at the dark (grey) or yellow (colour) end. 0: the frame's own maximum; a
+  // fixed value makes the frames of a movie comparable.
+  double scale_max = 0;
+};
+
+class FrameObserver final : public Observer {
+ public:
+  // A field map and a substrate background (overlay.background) are exclusive: one map under
+  // the cells (std::invalid_argument otherwise).
+  FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
+                StrainOverlay overlay = {}, FieldMap field_map = {});
+  std::string_view name() const override { return "frames"; }
+  void observe(const Observation& observation) override;
+  void finish() override {}
+
+ private:
+  void draw_strain(RgbImage& image, const Lattice& lattice) const;
+  std::vector<Rgb> background_colours(const Lattice& lattice) const;
+  void draw_traction(RgbImage& image, const Lattice& lattice) const;
+  void draw_adhesions(RgbImage& image, const Lattice& lattice) const;
+
+  std::filesystem::path directory_;
+  FrameStyle style_;
+  double spacing_um_;
+  StrainOverlay overlay_;
+  FieldMap field_map_;
+};
+
+}  // namespace cellmatrix
