@@ -61,6 +61,11 @@ class Hamiltonian {
   }
   CopyCost copy_cost(const CopyAttempt& attempt, const CpmState& state) const {
     CopyCost cost;
+    if (biases_.empty()) {  // the common case: the same sum, without the per-part branch
+      cost.delta_energy = delta_energy(attempt, state);
+      cost.total = cost.delta_energy;
+      return cost;
+    }
     for (const Part& part : order_) {
       if (part.term != nullptr) {
         const double delta = part.term->delta_energy(attempt, state);
