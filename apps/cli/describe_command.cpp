@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cellmatrix/analysis/output_registry.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
@@ -13,7 +14,6 @@
 #include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
 #include "commands.hpp"
 

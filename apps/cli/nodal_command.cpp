@@ -16,10 +16,10 @@
 #include <optional>
 
 #include "cellmatrix/core/build_info.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/io/csv_writer.hpp"
 #include "cellmatrix/scenario/nodal_section.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 #include "commands.hpp"
 
 namespace cellmatrix::cli {

@@ -9,8 +9,8 @@
 
 #include "cellmatrix/core/build_info.hpp"
 #include "cellmatrix/core/checkpoint_archive.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 #include "progress.hpp"
 #include "run_observers.hpp"
 

@@ -9,9 +9,9 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/ensemble/run_measures.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix::cli {
 namespace {

@@ -8,7 +8,7 @@ namespace cellmatrix {
 namespace {
 
 // Nodes that came from a `--set KEY=VALUE` override carry this source path (see
-// scenario/validate.cpp, which uses the same name). Their line numbers refer to a one-line
+// core/validate.cpp, which uses the same name). Their line numbers refer to a one-line
 // snippet, not to the scenario file, so they are reported as file "--set" without a line.
 constexpr std::string_view kOverrideFile = "--set";
 

@@ -1,6 +1,6 @@
 // Validated parameter values of one scenario object (a TOML table checked against its
 // ObjectSpec, every default filled in). Accessors never fail for a key of the spec: the
-// validation (scenario/validate.hpp) has already checked presence, type and bounds.
+// validation (core/validate.hpp) has already checked presence, type and bounds.
 // Factories use file()/line_of() to report semantic errors (e.g. an unknown kind name).
 #pragma once
 

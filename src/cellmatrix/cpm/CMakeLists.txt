@@ -8,4 +8,4 @@ cellmatrix_add_test(cpm_test LABEL fast
   SOURCES cpm_state_test.cpp metropolis_sampler_test.cpp terms/energy_term_test.cpp terms/chemical_terms_test.cpp
           terms/connectivity_constraint_test.cpp terms/durotaxis_term_test.cpp
           terms/yield_energy_test.cpp
-  LIBS cellmatrix_cpm cellmatrix_scenario)
+  LIBS cellmatrix_cpm)

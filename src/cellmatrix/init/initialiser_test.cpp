@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/io/png_writer.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix {
 namespace {

@@ -5,13 +5,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_scenari
 file(READ ${default_scenario} CELLMATRIX_DEFAULT_SCENARIO)
 configure_file(default_scenario.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp @ONLY)
 
-add_library(cellmatrix_scenario STATIC validate.cpp scenario.cpp substrate_section.cpp adhesions_section.cpp
+add_library(cellmatrix_scenario STATIC scenario.cpp substrate_section.cpp adhesions_section.cpp
                                        fields_section.cpp nodal_section.cpp outputs_section.cpp run_analysis.cpp
                                        ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp)
 target_include_directories(cellmatrix_scenario PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellmatrix_scenario PUBLIC cellmatrix_core cellmatrix_coupling
                                                  nlohmann_json::nlohmann_json
                                                  cellmatrix_init cellmatrix_nodal)
-cellmatrix_add_test(scenario_validate_test LABEL fast SOURCES validate_test.cpp
-                    LIBS cellmatrix_scenario)
 cellmatrix_add_test(scenario_test LABEL fast SOURCES scenario_test.cpp LIBS cellmatrix_scenario)

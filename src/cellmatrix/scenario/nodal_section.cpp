@@ -7,7 +7,7 @@
 #include <optional>
 #include <utility>
 
-#include "cellmatrix/scenario/validate.hpp"
+#include "cellmatrix/core/validate.hpp"
 
 namespace cellmatrix {
 namespace {

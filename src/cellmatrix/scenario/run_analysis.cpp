@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cellmatrix/analysis/metrics_observer.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/io/csv_reader.hpp"
 #include "cellmatrix/morphometry/alignment.hpp"
@@ -21,7 +22,6 @@
 #include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/outputs_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix {
 

@@ -6,6 +6,7 @@
 
 #include "cellmatrix/analysis/metrics_observer.hpp"
 #include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/coupling/adhesion_phases.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
@@ -16,7 +17,6 @@
 #include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/outputs_section.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
 
 namespace cellmatrix {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cellmatrix/scenario/validate.hpp"
+#include "cellmatrix/core/validate.hpp"
 
 namespace cellmatrix {
 namespace {

@@ -6,4 +6,4 @@ add_library(cellmatrix_traction STATIC
   register_traction.cpp)
 target_link_libraries(cellmatrix_traction PUBLIC cellmatrix_cpm)
 cellmatrix_add_test(traction_test LABEL fast SOURCES traction_test.cpp
-  LIBS cellmatrix_traction cellmatrix_scenario)
+  LIBS cellmatrix_traction)

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/cpm/hamiltonian.hpp"
 #include "cellmatrix/cpm/terms/adhesion_term.hpp"
 #include "cellmatrix/cpm/terms/area_terms.hpp"
 #include "cellmatrix/cpm/testing.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 #include "cellmatrix/traction/centroid_traction.hpp"
 #include "cellmatrix/traction/fma_traction.hpp"
 #include "cellmatrix/traction/hamiltonian_traction.hpp"

@@ -11,10 +11,10 @@
 #include <memory>
 #include <string>
 
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/cpm/hamiltonian.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/testing.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix {
 namespace {

@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "cellmatrix/core/tensor.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/cpm/testing.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix {
 namespace {

@@ -14,11 +14,11 @@
 #include <string>
 
 #include "cellmatrix/core/tensor.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/cpm/hamiltonian.hpp"
 #include "cellmatrix/cpm/metropolis_sampler.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/cpm/testing.hpp"
-#include "cellmatrix/scenario/validate.hpp"
 
 namespace cellmatrix {
 namespace {

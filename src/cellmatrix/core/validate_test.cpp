@@ -1,4 +1,4 @@
-#include "cellmatrix/scenario/validate.hpp"
+#include "cellmatrix/core/validate.hpp"
 
 #include <gtest/gtest.h>
 
