@@ -1,0 +1,280 @@
+// From a validated Scenario: the resolved scenario (every default filled in, the run folder's
+// scenario.toml) and the Simulation built from the registries.
+#include <filesystem>
+#include <map>
+#include <utility>
+
+#include "cellmatrix/analysis/metrics_observer.hpp"
+#include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/core/validate.hpp"
+#include "cellmatrix/coupling/adhesion_phases.hpp"
+#include "cellmatrix/coupling/mechanics_phases.hpp"
+#include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
+#include "cellmatrix/cpm/terms/register_terms.hpp"
+#include "cellmatrix/cpm/terms/register_yield.hpp"
+#include "cellmatrix/init/initialiser.hpp"
+#include "cellmatrix/scenario/adhesions_section.hpp"
+#include "cellmatrix/scenario/fields_section.hpp"
+#include "cellmatrix/scenario/outputs_section.hpp"
+#include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/scenario_specs.hpp"
+#include "cellmatrix/scenario/substrate_section.hpp"
+#include "cellmatrix/traction/register_traction.hpp"
+
+namespace cellmatrix {
+namespace {
+
+// Every stencil a scenario can ask for fits this halo (discs up to r = 10).
+constexpr int kLatticeHalo = 10;
+
+void check_output_metrics(const Scenario& s) {
+  const std::vector<std::string> known = metric_names();
+  const std::vector<std::string> asked = s.output.texts("metrics");
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    const std::string& name = asked[i];
+    if (std::find(asked.begin(), asked.begin() + static_cast<std::ptrdiff_t>(i), name) !=
+        asked.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw s.output.error("metrics", "measure '" + name + "' is listed twice in 'output.metrics'");
+    }
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string message = "unknown measure '" + name + "' in 'output.metrics'";
+    if (auto near = closest_match(name, known)) {
+      message += " (did you mean '" + *near + "'?)";
+    } else {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      message += " (measures: " + list + ")";
+    }
+    throw s.output.error("metrics", message);
+  }
+}
+
+// The [output] keys that refer to chemical fields, checked where the simulation is built so
+// that a typo fails before the run folder exists.
+void check_output_fields(const Scenario& s) {
+  const std::string frame_field = s.output.text("frame_field");
+  if (!frame_field.empty()) {
+    std::vector<std::string> names;
+    for (const NamedObject& f : s.fields) names.push_back(f.name);
+    if (std::find(names.begin(), names.end(), frame_field) == names.end()) {
+      std::string message = "unknown chemical field '" + frame_field + "' in 'output.frame_field'";
+      if (names.empty()) {
+        message += " (the scenario has no [fields.NAME] table)";
+      } else if (auto near = closest_match(frame_field, names)) {
+        message += " (did you mean '" + *near + "'?)";
+      }
+      throw s.output.error("frame_field", message);
+    }
+    if (s.output.text("frame_background") != "none") {
+      throw s.output.error("frame_field",
+                           "'output.frame_field' and 'output.frame_background' are both set: a "
+                           "frame has one map under the cells");
+    }
+  }
+  if (s.output.integer("field_vti_every") > 0) {
+    for (const NamedObject& f : s.fields) {
+      if (f.name == "cell_id") {
+        throw s.output.error("field_vti_every",
+                             "'output.field_vti_every': a field named 'cell_id' clashes with "
+                             "the cell id array of fields/*.vti");
+      }
+    }
+  }
+  check_output_metrics(s);
+}
+
+}  // namespace
+
+toml::table Scenario::resolved() const {
+  toml::table root;
+  root.insert("simulation", simulation.table());
+  root.insert("lattice", lattice.table());
+  root.insert("cpm", cpm.table());
+  toml::array kind_tables;
+  for (const ParamValues& k : kinds) kind_tables.push_back(k.table());
+  if (!kind_tables.empty()) root.insert("kinds", std::move(kind_tables));
+  toml::table energy_tables;
+  for (const NamedObject& e : energy) {
+    toml::table t = e.values.table();
+    t.insert_or_assign("type", e.type);
+    energy_tables.insert(e.name, std::move(t));
+  }
+  if (!energy_tables.empty()) root.insert("energy", std::move(energy_tables));
+  toml::array init_tables;
+  for (const NamedObject& i : init) {
+    toml::table t = i.values.table();
+    t.insert_or_assign("type", i.type);
+    init_tables.push_back(std::move(t));
+  }
+  if (!init_tables.empty()) root.insert("init", std::move(init_tables));
+  if (substrate) root.insert("substrate", resolved_substrate(*substrate));
+  if (adhesions) root.insert("adhesions", adhesions->table());
+  toml::table field_tables;
+  for (const NamedObject& f : fields) field_tables.insert(f.name, f.values.table());
+  if (!field_tables.empty()) root.insert("fields", std::move(field_tables));
+  for (const std::optional<NamedObject>* object : {&traction, &yield}) {
+    if (!*object) continue;
+    toml::table t = (*object)->values.table();
+    t.insert_or_assign("type", (*object)->type);
+    root.insert((*object)->name, std::move(t));
+  }
+  root.insert("output", output.table());
+  toml::array output_tables;
+  for (const NamedObject& o : outputs) {
+    toml::table t = o.values.table();
+    t.insert_or_assign("type", o.type);
+    output_tables.push_back(std::move(t));
+  }
+  if (!output_tables.empty()) root.insert("outputs", std::move(output_tables));
+  return root;
+}
+
+double seconds_per_mcs(const Scenario& scenario) {
+  if (const double given = scenario.simulation.real("seconds_per_mcs"); given > 0) return given;
+  if (scenario.adhesions) return scenario.adhesions->real("fa_time");
+  double field_time = 0.0;
+  for (const NamedObject& f : scenario.fields) {
+    field_time = std::max(field_time, f.values.real("time_step") *
+                                          static_cast<double>(f.values.integer("steps_per_mcs")));
+  }
+  return field_time;
+}
+
+Simulation build_simulation(const Scenario& s) {
+  std::vector<CellKind> kinds{{"medium", 0.0}};
+  for (const ParamValues& k : s.kinds) kinds.push_back({k.text("name"), k.real("target_area")});
+  const int width = static_cast<int>(s.lattice.integer("width"));
+  const int height = static_cast<int>(s.lattice.integer("height"));
+  const bool periodic_x = s.lattice.text("boundary_x") == "periodic";
+  const bool periodic_y = s.lattice.text("boundary_y") == "periodic";
+  Lattice lattice(width, height, periodic_x ? Boundary::kPeriodic : Boundary::kWall,
+                  periodic_y ? Boundary::kPeriodic : Boundary::kWall, kLatticeHalo);
+  lattice.set_spacing_um(s.lattice.real("spacing"));
+  CellRegistry cells(kinds, periodic_x ? width : 0, periodic_y ? height : 0);
+
+  // A cell's perimeter counts unlike pairs at the adhesion neighbourhood (Moore without one).
+  Neighbourhood perimeter = Neighbourhood::of_order(2);
+  for (const NamedObject& e : s.energy) {
+    if (e.type == "adhesion") perimeter = neighbourhood_from(e.values);
+  }
+  const Neighbourhood copy_stencil =
+      Neighbourhood::of_order(static_cast<int>(s.cpm.integer("copy_neighbourhood")));
+  for (const Neighbourhood* stencil : {&std::as_const(perimeter), &copy_stencil}) {
+    const int needed = 2 * stencil->reach() + 1;
+    if ((periodic_x && width < needed) || (periodic_y && height < needed)) {
+      throw s.lattice.error(periodic_x && width < needed ? "width" : "height",
+                            "a periodic axis must be at least " + std::to_string(needed) +
+                                " sites for the " + stencil->description() + " neighbourhood");
+    }
+  }
+  CpmState state(std::move(lattice), std::move(cells), perimeter);
+
+  auto fields = std::make_unique<FieldRegistry>();
+  // The substrate comes first: it creates the fields (strain, stress) that terms read.
+  std::unique_ptr<Substrate> substrate;
+  if (s.substrate) {
+    if (periodic_x || periodic_y) {
+      throw s.lattice.error(periodic_x ? "boundary_x" : "boundary_y",
+                            "a substrate needs walls: the FEM mesh is not periodic");
+    }
+    substrate = build_substrate(*s.substrate, state.lattice(), s.directory, *fields);
+  }
+  // Focal adhesions next: they create the "adhesion_size" field the yield energy reads.
+  std::unique_ptr<FocalAdhesionModel> adhesions;
+  std::unique_ptr<AdhesionCopyListener> adhesion_listener;
+  if (s.adhesions) {
+    SiteField<double>& size = add_adhesion_fields(*fields, LatticeGeometry(state.lattice()));
+    const ElasticProblem& problem = substrate->problem();
+    const std::vector<double> diagonal =
+        stiffness_diagonal(problem, unit_element_stiffness(problem.poisson_ratio));
+    adhesions = std::make_unique<FocalAdhesionModel>(adhesion_params_from(*s.adhesions),
+                                                     state.lattice(), size, diagonal);
+    adhesion_listener = std::make_unique<AdhesionCopyListener>(*adhesions);
+    substrate->set_stress_needed(true);  // the yield's matrix-stress reinforcement (M2)
+  }
+  // Chemical fields before the terms that read them.
+  std::vector<std::unique_ptr<FieldPhase>> field_phases;
+  for (const NamedObject& f : s.fields) {
+    field_phases.push_back(build_field(f.name, f.values, state, *fields));
+  }
+  check_output_fields(s);
+  Hamiltonian hamiltonian;
+  if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
+  for (const NamedObject& e : s.energy) {
+    hamiltonian.add(
+        find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
+  }
+  if (s.yield) {
+    hamiltonian.set_yield(find_yield(s.yield->type)
+                              ->make(s.yield->values, {state.lattice(), state.cells(), *fields}));
+  }
+  const std::string connectivity = s.cpm.text("connectivity");
+  if (connectivity != "none") {
+    hamiltonian.add_constraint(std::make_unique<ConnectivityConstraint>(
+        connectivity == "moore" ? Connectivity::kMoore : Connectivity::kVonNeumann,
+        state.lattice()));
+  }
+  if (const auto border = s.cpm.integer("frozen_border"); border > 0) {
+    hamiltonian.add_constraint(
+        std::make_unique<FrozenBorderConstraint>(static_cast<int>(border), state.lattice()));
+  }
+
+  for (std::size_t i = 0; i < s.init.size(); ++i) {
+    RandomStream random(s.seed(), stream_number(StreamId::kInitialiser), i);
+    find_initialiser(s.init[i].type)->apply(s.init[i].values, state, random, s.directory);
+  }
+
+  Simulation simulation(std::move(state), std::move(fields), std::move(hamiltonian), s.seed());
+  if (substrate && adhesions) {
+    Substrate& pulled = simulation.set_substrate(std::move(substrate));
+    FocalAdhesionModel& model = simulation.set_adhesions(std::move(adhesions));
+    simulation.own(std::move(adhesion_listener));
+    RandomStream seeding(s.seed(), stream_number(StreamId::kAdhesion), ~std::uint64_t{0});
+    model.initialise(simulation.state(), seeding);
+    auto& stall = simulation.own(
+        std::make_unique<std::vector<Vec2>>(traction_node_count(simulation.state().lattice())));
+    const TractionContext context{simulation.state().lattice(),
+                                  simulation.state().lattice().spacing_m(),
+                                  &simulation.hamiltonian()};
+    // Per MCS (model-spec §5): stall forces → force build-up and cluster growth over t_FA →
+    // solve with the built-up forces → strains and stresses → CPM sweep with the yield →
+    // re-seed nascent adhesions.
+    const StallReinforcement reinforcement{s.adhesions->real("stall_reinforcement"),
+                                           s.adhesions->real("stall_stress_half"),
+                                           &simulation.fields().get<double>("hydrostatic_stress")};
+    simulation.add_phase(std::make_unique<StallForcePhase>(
+        find_traction(s.traction->type)->make(s.traction->values, context), stall, reinforcement));
+    simulation.add_phase(std::make_unique<AdhesionGrowthPhase>(model, stall, pulled));
+    simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
+    simulation.add_phase(std::make_unique<StrainPhase>(pulled));
+  } else if (substrate) {
+    Substrate& pulled = simulation.set_substrate(std::move(substrate));
+    if (s.traction) {
+      // Per MCS (§2.4.3): traction from the current cells → solve → strains → CPM sweep.
+      const TractionContext context{simulation.state().lattice(),
+                                    simulation.state().lattice().spacing_m(),
+                                    &simulation.hamiltonian()};
+      simulation.add_phase(std::make_unique<TractionPhase>(
+          find_traction(s.traction->type)->make(s.traction->values, context), pulled));
+      simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
+      simulation.add_phase(std::make_unique<StrainPhase>(pulled));
+    } else {
+      // Without traction the load (a stretch, or none) never changes: solve once.
+      pulled.solve();
+      pulled.update_fields();
+    }
+  }
+  const SamplerKind sampler =
+      s.simulation.text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
+  for (auto& phase : field_phases) simulation.add_phase(std::move(phase));
+  simulation.add_phase(
+      std::make_unique<CpmSweep>(make_sampler(sampler, simulation.state().lattice(), copy_stencil),
+                                 s.cpm.real("temperature")));
+  if (FocalAdhesionModel* model = simulation.adhesions()) {
+    simulation.add_phase(std::make_unique<AdhesionReseedPhase>(*model));
+  }
+  check_outputs(simulation, s);
+  return simulation;
+}
+
+}  // namespace cellmatrix

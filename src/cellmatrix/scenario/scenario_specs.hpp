@@ -1,0 +1,15 @@
+// The specs of the scenario's fixed sections ([simulation], [lattice], [cpm], [[kinds]],
+// [output]), for the loader (scenario_load.cpp) and section_spec().
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "cellmatrix/core/param_spec.hpp"
+
+namespace cellmatrix {
+
+const std::map<std::string, ObjectSpec>& fixed_section_specs();
+const ObjectSpec& kind_spec();
+
+}  // namespace cellmatrix
