@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <utility>
 
-#include "cellmatrix/analysis/metrics_observer.hpp"
 #include "cellmatrix/analysis/observers.hpp"
+#include "cellmatrix/core/validate.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -51,6 +51,30 @@ OutputFactory adhesions_output() {
           }};
 }
 
+// Every name of `metrics` a measure, none twice.
+void check_metrics(const ParamValues& v, const OutputSources&) {
+  const std::vector<std::string> known = metric_names();
+  const std::vector<std::string> asked = v.texts("metrics");
+  const std::string key = v.path() + ".metrics";
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    const std::string& name = asked[i];
+    if (std::find(asked.begin(), asked.begin() + static_cast<std::ptrdiff_t>(i), name) !=
+        asked.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw v.error("metrics", "measure '" + name + "' is listed twice in '" + key + "'");
+    }
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string message = "unknown measure '" + name + "' in '" + key + "'";
+    if (auto near = closest_match(name, known)) {
+      message += " (did you mean '" + *near + "'?)";
+    } else {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      message += " (measures: " + list + ")";
+    }
+    throw v.error("metrics", message);
+  }
+}
+
 OutputFactory metrics_output() {
   return {{"metrics",
            "metrics.csv: the tissue measures of `metrics` per sampled MCS",
@@ -62,26 +86,10 @@ OutputFactory metrics_output() {
             make_param("order_radius", ParamType::kReal, "µm", 0.0, std::nullopt, "0",
                        "radius r of the order_parameter S(r) in metrics.csv and analyze (§3.5: "
                        "100 µm local, 0 = the global S over the whole lattice)")}},
-          [](const ParamValues& v, const OutputSources&) {
-            const std::vector<std::string> known = metric_names();
-            for (const std::string& name : v.texts("metrics")) {
-              if (std::find(known.begin(), known.end(), name) == known.end()) {
-                throw v.error("metrics",
-                              "unknown measure '" + name + "' in '" + v.path() +
-                                  ".metrics' (`cellmatrix describe measures` lists them)");
-              }
-            }
-          },
+          check_metrics,
           [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
-            MetricsSettings settings;
-            settings.measures = v.texts("metrics");
-            if (settings.measures.empty())
-              settings.measures = default_metrics(s.adhesions != nullptr);
-            settings.seconds_per_mcs = s.seconds_per_mcs;
-            settings.closing_angle_deg = s.closing_angle_deg;
-            settings.order_radius = v.real("order_radius") / s.spacing_um;
-            return std::make_unique<MetricsObserver>(out / "metrics.csv", settings, s.fields,
-                                                     s.sweep_totals);
+            return std::make_unique<MetricsObserver>(out / "metrics.csv", metrics_settings(v, s),
+                                                     s.fields, s.sweep_totals);
           }};
 }
 
@@ -119,7 +127,11 @@ void check_frames(const ParamValues& v, const OutputSources& s) {
   if (std::find(names.begin(), names.end(), field) == names.end()) {
     std::string message =
         "unknown chemical field '" + field + "' in '" + v.path() + ".frame_field'";
-    if (names.empty()) message += " (the scenario has no [fields.NAME] table)";
+    if (names.empty()) {
+      message += " (the scenario has no [fields.NAME] table)";
+    } else if (auto near = closest_match(field, names)) {
+      message += " (did you mean '" + *near + "'?)";
+    }
     throw v.error("frame_field", message);
   }
   if (v.text("frame_background") != "none") {
@@ -210,6 +222,12 @@ OutputFactory field_vti_output() {
            {every_spec("VTK chemical fields interval")}},
           [](const ParamValues& v, const OutputSources& s) {
             require(!s.chemical_fields.empty(), v, "field_vti", "a [fields.NAME] table");
+            const auto& names = s.chemical_fields;
+            if (std::find(names.begin(), names.end(), "cell_id") != names.end()) {
+              throw v.error("type", "'" + v.path() +
+                                        ".type': a field named 'cell_id' clashes with the cell "
+                                        "id array of fields/*.vti");
+            }
           },
           [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
             std::vector<NamedField> fields;
@@ -222,6 +240,16 @@ OutputFactory field_vti_output() {
 }
 
 }  // namespace
+
+MetricsSettings metrics_settings(const ParamValues& values, const OutputSources& sources) {
+  MetricsSettings settings;
+  settings.measures = values.texts("metrics");
+  if (settings.measures.empty()) settings.measures = default_metrics(sources.adhesions != nullptr);
+  settings.seconds_per_mcs = sources.seconds_per_mcs;
+  settings.closing_angle_deg = sources.closing_angle_deg;
+  settings.order_radius = values.real("order_radius") / sources.spacing_um;
+  return settings;
+}
 
 const std::vector<OutputFactory>& output_registry() {
   static const std::vector<OutputFactory> registry = {

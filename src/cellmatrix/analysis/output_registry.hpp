@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
+#include "cellmatrix/analysis/metrics_observer.hpp"
 #include "cellmatrix/analysis/observer.hpp"
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
@@ -59,6 +60,10 @@ struct OutputFactory {
 
 const std::vector<OutputFactory>& output_registry();
 const OutputFactory* find_output(std::string_view type);
+// The columns and context of metrics.csv for a `metrics` output's values: `metrics` (or, when
+// empty, default_metrics()), the time scale, the stretch axis, order_radius in sites.
+MetricsSettings metrics_settings(const ParamValues& values, const OutputSources& sources);
+
 // The spec's keys other than `type` and `every` (the [output] shorthand takes them as they
 // are).
 std::vector<ParamSpec> output_options(std::string_view type);

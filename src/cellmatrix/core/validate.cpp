@@ -107,7 +107,8 @@ std::unique_ptr<toml::node> empty_like(const toml::node& node) {
   return parse_value_at(placeholder_literal(node.type()), node.source());
 }
 
-// A deep copy of `node` that keeps the source regions of the node and all its children.
+}  // namespace
+
 std::unique_ptr<toml::node> clone_located(const toml::node& node) {
   std::unique_ptr<toml::node> copy = empty_like(node);
   if (const toml::table* table = node.as_table()) {
@@ -131,6 +132,8 @@ std::unique_ptr<toml::node> clone_located(const toml::node& node) {
   }
   return copy;
 }
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Type and bounds checks

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,10 @@ toml::table load_toml_file(const std::string& path);
 void check_keys_and_values(const toml::table& table, const ObjectSpec& spec,
                            const std::string& file, const std::string& path,
                            const std::vector<std::string>& ignored_keys = {"type"});
+
+// A deep copy of `node` that keeps the source regions of the node and all its children (a
+// plain toml++ copy drops them), so that errors about the copy still name their lines.
+std::unique_ptr<toml::node> clone_located(const toml::node& node);
 
 ParamValues validate_object(const toml::table& table, const ObjectSpec& spec,
                             const std::string& file, const std::string& path,

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/substrate/boundary_conditions.hpp"
 
@@ -31,12 +32,18 @@ constexpr Shorthand kShorthands[] = {
 
 // The [output] values of one shorthand output as the registry type's values: `every` from
 // its interval key, the type's options as they are.
+// A located copy of the [output] table keeps each value's source line (and its "--set"
+// origin) for errors; the keys that are not the type's options are dropped from it.
 ParamValues shorthand_values(const Scenario& s, const Shorthand& shorthand) {
-  toml::table table;
-  table.insert_or_assign("every", s.output.integer(shorthand.every_key));
-  for (const ParamSpec& option : output_options(shorthand.type)) {
-    table.insert_or_assign(option.key, *s.output.table().get(option.key));
+  toml::table table = std::move(*clone_located(s.output.table())->as_table());
+  const std::vector<ParamSpec> options = output_options(shorthand.type);
+  std::vector<std::string> others;
+  for (const auto& [key, value] : table) {
+    const auto is_option = [&](const ParamSpec& o) { return o.key == key.str(); };
+    if (std::none_of(options.begin(), options.end(), is_option)) others.emplace_back(key.str());
   }
+  for (const std::string& key : others) table.erase(key);
+  table.insert_or_assign("every", s.output.integer(shorthand.every_key));
   return ParamValues(std::move(table), s.output.file(), s.output.path());
 }
 
@@ -108,6 +115,13 @@ OutputSources output_sources(Simulation& simulation, const Scenario& s) {
 
 void check_outputs(Simulation& simulation, const Scenario& s) {
   const OutputSources sources = output_sources(simulation, s);
+  // The shorthand's outputs that are on, and the options [output] holds (metrics, frame_field)
+  // whether or not their output is on: `analyze` reads them too.
+  for (const Shorthand& shorthand : kShorthands) {
+    if (shorthand_wanted(shorthand, s, sources) || !output_options(shorthand.type).empty()) {
+      find_output(shorthand.type)->check(shorthand_values(s, shorthand), sources);
+    }
+  }
   for (const NamedObject& o : s.outputs) find_output(o.type)->check(o.values, sources);
 }
 
@@ -125,16 +139,11 @@ void add_outputs(Simulation& simulation, const Scenario& s, const std::filesyste
   for (const NamedObject& o : s.outputs) add_output(simulation, o.type, o.values, sources, out);
 }
 
-MetricsSettings metrics_settings(const Scenario& s) {
-  MetricsSettings settings;
-  settings.measures = s.output.texts("metrics");
-  if (settings.measures.empty()) settings.measures = default_metrics(s.adhesions.has_value());
-  settings.seconds_per_mcs = seconds_per_mcs(s);
-  if (s.substrate) {
-    settings.closing_angle_deg = stretch_axis_deg(s.substrate->real("stretch_angle_deg"));
-  }
-  settings.order_radius = s.output.real("order_radius") / s.lattice.real("spacing");
-  return settings;
+MetricsSettings metrics_settings(Simulation& simulation, const Scenario& s) {
+  const auto metrics =
+      std::find_if(std::begin(kShorthands), std::end(kShorthands),
+                   [](const Shorthand& h) { return h.type == std::string("metrics"); });
+  return metrics_settings(shorthand_values(s, *metrics), output_sources(simulation, s));
 }
 
 }  // namespace cellmatrix

@@ -28,9 +28,9 @@ void check_outputs(Simulation& simulation, const Scenario& s);
 // Adds every observer of the scenario, writing under the run folder `out`.
 void add_outputs(Simulation& simulation, const Scenario& s, const std::filesystem::path& out);
 
-// The columns and context of metrics.csv for the [output] shorthand: output.metrics (or, when
-// empty, default_metrics()), seconds_per_mcs and the stretch angle. `cellmatrix analyze` uses
-// the same, so that analysis.csv matches metrics.csv.
-MetricsSettings metrics_settings(const Scenario& s);
+// The columns and context of metrics.csv for the [output] shorthand of `simulation` (built
+// from `s`), as the metrics output computes them. `cellmatrix analyze` uses the same, so that
+// analysis.csv matches metrics.csv.
+MetricsSettings metrics_settings(Simulation& simulation, const Scenario& s);
 
 }  // namespace cellmatrix

@@ -36,14 +36,9 @@ InputError file_error(const fs::path& file, const std::string& message) {
   return InputError(file.string(), 0, "", message);
 }
 
-// --measures, or the scenario's metrics list without H_cum (which no lattice holds).
-std::vector<std::string> analysis_measures(const std::vector<std::string>& asked,
-                                           const Scenario& s) {
-  if (asked.empty()) {
-    std::vector<std::string> measures = metrics_settings(s).measures;
-    std::erase(measures, std::string(kCumulativeEnergyMetric));
-    return measures;
-  }
+// --measures: every name a measure of a lattice (not H_cum, which no lattice holds), none
+// twice.
+void check_analysis_measures(const std::vector<std::string>& asked) {
   std::vector<std::string> known = metric_names();
   std::erase(known, std::string(kCumulativeEnergyMetric));
   for (std::size_t i = 0; i < asked.size(); ++i) {
@@ -62,7 +57,6 @@ std::vector<std::string> analysis_measures(const std::vector<std::string>& asked
     }
     if (!message.empty()) throw InputError("--measures", 0, "", message);
   }
-  return asked;
 }
 
 template <typename T>
@@ -374,15 +368,20 @@ RunAnalysis analyse_run(const fs::path& run_dir, const RunAnalysisOptions& optio
     throw file_error(scenario_file, "a Nodal/FurinA run has no lattice to analyse");
   }
   const Scenario scenario = load_scenario(scenario_file.string());
-  MetricsSettings settings = metrics_settings(scenario);
-  settings.measures = analysis_measures(options.measures, scenario);
+  check_analysis_measures(options.measures);
   const std::vector<LatticeFrame> frames = lattice_frames(run_dir);
   Simulation simulation = build_simulation(scenario);
+  // The metrics.csv columns (less H_cum), or --measures.
+  MetricsSettings settings = metrics_settings(simulation, scenario);
+  if (options.measures.empty()) {
+    std::erase(settings.measures, std::string(kCumulativeEnergyMetric));
+  } else {
+    settings.measures = options.measures;
+  }
   const double spacing_um = scenario.lattice.real("spacing");
   RunAnalysis result;
   result.csv = options.csv.empty() ? run_dir / "analysis.csv" : options.csv;
   result.json = fs::path(result.csv).replace_extension(".json");
-  if (options.csv.empty()) result.json = run_dir / "analysis.json";
   result.frames = frames.size();
   MetricsObserver table(result.csv, settings, &simulation.fields());
   try {

@@ -27,60 +27,18 @@ namespace {
 // Every stencil a scenario can ask for fits this halo (discs up to r = 10).
 constexpr int kLatticeHalo = 10;
 
-void check_output_metrics(const Scenario& s) {
-  const std::vector<std::string> known = metric_names();
-  const std::vector<std::string> asked = s.output.texts("metrics");
-  for (std::size_t i = 0; i < asked.size(); ++i) {
-    const std::string& name = asked[i];
-    if (std::find(asked.begin(), asked.begin() + static_cast<std::ptrdiff_t>(i), name) !=
-        asked.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw s.output.error("metrics", "measure '" + name + "' is listed twice in 'output.metrics'");
-    }
-    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
-    std::string message = "unknown measure '" + name + "' in 'output.metrics'";
-    if (auto near = closest_match(name, known)) {
-      message += " (did you mean '" + *near + "'?)";
-    } else {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      message += " (measures: " + list + ")";
-    }
-    throw s.output.error("metrics", message);
-  }
-}
-
-// The [output] keys that refer to chemical fields, checked where the simulation is built so
-// that a typo fails before the run folder exists.
-void check_output_fields(const Scenario& s) {
-  const std::string frame_field = s.output.text("frame_field");
-  if (!frame_field.empty()) {
-    std::vector<std::string> names;
-    for (const NamedObject& f : s.fields) names.push_back(f.name);
-    if (std::find(names.begin(), names.end(), frame_field) == names.end()) {
-      std::string message = "unknown chemical field '" + frame_field + "' in 'output.frame_field'";
-      if (names.empty()) {
-        message += " (the scenario has no [fields.NAME] table)";
-      } else if (auto near = closest_match(frame_field, names)) {
-        message += " (did you mean '" + *near + "'?)";
-      }
-      throw s.output.error("frame_field", message);
-    }
-    if (s.output.text("frame_background") != "none") {
-      throw s.output.error("frame_field",
-                           "'output.frame_field' and 'output.frame_background' are both set: a "
-                           "frame has one map under the cells");
+// output.field_vti_every writes a cell_id array beside the fields; a field of that name would
+// clash with it (an [[outputs]] field_vti table has the same check in the output registry,
+// reported at its own `type` key).
+void check_field_vti_names(const Scenario& s) {
+  if (s.output.integer("field_vti_every") <= 0) return;
+  for (const NamedObject& f : s.fields) {
+    if (f.name == "cell_id") {
+      throw s.output.error("field_vti_every",
+                           "'output.field_vti_every': a field named 'cell_id' clashes with "
+                           "the cell id array of fields/*.vti");
     }
   }
-  if (s.output.integer("field_vti_every") > 0) {
-    for (const NamedObject& f : s.fields) {
-      if (f.name == "cell_id") {
-        throw s.output.error("field_vti_every",
-                             "'output.field_vti_every': a field named 'cell_id' clashes with "
-                             "the cell id array of fields/*.vti");
-      }
-    }
-  }
-  check_output_metrics(s);
 }
 
 }  // namespace
@@ -197,7 +155,7 @@ Simulation build_simulation(const Scenario& s) {
   for (const NamedObject& f : s.fields) {
     field_phases.push_back(build_field(f.name, f.values, state, *fields));
   }
-  check_output_fields(s);
+  check_field_vti_names(s);
   Hamiltonian hamiltonian;
   if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
   for (const NamedObject& e : s.energy) {

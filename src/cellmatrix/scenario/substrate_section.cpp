@@ -40,14 +40,11 @@ std::string solver_doc() {
 
 void check_solver_keys(const toml::table& table, const ParamValues& values) {
   const SolverEntry* solver = find_solver(values.text("solver"));
-  for (const std::string& key : solver_keys()) {
+  for (const std::string& key : keys_unread_by(*solver)) {
     if (!table.contains(key)) continue;
-    if (std::find(solver->keys.begin(), solver->keys.end(), key) != solver->keys.end()) continue;
     std::string readers;
     for (const SolverEntry& s : solver_registry()) {
-      if (std::find(s.keys.begin(), s.keys.end(), key) != s.keys.end()) {
-        readers += (readers.empty() ? "" : ", ") + s.name;
-      }
+      if (s.reads(key)) readers += (readers.empty() ? "" : ", ") + s.name;
     }
     throw values.error(key, "'substrate." + key + "' is not read by solver '" + solver->name +
                                 "' (only by " + readers + ")");
@@ -56,11 +53,8 @@ void check_solver_keys(const toml::table& table, const ParamValues& values) {
 
 toml::table resolved_substrate(const ParamValues& values) {
   toml::table table = values.table();
-  const SolverEntry* solver = find_solver(values.text("solver"));
-  for (const std::string& key : solver_keys()) {
-    if (std::find(solver->keys.begin(), solver->keys.end(), key) == solver->keys.end()) {
-      table.erase(key);
-    }
+  for (const std::string& key : keys_unread_by(*find_solver(values.text("solver")))) {
+    table.erase(key);
   }
   return table;
 }

@@ -37,14 +37,20 @@ std::vector<std::string> solver_names() {
   return names;
 }
 
-std::vector<std::string> solver_keys() {
-  std::vector<std::string> keys;
+bool SolverEntry::reads(std::string_view key) const {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+std::vector<std::string> keys_unread_by(const SolverEntry& solver) {
+  std::vector<std::string> unread;
   for (const SolverEntry& s : solver_registry()) {
     for (const std::string& k : s.keys) {
-      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+      if (!solver.reads(k) && std::find(unread.begin(), unread.end(), k) == unread.end()) {
+        unread.push_back(k);
+      }
     }
   }
-  return keys;
+  return unread;
 }
 
 }  // namespace cellmatrix

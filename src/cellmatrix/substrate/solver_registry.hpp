@@ -19,12 +19,14 @@ struct SolverEntry {
   std::string doc;
   std::vector<std::string> keys;  // the [substrate] keys it reads (tolerance, max_iterations)
   std::function<std::unique_ptr<LinearSolver>(const IterativeSolverParams&)> make;
+
+  bool reads(std::string_view key) const;
 };
 
 const std::vector<SolverEntry>& solver_registry();
 const SolverEntry* find_solver(std::string_view name);
 std::vector<std::string> solver_names();
-// The keys some solver reads (the union of SolverEntry::keys).
-std::vector<std::string> solver_keys();
+// The keys some solver reads but `solver` does not.
+std::vector<std::string> keys_unread_by(const SolverEntry& solver);
 
 }  // namespace cellmatrix
