@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cellmatrix/scenario/section_registry.hpp"
 #include "cli_harness.hpp"
 
 namespace {
@@ -779,6 +780,23 @@ TEST(CliDescribe, ListsEveryTypeWithUnits) {
     EXPECT_NE(block.find("unit: "), std::string::npos) << section;
   }
   EXPECT_NE(r.out.find("temperature"), std::string::npos);
+  // Every section of the registry, in its file syntax, and every type of a typed one.
+  using cellmatrix::SectionShape;
+  using cellmatrix::SectionTyping;
+  for (const cellmatrix::SectionEntry& section : cellmatrix::section_registry()) {
+    const std::string heading = section.shape == SectionShape::kArray ? "[[" + section.name + "]]"
+                                : section.shape == SectionShape::kNamedTables
+                                    ? "[" + section.name + ".NAME]"
+                                    : "[" + section.name + "]";
+    if (section.typing == SectionTyping::kUntyped) {
+      EXPECT_NE(("\n" + r.out).find("\n" + heading), std::string::npos) << heading;
+      continue;
+    }
+    for (const cellmatrix::ObjectSpec* spec : section.specs()) {
+      const std::string typed = heading + " type = \"" + spec->type + "\"\n";
+      EXPECT_NE(r.out.find(typed), std::string::npos) << typed;
+    }
+  }
 }
 
 // The sections outside the hand list of earlier versions, the measures, and the columns: the

@@ -3,18 +3,10 @@
 #include <string>
 #include <vector>
 
-#include "cellmatrix/analysis/output_registry.hpp"
 #include "cellmatrix/core/validate.hpp"
-#include "cellmatrix/cpm/terms/register_terms.hpp"
-#include "cellmatrix/cpm/terms/register_yield.hpp"
-#include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/morphometry/measures.hpp"
-#include "cellmatrix/scenario/adhesions_section.hpp"
-#include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/nodal_section.hpp"
-#include "cellmatrix/scenario/scenario.hpp"
-#include "cellmatrix/scenario/substrate_section.hpp"
-#include "cellmatrix/traction/register_traction.hpp"
+#include "cellmatrix/scenario/section_registry.hpp"
 #include "commands.hpp"
 
 namespace cellmatrix::cli {
@@ -65,84 +57,63 @@ void print_measures() {
   std::printf("\n");
 }
 
-// The sections whose spec lives beside their own builder, not in section_spec().
-struct SectionEntry {
-  std::string name;  // what `describe NAME` takes
-  std::string heading;
-  const ObjectSpec& spec;
-};
-
-const std::vector<SectionEntry>& sections_with_own_spec() {
-  static const std::vector<SectionEntry> entries = {
-      {"substrate", "[substrate]", substrate_spec()},
-      {"nodal", "[nodal] (a Nodal/FurinA scenario, ch. 5: no other section)", nodal_spec()},
-      {"adhesions", "[adhesions] (focal adhesions, ch. 4)", adhesions_spec()},
-      {"fields", "[fields.NAME] (one table per chemical field, ch. 6)", field_spec()},
-  };
-  return entries;
+// The heading of a section's table in the file's own syntax: [name], [[name]], [name.NAME].
+std::string section_heading(const SectionEntry& section) {
+  switch (section.shape) {
+    case SectionShape::kSingle:
+      return "[" + section.name + "]";
+    case SectionShape::kArray:
+      return "[[" + section.name + "]]";
+    case SectionShape::kNamedTables:
+      return "[" + section.name + ".NAME]";
+  }
+  return section.name;
 }
+
+// A Nodal/FurinA scenario (ch. 5) is a scenario of its own kind, with [nodal] as its only
+// section; it is listed after the sections of a lattice scenario.
+const char kNodalHeading[] = "[nodal] (a Nodal/FurinA scenario, ch. 5: no other section)";
 
 // Every word `describe TYPE` knows, for the did-you-mean of an unknown one.
 std::vector<std::string> known_types() {
-  std::vector<std::string> names = section_names();
-  for (const SectionEntry& s : sections_with_own_spec()) names.push_back(s.name);
-  for (const char* group : {"measures", "traction", "yield", "energy", "init", "outputs"}) {
-    names.emplace_back(group);
+  std::vector<std::string> names = {"nodal", "measures"};
+  for (const SectionEntry& section : section_registry()) {
+    names.push_back(section.name);
+    if (section.typing == SectionTyping::kUntyped) continue;
+    for (const ObjectSpec* spec : section.specs()) names.push_back(spec->type);
   }
-  for (const TractionFactory& f : traction_registry()) names.push_back(f.spec.type);
-  for (const YieldFactory& f : yield_registry()) names.push_back(f.spec.type);
-  for (const EnergyTermFactory& f : energy_term_registry()) names.push_back(f.spec.type);
-  for (const InitialiserFactory& f : initialiser_registry()) names.push_back(f.spec.type);
-  for (const OutputFactory& f : output_registry()) names.push_back(f.spec.type);
   return names;
+}
+
+// Prints the section's tables that `type` asks for (all of them for an empty `type` or the
+// section's name, else the one of that type); returns whether it printed any.
+bool print_section(const SectionEntry& section, const std::string& type) {
+  const bool whole = type.empty() || type == section.name;
+  const std::string heading = section_heading(section);
+  if (section.typing == SectionTyping::kUntyped) {
+    if (!whole) return false;
+    const std::string note = section.describe_note.empty() ? "" : " " + section.describe_note;
+    print_object(heading + note, *section.specs().front());
+    return true;
+  }
+  bool found = false;
+  for (const ObjectSpec* spec : section.specs()) {
+    if (whole || type == spec->type) {
+      print_object(heading + " type = \"" + spec->type + "\"", *spec);
+      found = true;
+    }
+  }
+  return found;
 }
 
 }  // namespace
 
 int describe_command(const std::string& type) {
   bool found = false;
-  for (const std::string& section : section_names()) {
-    if (type.empty() || type == section) {
-      print_object("[" + section + "]" + (section == "kinds" ? " (array: [[kinds]])" : ""),
-                   section_spec(section));
-      found = true;
-    }
-  }
-  for (const SectionEntry& s : sections_with_own_spec()) {
-    if (type.empty() || type == s.name) {
-      print_object(s.heading, s.spec);
-      found = true;
-    }
-  }
-  for (const TractionFactory& f : traction_registry()) {
-    if (type.empty() || type == f.spec.type || type == "traction") {
-      print_object("[traction] type = \"" + f.spec.type + "\"", f.spec);
-      found = true;
-    }
-  }
-  for (const YieldFactory& f : yield_registry()) {
-    if (type.empty() || type == f.spec.type || type == "yield") {
-      print_object("[yield] type = \"" + f.spec.type + "\"", f.spec);
-      found = true;
-    }
-  }
-  for (const EnergyTermFactory& f : energy_term_registry()) {
-    if (type.empty() || type == f.spec.type || type == "energy") {
-      print_object("[energy.NAME] type = \"" + f.spec.type + "\"", f.spec);
-      found = true;
-    }
-  }
-  for (const InitialiserFactory& f : initialiser_registry()) {
-    if (type.empty() || type == f.spec.type || type == "init") {
-      print_object("[[init]] type = \"" + f.spec.type + "\"", f.spec);
-      found = true;
-    }
-  }
-  for (const OutputFactory& f : output_registry()) {
-    if (type.empty() || type == f.spec.type || type == "outputs") {
-      print_object("[[outputs]] type = \"" + f.spec.type + "\"", f.spec);
-      found = true;
-    }
+  for (const SectionEntry& section : section_registry()) found |= print_section(section, type);
+  if (type.empty() || type == "nodal") {
+    print_object(kNodalHeading, nodal_spec());
+    found = true;
   }
   if (type.empty() || type == "measures") {
     print_measures();

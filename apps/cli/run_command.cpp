@@ -106,7 +106,7 @@ int validate_command(const std::string& file, const std::vector<std::string>& ov
     const Simulation simulation = build_simulation(s);
     std::printf("%s: ok (%d×%d lattice, %u cells, %zu energy terms, %lld MCS)\n", file.c_str(),
                 simulation.state().lattice().width(), simulation.state().lattice().height(),
-                simulation.state().cells().cell_count() - 1, s.energy.size(),
+                simulation.state().cells().cell_count() - 1, s.energy().size(),
                 static_cast<long long>(s.mcs()));
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.located_message().c_str());

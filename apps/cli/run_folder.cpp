@@ -81,9 +81,9 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
   const Lattice& lattice = simulation.state().lattice();
   j["lattice"] = {{"width", lattice.width()},
                   {"height", lattice.height()},
-                  {"spacing_um", s.lattice.real("spacing")},
-                  {"boundary_x", s.lattice.text("boundary_x")},
-                  {"boundary_y", s.lattice.text("boundary_y")}};
+                  {"spacing_um", s.lattice().real("spacing")},
+                  {"boundary_x", s.lattice().text("boundary_x")},
+                  {"boundary_y", s.lattice().text("boundary_y")}};
   j["mcs"] = simulation.mcs();
   j["cells"] = simulation.state().cells().cell_count() - 1;
   j["wall_time_s"] = setup_seconds + run_seconds;

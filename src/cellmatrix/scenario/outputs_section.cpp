@@ -35,7 +35,7 @@ constexpr Shorthand kShorthands[] = {
 // A located copy of the [output] table keeps each value's source line (and its "--set"
 // origin) for errors; the keys that are not the type's options are dropped from it.
 ParamValues shorthand_values(const Scenario& s, const Shorthand& shorthand) {
-  toml::table table = std::move(*clone_located(s.output.table())->as_table());
+  toml::table table = std::move(*clone_located(s.output().table())->as_table());
   const std::vector<ParamSpec> options = output_options(shorthand.type);
   std::vector<std::string> others;
   for (const auto& [key, value] : table) {
@@ -43,8 +43,8 @@ ParamValues shorthand_values(const Scenario& s, const Shorthand& shorthand) {
     if (std::none_of(options.begin(), options.end(), is_option)) others.emplace_back(key.str());
   }
   for (const std::string& key : others) table.erase(key);
-  table.insert_or_assign("every", s.output.integer(shorthand.every_key));
-  return ParamValues(std::move(table), s.output.file(), s.output.path());
+  table.insert_or_assign("every", s.output().integer(shorthand.every_key));
+  return ParamValues(std::move(table), s.output().file(), s.output().path());
 }
 
 // Whether the shorthand adds this output: cells.csv always; the others when their interval
@@ -53,7 +53,7 @@ bool shorthand_wanted(const Shorthand& shorthand, const Scenario& s, const Outpu
   const std::string type = shorthand.type;
   if (type == "cells") return true;
   if (type == "adhesions") return src.adhesions != nullptr;
-  if (s.output.integer(shorthand.every_key) <= 0) return false;
+  if (s.output().integer(shorthand.every_key) <= 0) return false;
   if (type == "field_vti") return !src.chemical_fields.empty();
   if (type == "substrate_vti") return src.substrate != nullptr;
   return true;
@@ -103,13 +103,13 @@ OutputSources output_sources(Simulation& simulation, const Scenario& s) {
     sources.nodal_force = &traction->nodal_force();
   }
   if (const CpmSweep* sweep = simulation.cpm_sweep()) sources.sweep_totals = &sweep->totals();
-  sources.spacing_um = s.lattice.real("spacing");
+  sources.spacing_um = s.lattice().real("spacing");
   sources.seconds_per_mcs = seconds_per_mcs(s);
   // Aggregates are closed along the stretch axis (§3.5), 90° from the stretch angle.
-  if (s.substrate) {
-    sources.closing_angle_deg = stretch_axis_deg(s.substrate->real("stretch_angle_deg"));
+  if (s.substrate()) {
+    sources.closing_angle_deg = stretch_axis_deg(s.substrate()->real("stretch_angle_deg"));
   }
-  for (const NamedObject& f : s.fields) sources.chemical_fields.push_back(f.name);
+  for (const NamedObject& f : s.fields()) sources.chemical_fields.push_back(f.name);
   return sources;
 }
 
@@ -122,7 +122,7 @@ void check_outputs(Simulation& simulation, const Scenario& s) {
       find_output(shorthand.type)->check(shorthand_values(s, shorthand), sources);
     }
   }
-  for (const NamedObject& o : s.outputs) find_output(o.type)->check(o.values, sources);
+  for (const NamedObject& o : s.outputs()) find_output(o.type)->check(o.values, sources);
 }
 
 void add_outputs(Simulation& simulation, const Scenario& s, const std::filesystem::path& out) {
@@ -131,12 +131,12 @@ void add_outputs(Simulation& simulation, const Scenario& s, const std::filesyste
     if (!shorthand_wanted(shorthand, s, sources)) continue;
     // An [[outputs]] table of the type replaces the shorthand's (the same files).
     const auto replaced =
-        std::find_if(s.outputs.begin(), s.outputs.end(),
+        std::find_if(s.outputs().begin(), s.outputs().end(),
                      [&](const NamedObject& o) { return o.type == shorthand.type; });
-    if (replaced != s.outputs.end()) continue;
+    if (replaced != s.outputs().end()) continue;
     add_output(simulation, shorthand.type, shorthand_values(s, shorthand), sources, out);
   }
-  for (const NamedObject& o : s.outputs) add_output(simulation, o.type, o.values, sources, out);
+  for (const NamedObject& o : s.outputs()) add_output(simulation, o.type, o.values, sources, out);
 }
 
 MetricsSettings metrics_settings(Simulation& simulation, const Scenario& s) {

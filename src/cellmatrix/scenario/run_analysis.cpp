@@ -378,7 +378,7 @@ RunAnalysis analyse_run(const fs::path& run_dir, const RunAnalysisOptions& optio
   } else {
     settings.measures = options.measures;
   }
-  const double spacing_um = scenario.lattice.real("spacing");
+  const double spacing_um = scenario.lattice().real("spacing");
   RunAnalysis result;
   result.csv = options.csv.empty() ? run_dir / "analysis.csv" : options.csv;
   result.json = fs::path(result.csv).replace_extension(".json");

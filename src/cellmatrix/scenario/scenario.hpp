@@ -14,12 +14,14 @@
 //   [adhesions]       focal-adhesion dynamics (scenario/adhesions_section.hpp)
 //   [fields.NAME]     chemical fields (scenario/fields_section.hpp)
 //   [output]          cells_every, frame_every, vti_every, pixels_per_site, scale_bar_um
+//   [[outputs]]       one table per output beyond the [output] shorthand; `type` picks one
 //   [provenance]      written by cellmatrix into run folders; ignored on input
 #pragma once
 
 #include <toml++/toml.h>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,30 +33,46 @@
 namespace cellmatrix {
 
 struct NamedObject {
-  std::string name;  // table name (energy) or position (init)
-  std::string type;
+  std::string name;  // table name ([energy.NAME], [fields.NAME]), position ([[init]]) or the
+                     // section's own name (a single section)
+  std::string type;  // the `type` key of a typed section; empty otherwise
   ParamValues values;
 };
 
+// A validated scenario: every section read (scenario/section_registry.hpp lists them), by
+// name. A single section has one object when present; an array or named-table section one
+// object per table, in file order. The sections read with defaults when absent
+// ([simulation], [lattice], [cpm], [output]) are always present.
 struct Scenario {
   std::string file;       // as given on the command line; "<default>" for the built-in one
   std::string directory;  // for relative paths inside the scenario
-  ParamValues simulation;
-  ParamValues lattice;
-  ParamValues cpm;
-  ParamValues output;
-  std::vector<ParamValues> kinds;
-  std::vector<NamedObject> energy;
-  std::vector<NamedObject> init;
-  std::optional<ParamValues> substrate;  // [substrate], if the scenario has one
-  std::optional<NamedObject> traction;   // [traction], if the scenario has one
-  std::optional<NamedObject> yield;      // [yield], the yield energy Y of eq. 4.1, if any
-  std::optional<ParamValues> adhesions;  // [adhesions], focal adhesions (ch. 4), if any
-  std::vector<NamedObject> fields;       // [fields.NAME], chemical fields (ch. 6)
-  std::vector<NamedObject> outputs;      // [[outputs]] beyond the [output] shorthand
+  std::map<std::string, std::vector<NamedObject>> sections;
 
-  std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation.integer("seed")); }
-  std::int64_t mcs() const { return simulation.integer("mcs"); }
+  // The objects of `section` (empty if the scenario has none).
+  const std::vector<NamedObject>& objects(const std::string& section) const;
+  // The object of the single section `section`, or nullptr if the scenario has none.
+  const NamedObject* object(const std::string& section) const;
+  // The values of a section read with defaults when absent (std::logic_error otherwise).
+  const ParamValues& values(const std::string& section) const;
+  // The values of an optional single section, or nullptr.
+  const ParamValues* optional_values(const std::string& section) const;
+
+  const ParamValues& simulation() const { return values("simulation"); }
+  const ParamValues& lattice() const { return values("lattice"); }
+  const ParamValues& cpm() const { return values("cpm"); }
+  const ParamValues& output() const { return values("output"); }
+  const ParamValues* substrate() const { return optional_values("substrate"); }
+  const ParamValues* adhesions() const { return optional_values("adhesions"); }
+  const NamedObject* traction() const { return object("traction"); }
+  const NamedObject* yield() const { return object("yield"); }  // Y of eq. 4.1
+  const std::vector<NamedObject>& kinds() const { return objects("kinds"); }
+  const std::vector<NamedObject>& energy() const { return objects("energy"); }
+  const std::vector<NamedObject>& init() const { return objects("init"); }
+  const std::vector<NamedObject>& fields() const { return objects("fields"); }
+  const std::vector<NamedObject>& outputs() const { return objects("outputs"); }
+
+  std::uint64_t seed() const { return static_cast<std::uint64_t>(simulation().integer("seed")); }
+  std::int64_t mcs() const { return simulation().integer("mcs"); }
   // Every section with all defaults filled in (the run folder's scenario.toml).
   toml::table resolved() const;
 };
@@ -81,9 +99,5 @@ Simulation build_simulation(const Scenario& scenario);
 // 1 MCS = t_FA = 10 s), else the longest steps_per_mcs·time_step of its fields (ch. 6: 3 s),
 // else 0 (no physical time scale; time_s is left empty).
 double seconds_per_mcs(const Scenario& scenario);
-
-// The specs of the fixed sections, for `describe`.
-const ObjectSpec& section_spec(const std::string& section);
-std::vector<std::string> section_names();
 
 }  // namespace cellmatrix

@@ -17,7 +17,7 @@
 #include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/outputs_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
-#include "cellmatrix/scenario/scenario_specs.hpp"
+#include "cellmatrix/scenario/section_registry.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
 
@@ -31,12 +31,12 @@ constexpr int kLatticeHalo = 10;
 // clash with it (an [[outputs]] field_vti table has the same check in the output registry,
 // reported at its own `type` key).
 void check_field_vti_names(const Scenario& s) {
-  if (s.output.integer("field_vti_every") <= 0) return;
-  for (const NamedObject& f : s.fields) {
+  if (s.output().integer("field_vti_every") <= 0) return;
+  for (const NamedObject& f : s.fields()) {
     if (f.name == "cell_id") {
-      throw s.output.error("field_vti_every",
-                           "'output.field_vti_every': a field named 'cell_id' clashes with "
-                           "the cell id array of fields/*.vti");
+      throw s.output().error("field_vti_every",
+                             "'output.field_vti_every': a field named 'cell_id' clashes with "
+                             "the cell id array of fields/*.vti");
     }
   }
 }
@@ -45,53 +45,35 @@ void check_field_vti_names(const Scenario& s) {
 
 toml::table Scenario::resolved() const {
   toml::table root;
-  root.insert("simulation", simulation.table());
-  root.insert("lattice", lattice.table());
-  root.insert("cpm", cpm.table());
-  toml::array kind_tables;
-  for (const ParamValues& k : kinds) kind_tables.push_back(k.table());
-  if (!kind_tables.empty()) root.insert("kinds", std::move(kind_tables));
-  toml::table energy_tables;
-  for (const NamedObject& e : energy) {
-    toml::table t = e.values.table();
-    t.insert_or_assign("type", e.type);
-    energy_tables.insert(e.name, std::move(t));
+  for (const SectionEntry& section : section_registry()) {
+    const std::vector<NamedObject>& found = objects(section.name);
+    if (found.empty()) continue;
+    switch (section.shape) {
+      case SectionShape::kSingle:
+        root.insert(section.name, resolved_table(section, found.front()));
+        break;
+      case SectionShape::kArray: {
+        toml::array tables;
+        for (const NamedObject& o : found) tables.push_back(resolved_table(section, o));
+        root.insert(section.name, std::move(tables));
+        break;
+      }
+      case SectionShape::kNamedTables: {
+        toml::table tables;
+        for (const NamedObject& o : found) tables.insert(o.name, resolved_table(section, o));
+        root.insert(section.name, std::move(tables));
+        break;
+      }
+    }
   }
-  if (!energy_tables.empty()) root.insert("energy", std::move(energy_tables));
-  toml::array init_tables;
-  for (const NamedObject& i : init) {
-    toml::table t = i.values.table();
-    t.insert_or_assign("type", i.type);
-    init_tables.push_back(std::move(t));
-  }
-  if (!init_tables.empty()) root.insert("init", std::move(init_tables));
-  if (substrate) root.insert("substrate", resolved_substrate(*substrate));
-  if (adhesions) root.insert("adhesions", adhesions->table());
-  toml::table field_tables;
-  for (const NamedObject& f : fields) field_tables.insert(f.name, f.values.table());
-  if (!field_tables.empty()) root.insert("fields", std::move(field_tables));
-  for (const std::optional<NamedObject>* object : {&traction, &yield}) {
-    if (!*object) continue;
-    toml::table t = (*object)->values.table();
-    t.insert_or_assign("type", (*object)->type);
-    root.insert((*object)->name, std::move(t));
-  }
-  root.insert("output", output.table());
-  toml::array output_tables;
-  for (const NamedObject& o : outputs) {
-    toml::table t = o.values.table();
-    t.insert_or_assign("type", o.type);
-    output_tables.push_back(std::move(t));
-  }
-  if (!output_tables.empty()) root.insert("outputs", std::move(output_tables));
   return root;
 }
 
 double seconds_per_mcs(const Scenario& scenario) {
-  if (const double given = scenario.simulation.real("seconds_per_mcs"); given > 0) return given;
-  if (scenario.adhesions) return scenario.adhesions->real("fa_time");
+  if (const double given = scenario.simulation().real("seconds_per_mcs"); given > 0) return given;
+  if (scenario.adhesions()) return scenario.adhesions()->real("fa_time");
   double field_time = 0.0;
-  for (const NamedObject& f : scenario.fields) {
+  for (const NamedObject& f : scenario.fields()) {
     field_time = std::max(field_time, f.values.real("time_step") *
                                           static_cast<double>(f.values.integer("steps_per_mcs")));
   }
@@ -100,29 +82,31 @@ double seconds_per_mcs(const Scenario& scenario) {
 
 Simulation build_simulation(const Scenario& s) {
   std::vector<CellKind> kinds{{"medium", 0.0}};
-  for (const ParamValues& k : s.kinds) kinds.push_back({k.text("name"), k.real("target_area")});
-  const int width = static_cast<int>(s.lattice.integer("width"));
-  const int height = static_cast<int>(s.lattice.integer("height"));
-  const bool periodic_x = s.lattice.text("boundary_x") == "periodic";
-  const bool periodic_y = s.lattice.text("boundary_y") == "periodic";
+  for (const NamedObject& k : s.kinds()) {
+    kinds.push_back({k.values.text("name"), k.values.real("target_area")});
+  }
+  const int width = static_cast<int>(s.lattice().integer("width"));
+  const int height = static_cast<int>(s.lattice().integer("height"));
+  const bool periodic_x = s.lattice().text("boundary_x") == "periodic";
+  const bool periodic_y = s.lattice().text("boundary_y") == "periodic";
   Lattice lattice(width, height, periodic_x ? Boundary::kPeriodic : Boundary::kWall,
                   periodic_y ? Boundary::kPeriodic : Boundary::kWall, kLatticeHalo);
-  lattice.set_spacing_um(s.lattice.real("spacing"));
+  lattice.set_spacing_um(s.lattice().real("spacing"));
   CellRegistry cells(kinds, periodic_x ? width : 0, periodic_y ? height : 0);
 
   // A cell's perimeter counts unlike pairs at the adhesion neighbourhood (Moore without one).
   Neighbourhood perimeter = Neighbourhood::of_order(2);
-  for (const NamedObject& e : s.energy) {
+  for (const NamedObject& e : s.energy()) {
     if (e.type == "adhesion") perimeter = neighbourhood_from(e.values);
   }
   const Neighbourhood copy_stencil =
-      Neighbourhood::of_order(static_cast<int>(s.cpm.integer("copy_neighbourhood")));
+      Neighbourhood::of_order(static_cast<int>(s.cpm().integer("copy_neighbourhood")));
   for (const Neighbourhood* stencil : {&std::as_const(perimeter), &copy_stencil}) {
     const int needed = 2 * stencil->reach() + 1;
     if ((periodic_x && width < needed) || (periodic_y && height < needed)) {
-      throw s.lattice.error(periodic_x && width < needed ? "width" : "height",
-                            "a periodic axis must be at least " + std::to_string(needed) +
-                                " sites for the " + stencil->description() + " neighbourhood");
+      throw s.lattice().error(periodic_x && width < needed ? "width" : "height",
+                              "a periodic axis must be at least " + std::to_string(needed) +
+                                  " sites for the " + stencil->description() + " neighbourhood");
     }
   }
   CpmState state(std::move(lattice), std::move(cells), perimeter);
@@ -130,56 +114,56 @@ Simulation build_simulation(const Scenario& s) {
   auto fields = std::make_unique<FieldRegistry>();
   // The substrate comes first: it creates the fields (strain, stress) that terms read.
   std::unique_ptr<Substrate> substrate;
-  if (s.substrate) {
+  if (s.substrate()) {
     if (periodic_x || periodic_y) {
-      throw s.lattice.error(periodic_x ? "boundary_x" : "boundary_y",
-                            "a substrate needs walls: the FEM mesh is not periodic");
+      throw s.lattice().error(periodic_x ? "boundary_x" : "boundary_y",
+                              "a substrate needs walls: the FEM mesh is not periodic");
     }
-    substrate = build_substrate(*s.substrate, state.lattice(), s.directory, *fields);
+    substrate = build_substrate(*s.substrate(), state.lattice(), s.directory, *fields);
   }
   // Focal adhesions next: they create the "adhesion_size" field the yield energy reads.
   std::unique_ptr<FocalAdhesionModel> adhesions;
   std::unique_ptr<AdhesionCopyListener> adhesion_listener;
-  if (s.adhesions) {
+  if (s.adhesions()) {
     SiteField<double>& size = add_adhesion_fields(*fields, LatticeGeometry(state.lattice()));
     const ElasticProblem& problem = substrate->problem();
     const std::vector<double> diagonal =
         stiffness_diagonal(problem, unit_element_stiffness(problem.poisson_ratio));
-    adhesions = std::make_unique<FocalAdhesionModel>(adhesion_params_from(*s.adhesions),
+    adhesions = std::make_unique<FocalAdhesionModel>(adhesion_params_from(*s.adhesions()),
                                                      state.lattice(), size, diagonal);
     adhesion_listener = std::make_unique<AdhesionCopyListener>(*adhesions);
     substrate->set_stress_needed(true);  // the yield's matrix-stress reinforcement (M2)
   }
   // Chemical fields before the terms that read them.
   std::vector<std::unique_ptr<FieldPhase>> field_phases;
-  for (const NamedObject& f : s.fields) {
+  for (const NamedObject& f : s.fields()) {
     field_phases.push_back(build_field(f.name, f.values, state, *fields));
   }
   check_field_vti_names(s);
   Hamiltonian hamiltonian;
   if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
-  for (const NamedObject& e : s.energy) {
+  for (const NamedObject& e : s.energy()) {
     hamiltonian.add(
         find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
   }
-  if (s.yield) {
-    hamiltonian.set_yield(find_yield(s.yield->type)
-                              ->make(s.yield->values, {state.lattice(), state.cells(), *fields}));
+  if (s.yield()) {
+    hamiltonian.set_yield(find_yield(s.yield()->type)
+                              ->make(s.yield()->values, {state.lattice(), state.cells(), *fields}));
   }
-  const std::string connectivity = s.cpm.text("connectivity");
+  const std::string connectivity = s.cpm().text("connectivity");
   if (connectivity != "none") {
     hamiltonian.add_constraint(std::make_unique<ConnectivityConstraint>(
         connectivity == "moore" ? Connectivity::kMoore : Connectivity::kVonNeumann,
         state.lattice()));
   }
-  if (const auto border = s.cpm.integer("frozen_border"); border > 0) {
+  if (const auto border = s.cpm().integer("frozen_border"); border > 0) {
     hamiltonian.add_constraint(
         std::make_unique<FrozenBorderConstraint>(static_cast<int>(border), state.lattice()));
   }
 
-  for (std::size_t i = 0; i < s.init.size(); ++i) {
+  for (std::size_t i = 0; i < s.init().size(); ++i) {
     RandomStream random(s.seed(), stream_number(StreamId::kInitialiser), i);
-    find_initialiser(s.init[i].type)->apply(s.init[i].values, state, random, s.directory);
+    find_initialiser(s.init()[i].type)->apply(s.init()[i].values, state, random, s.directory);
   }
 
   Simulation simulation(std::move(state), std::move(fields), std::move(hamiltonian), s.seed());
@@ -197,23 +181,24 @@ Simulation build_simulation(const Scenario& s) {
     // Per MCS (model-spec §5): stall forces → force build-up and cluster growth over t_FA →
     // solve with the built-up forces → strains and stresses → CPM sweep with the yield →
     // re-seed nascent adhesions.
-    const StallReinforcement reinforcement{s.adhesions->real("stall_reinforcement"),
-                                           s.adhesions->real("stall_stress_half"),
+    const StallReinforcement reinforcement{s.adhesions()->real("stall_reinforcement"),
+                                           s.adhesions()->real("stall_stress_half"),
                                            &simulation.fields().get<double>("hydrostatic_stress")};
     simulation.add_phase(std::make_unique<StallForcePhase>(
-        find_traction(s.traction->type)->make(s.traction->values, context), stall, reinforcement));
+        find_traction(s.traction()->type)->make(s.traction()->values, context), stall,
+        reinforcement));
     simulation.add_phase(std::make_unique<AdhesionGrowthPhase>(model, stall, pulled));
     simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
     simulation.add_phase(std::make_unique<StrainPhase>(pulled));
   } else if (substrate) {
     Substrate& pulled = simulation.set_substrate(std::move(substrate));
-    if (s.traction) {
+    if (s.traction()) {
       // Per MCS (§2.4.3): traction from the current cells → solve → strains → CPM sweep.
       const TractionContext context{simulation.state().lattice(),
                                     simulation.state().lattice().spacing_m(),
                                     &simulation.hamiltonian()};
       simulation.add_phase(std::make_unique<TractionPhase>(
-          find_traction(s.traction->type)->make(s.traction->values, context), pulled));
+          find_traction(s.traction()->type)->make(s.traction()->values, context), pulled));
       simulation.add_phase(std::make_unique<SubstrateSolvePhase>(pulled));
       simulation.add_phase(std::make_unique<StrainPhase>(pulled));
     } else {
@@ -223,11 +208,11 @@ Simulation build_simulation(const Scenario& s) {
     }
   }
   const SamplerKind sampler =
-      s.simulation.text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
+      s.simulation().text("sampler") == "plain" ? SamplerKind::kPlain : SamplerKind::kBoundary;
   for (auto& phase : field_phases) simulation.add_phase(std::move(phase));
   simulation.add_phase(
       std::make_unique<CpmSweep>(make_sampler(sampler, simulation.state().lattice(), copy_stencil),
-                                 s.cpm.real("temperature")));
+                                 s.cpm().real("temperature")));
   if (FocalAdhesionModel* model = simulation.adhesions()) {
     simulation.add_phase(std::make_unique<AdhesionReseedPhase>(*model));
   }

@@ -1,28 +1,16 @@
 // Reading a scenario: TOML (a file or text, with --set overrides) → the validated Scenario,
 // section by section against the specs of the fixed sections and the registries.
+#include <algorithm>
 #include <filesystem>
-#include <map>
+#include <stdexcept>
 #include <utility>
 
-#include "cellmatrix/analysis/output_registry.hpp"
 #include "cellmatrix/core/validate.hpp"
-#include "cellmatrix/cpm/terms/register_terms.hpp"
-#include "cellmatrix/cpm/terms/register_yield.hpp"
-#include "cellmatrix/init/initialiser.hpp"
-#include "cellmatrix/scenario/adhesions_section.hpp"
-#include "cellmatrix/scenario/fields_section.hpp"
-#include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
-#include "cellmatrix/scenario/scenario_specs.hpp"
-#include "cellmatrix/scenario/substrate_section.hpp"
-#include "cellmatrix/traction/register_traction.hpp"
+#include "cellmatrix/scenario/section_registry.hpp"
 
 namespace cellmatrix {
 namespace {
-
-const std::vector<std::string> kTopLevel = {
-    "simulation", "lattice",   "cpm",      "kinds", "energy",    "init",   "output",
-    "outputs",    "substrate", "traction", "yield", "adhesions", "fields", "provenance"};
 
 // Values given with --set come from a one-line snippet: they have no meaningful line.
 
@@ -35,223 +23,180 @@ std::string file_of(const toml::node& node, const std::string& file) {
   const auto& path = node.source().path;
   return (path && *path == kOverrideFile) ? std::string(kOverrideFile) : file;
 }
+InputError error_at(const toml::node& node, const std::string& file, const std::string& key,
+                    const std::string& message) {
+  return InputError(file_of(node, file), line_of(node), key, message);
+}
 
-toml::table section_table(const toml::table& root, const std::string& key,
-                          const std::string& file) {
-  const toml::node* node = root.get(key);
+void check_top_level_keys(const toml::table& root, const std::string& file) {
+  std::vector<std::string> known = ignored_top_level_keys();
+  for (const SectionEntry& section : section_registry()) known.push_back(section.name);
+  for (const auto& [key, node] : root) {
+    const std::string name(key.str());
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string message = "unknown section '" + name + "'";
+    if (auto near = closest_match(name, known)) message += " (did you mean '" + *near + "'?)";
+    throw error_at(node, file, name, message);
+  }
+}
+
+// The tables of `section` in `root`, each with its dotted path and its name (table key or
+// position), in file order; throws if the section has the wrong shape.
+struct SectionTable {
+  const toml::table* table;
+  std::string path;
+  std::string name;
+};
+
+std::vector<SectionTable> tables_of(const toml::table& root, const SectionEntry& section,
+                                    const std::string& file) {
+  const toml::node* node = root.get(section.name);
   if (node == nullptr) return {};
-  const toml::table* table = node->as_table();
-  if (table == nullptr) {
-    throw InputError(file_of(*node, file), line_of(*node), key, "'" + key + "' must be a table");
-  }
-  return *table;  // lines are lost in a copy, so validation reads the original below
-}
-
-ParamValues validate_section(const toml::table& root, const std::string& key,
-                             const std::string& file) {
-  if (const toml::node* node = root.get(key)) {
-    if (const toml::table* table = node->as_table()) {
-      return validate_object(*table, fixed_section_specs().at(key), file, key, {});
+  const std::string& key = section.name;
+  std::vector<SectionTable> tables;
+  switch (section.shape) {
+    case SectionShape::kSingle:
+      if (!node->is_table()) throw error_at(*node, file, key, "'" + key + "' must be a table");
+      tables.push_back({node->as_table(), key, key});
+      break;
+    case SectionShape::kArray: {
+      const toml::array* array = node->as_array();
+      if (array == nullptr || !array->is_array_of_tables()) {
+        throw error_at(*node, file, key,
+                       "'" + key + "' must be an array of tables ([[" + key + "]])");
+      }
+      for (std::size_t i = 0; i < array->size(); ++i) {
+        tables.push_back(
+            {(*array)[i].as_table(), key + "." + std::to_string(i), std::to_string(i)});
+      }
+      break;
     }
-    section_table(root, key, file);  // throws the type error
+    case SectionShape::kNamedTables: {
+      const toml::table* table = node->as_table();
+      if (table == nullptr) {
+        throw error_at(*node, file, key,
+                       "'" + key + "' must be a table of [" + key + ".NAME] tables");
+      }
+      for (const auto& [child_key, child] : *table) {
+        const std::string name(child_key.str());
+        const std::string path = key + "." + name;
+        if (!child.is_table()) throw error_at(child, file, path, "'" + path + "' must be a table");
+        tables.push_back({child.as_table(), path, name});
+      }
+      break;
+    }
   }
-  return validate_object(toml::table{}, fixed_section_specs().at(key), file, key, {});
+  return tables;
 }
 
-const toml::array* array_of_tables(const toml::table& root, const std::string& key,
-                                   const std::string& file) {
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return nullptr;
-  const toml::array* array = node->as_array();
-  if (array == nullptr || !array->is_array_of_tables()) {
-    throw InputError(file_of(*node, file), line_of(*node), key,
-                     "'" + key + "' must be an array of tables ([[" + key + "]])");
-  }
-  return array;
-}
-
-std::string type_of(const toml::table& table, const std::string& path, const std::string& def,
-                    const std::string& file, const std::vector<std::string>& known) {
-  const toml::node* node = table.get("type");
-  std::string type = def;
+// The spec a table follows and its type (empty for an untyped section): by the `type` key,
+// with did-you-mean for an unknown one.
+std::pair<const ObjectSpec*, std::string> spec_of(const SectionEntry& section,
+                                                  const SectionTable& table,
+                                                  const std::string& file) {
+  const std::vector<const ObjectSpec*> specs = section.specs();
+  if (section.typing == SectionTyping::kUntyped) return {specs.front(), ""};
+  const toml::node* node = table.table->get("type");
+  std::string type = section.typing == SectionTyping::kTypeDefaultsName ? table.name : "";
   if (node != nullptr) {
     if (!node->is_string()) {
-      throw InputError(file_of(*node, file), line_of(*node), path + ".type",
-                       "'" + path + ".type' must be a string");
+      throw error_at(*node, file, table.path + ".type",
+                     "'" + table.path + ".type' must be a string");
     }
     type = **node->as_string();
   }
-  if (std::find(known.begin(), known.end(), type) == known.end()) {
-    std::string message = "unknown type '" + type + "' in '" + path + "'";
-    if (auto near = closest_match(type, known)) message += " (did you mean '" + *near + "'?)";
-    const toml::node& where = node ? *node : static_cast<const toml::node&>(table);
-    throw InputError(file_of(where, file), line_of(where), path + ".type", message);
+  std::vector<std::string> known;
+  for (const ObjectSpec* spec : specs) {
+    if (spec->type == type) return {spec, type};
+    known.push_back(spec->type);
   }
-  return type;
+  std::string message = "unknown type '" + type + "' in '" + table.path + "'";
+  if (auto near = closest_match(type, known)) message += " (did you mean '" + *near + "'?)";
+  const toml::node& where = node ? *node : static_cast<const toml::node&>(*table.table);
+  throw error_at(where, file, table.path + ".type", message);
+}
+
+void read_section(const toml::table& root, const SectionEntry& section, const std::string& file,
+                  Scenario& s) {
+  std::vector<SectionTable> tables = tables_of(root, section, file);
+  const toml::table empty;
+  if (tables.empty() && section.read_when_absent) {
+    tables.push_back({&empty, section.name, section.name});
+  }
+  if (tables.empty()) return;
+  std::vector<NamedObject> objects;
+  std::vector<const toml::table*> raw;
+  for (const SectionTable& table : tables) {
+    const auto [spec, type] = spec_of(section, table, file);
+    const std::vector<std::string> ignored = section.typing == SectionTyping::kUntyped
+                                                 ? std::vector<std::string>{}
+                                                 : std::vector<std::string>{"type"};
+    objects.push_back(
+        {table.name, type, validate_object(*table.table, *spec, file, table.path, ignored)});
+    raw.push_back(table.table);
+  }
+  if (section.check) section.check(raw, objects);
+  s.sections[section.name] = std::move(objects);
+}
+
+// A section present without one it needs ([traction] without a [substrate]).
+void check_needs(const toml::table& root, const Scenario& s, const std::string& file) {
+  for (const SectionEntry& section : section_registry()) {
+    if (s.objects(section.name).empty()) continue;
+    for (const std::string& needed : section.needs) {
+      if (s.objects(needed).empty()) {
+        throw error_at(*root.get(section.name), file, section.name, section.needs_reason);
+      }
+    }
+  }
 }
 
 Scenario validate_root(const toml::table& root, const std::string& file,
                        const std::string& directory) {
-  for (const auto& [key, node] : root) {
-    const std::string name(key.str());
-    if (std::find(kTopLevel.begin(), kTopLevel.end(), name) != kTopLevel.end()) continue;
-    std::string message = "unknown section '" + name + "'";
-    if (auto near = closest_match(name, kTopLevel)) message += " (did you mean '" + *near + "'?)";
-    throw InputError(file_of(node, file), line_of(node), name, message);
-  }
-  // Typos first: unknown keys and bad values anywhere in the fixed sections are reported before
-  // a missing required key, which is often only a consequence of the typo.
-  for (const char* section : {"simulation", "lattice", "cpm", "output"}) {
-    if (const toml::node* node = root.get(section); node && node->is_table()) {
-      check_keys_and_values(*node->as_table(), fixed_section_specs().at(section), file, section,
-                            {});
+  check_top_level_keys(root, file);
+  // Typos first: unknown keys and bad values anywhere in the sections read with defaults are
+  // reported before a missing required key, which is often only a consequence of the typo.
+  for (const SectionEntry& section : section_registry()) {
+    if (!section.read_when_absent) continue;
+    if (const toml::node* node = root.get(section.name); node && node->is_table()) {
+      check_keys_and_values(*node->as_table(), *section.specs().front(), file, section.name, {});
     }
   }
-  Scenario s{file,
-             directory,
-             validate_section(root, "simulation", file),
-             validate_section(root, "lattice", file),
-             validate_section(root, "cpm", file),
-             validate_section(root, "output", file),
-             {},
-             {},
-             {},
-             std::nullopt,
-             std::nullopt,
-             std::nullopt,
-             std::nullopt,
-             {},
-             {}};
-  if (const toml::array* kinds = array_of_tables(root, "kinds", file)) {
-    for (std::size_t i = 0; i < kinds->size(); ++i) {
-      const std::string path = "kinds." + std::to_string(i);
-      s.kinds.push_back(validate_object(*(*kinds)[i].as_table(), kind_spec(), file, path, {}));
-      const std::string name = s.kinds.back().text("name");
-      if (name == "medium" || name.empty() || name.find(':') != std::string::npos) {
-        throw s.kinds.back().error(
-            "name", "kind name '" + name + "' is reserved or invalid (no ':' allowed)");
-      }
-      for (std::size_t j = 0; j + 1 < s.kinds.size(); ++j) {
-        if (s.kinds[j].text("name") == name) {
-          throw s.kinds.back().error("name", "kind '" + name + "' is defined twice");
-        }
-      }
+  Scenario s{file, directory, {}};
+  for (const bool defaults_first : {true, false}) {
+    for (const SectionEntry& section : section_registry()) {
+      if (section.read_when_absent == defaults_first) read_section(root, section, file, s);
     }
   }
-  std::vector<std::string> term_types;
-  for (const auto& f : energy_term_registry()) term_types.push_back(f.spec.type);
-  if (const toml::node* energy = root.get("energy")) {
-    const toml::table* table = energy->as_table();
-    if (table == nullptr) {
-      throw InputError(file_of(*energy, file), line_of(*energy), "energy",
-                       "'energy' must be a table of [energy.NAME] tables");
-    }
-    for (const auto& [key, node] : *table) {
-      const std::string name(key.str());
-      const std::string path = "energy." + name;
-      const toml::table* term = node.as_table();
-      if (term == nullptr) {
-        throw InputError(file_of(node, file), line_of(node), path,
-                         "'" + path + "' must be a table");
-      }
-      const std::string type = type_of(*term, path, name, file, term_types);
-      s.energy.push_back(
-          {name, type, validate_object(*term, find_energy_term(type)->spec, file, path)});
-    }
-  }
-  if (const toml::node* node = root.get("substrate")) {
-    if (!node->is_table()) {
-      throw InputError(file_of(*node, file), line_of(*node), "substrate",
-                       "'substrate' must be a table");
-    }
-    s.substrate = validate_object(*node->as_table(), substrate_spec(), file, "substrate", {});
-    check_solver_keys(*node->as_table(), *s.substrate);
-  }
-  if (const toml::node* node = root.get("traction")) {
-    if (!node->is_table()) {
-      throw InputError(file_of(*node, file), line_of(*node), "traction",
-                       "'traction' must be a table");
-    }
-    std::vector<std::string> traction_types;
-    for (const auto& f : traction_registry()) traction_types.push_back(f.spec.type);
-    const std::string type = type_of(*node->as_table(), "traction", "", file, traction_types);
-    s.traction = NamedObject{
-        "traction", type,
-        validate_object(*node->as_table(), find_traction(type)->spec, file, "traction")};
-    if (!s.substrate) {
-      throw InputError(file_of(*node, file), line_of(*node), "traction",
-                       "[traction] needs a [substrate] to pull on");
-    }
-  }
-  if (const toml::node* node = root.get("fields")) {
-    const toml::table* table = node->as_table();
-    if (table == nullptr) {
-      throw InputError(file_of(*node, file), line_of(*node), "fields",
-                       "'fields' must be a table of [fields.NAME] tables");
-    }
-    for (const auto& [key, child] : *table) {
-      const std::string name(key.str());
-      const std::string path = "fields." + name;
-      if (!child.is_table()) {
-        throw InputError(file_of(child, file), line_of(child), path,
-                         "'" + path + "' must be a table");
-      }
-      s.fields.push_back(
-          {name, "field", validate_object(*child.as_table(), field_spec(), file, path, {})});
-    }
-  }
-  if (const toml::node* node = root.get("adhesions")) {
-    if (!node->is_table()) {
-      throw InputError(file_of(*node, file), line_of(*node), "adhesions",
-                       "'adhesions' must be a table");
-    }
-    s.adhesions = validate_object(*node->as_table(), adhesions_spec(), file, "adhesions", {});
-    if (!s.substrate || !s.traction) {
-      throw InputError(file_of(*node, file), line_of(*node), "adhesions",
-                       "[adhesions] needs a [substrate] and a [traction] (the stall forces)");
-    }
-  }
-  if (const toml::node* node = root.get("yield")) {
-    if (!node->is_table()) {
-      throw InputError(file_of(*node, file), line_of(*node), "yield", "'yield' must be a table");
-    }
-    std::vector<std::string> yield_types;
-    for (const auto& f : yield_registry()) yield_types.push_back(f.spec.type);
-    const std::string type = type_of(*node->as_table(), "yield", "", file, yield_types);
-    s.yield = NamedObject{
-        "yield", type, validate_object(*node->as_table(), find_yield(type)->spec, file, "yield")};
-  }
-  std::vector<std::string> output_types;
-  for (const auto& f : output_registry()) output_types.push_back(f.spec.type);
-  if (const toml::array* outputs = array_of_tables(root, "outputs", file)) {
-    for (std::size_t i = 0; i < outputs->size(); ++i) {
-      const std::string path = "outputs." + std::to_string(i);
-      const toml::table& table = *(*outputs)[i].as_table();
-      const std::string type = type_of(table, path, "", file, output_types);
-      ParamValues values = validate_object(table, find_output(type)->spec, file, path);
-      for (const NamedObject& earlier : s.outputs) {
-        if (earlier.type == type) {
-          throw values.error("type", "'" + path + ".type': a second output of type '" + type +
-                                         "' (outputs." + earlier.name +
-                                         " has it; they would write the same files)");
-        }
-      }
-      s.outputs.push_back({std::to_string(i), type, std::move(values)});
-    }
-  }
-  std::vector<std::string> init_types;
-  for (const auto& f : initialiser_registry()) init_types.push_back(f.spec.type);
-  if (const toml::array* inits = array_of_tables(root, "init", file)) {
-    for (std::size_t i = 0; i < inits->size(); ++i) {
-      const std::string path = "init." + std::to_string(i);
-      const toml::table& table = *(*inits)[i].as_table();
-      const std::string type = type_of(table, path, "", file, init_types);
-      s.init.push_back({std::to_string(i), type,
-                        validate_object(table, find_initialiser(type)->spec, file, path)});
-    }
-  }
+  check_needs(root, s, file);
   return s;
 }
+
+}  // namespace
+
+const std::vector<NamedObject>& Scenario::objects(const std::string& section) const {
+  static const std::vector<NamedObject> none;
+  const auto it = sections.find(section);
+  return it == sections.end() ? none : it->second;
+}
+
+const NamedObject* Scenario::object(const std::string& section) const {
+  const std::vector<NamedObject>& found = objects(section);
+  return found.empty() ? nullptr : &found.front();
+}
+
+const ParamValues* Scenario::optional_values(const std::string& section) const {
+  const NamedObject* found = object(section);
+  return found == nullptr ? nullptr : &found->values;
+}
+
+const ParamValues& Scenario::values(const std::string& section) const {
+  const ParamValues* found = optional_values(section);
+  if (found == nullptr) throw std::logic_error("scenario has no [" + section + "] section");
+  return *found;
+}
+
+namespace {
 
 Scenario finish_loading(toml::table root, const std::string& file, const std::string& directory,
                         const ScenarioOptions& options) {

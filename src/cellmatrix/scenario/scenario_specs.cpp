@@ -68,9 +68,6 @@ const std::map<std::string, ObjectSpec>& fixed_section_specs() {
   return specs;
 }
 
-// output.metrics: every name must be a measure, so that a typo fails before the run folder
-// exists (the observer would only throw once the run has started).
-
 const ObjectSpec& kind_spec() {
   static const ObjectSpec spec{
       "kinds",
@@ -79,15 +76,6 @@ const ObjectSpec& kind_spec() {
        real("target_area", "sites", 0, std::nullopt, "0",
             "target area A of cells of this kind (ch. 2, 3, 6: 50)")}};
   return spec;
-}
-
-const ObjectSpec& section_spec(const std::string& section) {
-  if (section == "kinds") return kind_spec();
-  return fixed_section_specs().at(section);
-}
-
-std::vector<std::string> section_names() {
-  return {"simulation", "lattice", "cpm", "kinds", "output"};
 }
 
 }  // namespace cellmatrix

@@ -1,5 +1,5 @@
 // The specs of the scenario's fixed sections ([simulation], [lattice], [cpm], [[kinds]],
-// [output]), for the loader (scenario_load.cpp) and section_spec().
+// [output]), for the section registry (section_registry.cpp).
 #pragma once
 
 #include <map>

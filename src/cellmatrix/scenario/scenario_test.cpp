@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cellmatrix/core/validate.hpp"
+#include "cellmatrix/scenario/section_registry.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -54,7 +55,7 @@ TEST(Scenario, DefaultScenarioLoadsAndBuilds) {
 TEST(Scenario, SmallScenarioBuildsAndRuns) {
   const Scenario s = load_scenario_text(kSmall, "small.toml", ".");
   EXPECT_EQ(s.seed(), 3u);
-  ASSERT_EQ(s.energy.size(), 2u);
+  ASSERT_EQ(s.energy().size(), 2u);
   Simulation sim = build_simulation(s);
   EXPECT_EQ(sim.state().cells().cell_count(), 7u);  // medium + 5 + 1
   EXPECT_EQ(sim.state().cells().area(6), 25);
@@ -71,8 +72,8 @@ TEST(Scenario, OverridesSeedAndMcsApply) {
   const Scenario s = load_scenario_text(kSmall, "small.toml", ".", options);
   EXPECT_EQ(s.seed(), 99u);
   EXPECT_EQ(s.mcs(), 2);
-  EXPECT_DOUBLE_EQ(s.cpm.real("temperature"), 7.5);
-  EXPECT_EQ(s.init[1].values.integer("area"), 30);
+  EXPECT_DOUBLE_EQ(s.cpm().real("temperature"), 7.5);
+  EXPECT_EQ(s.init()[1].values.integer("area"), 30);
 }
 
 TEST(Scenario, ResolvedScenarioRoundTripsToTheSameScenario) {
@@ -232,6 +233,75 @@ area = 50
   } catch (const InputError& e) {
     EXPECT_NE(e.located_message().find("fields.c.time_step"), std::string::npos)
         << e.located_message();
+  }
+}
+
+}  // namespace
+}  // namespace cellmatrix
+
+namespace cellmatrix {
+namespace {
+
+// The loader reads every section from the registry: a section of the wrong shape is refused
+// with the shape in the message, for each of them, with no per-section code in the test.
+TEST(SectionRegistry, EverySectionRefusesTheWrongShape) {
+  for (const SectionEntry& section : section_registry()) {
+    // A value in place of the section, in a scenario that has only a [lattice] besides.
+    std::string scenario = section.name + " = 5\n[lattice]\nwidth = 10\nheight = 10\n";
+    if (section.name == "lattice") scenario = "lattice = 5\n";
+    try {
+      (void)load_scenario_text(scenario, "shape.toml", ".");
+      ADD_FAILURE() << section.name << " = 5 was accepted";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      const std::string expected = section.shape == SectionShape::kArray ? "array of tables"
+                                   : section.shape == SectionShape::kNamedTables
+                                       ? "a table of [" + section.name + ".NAME] tables"
+                                       : "must be a table";
+      EXPECT_NE(message.find(expected), std::string::npos) << section.name << ": " << message;
+      EXPECT_EQ(e.key(), section.name) << message;
+      EXPECT_EQ(e.line(), 1) << message;
+    }
+  }
+}
+
+// Every section of the registry that a scenario has comes back from resolved() under its own
+// name, and the resolved scenario reads back to the same resolved text.
+TEST(SectionRegistry, ResolvedHoldsEverySectionOnce) {
+  const std::string text = std::string(kSmall) + R"(
+[substrate]
+youngs_modulus = 10000
+[traction]
+type = "fma"
+[fields.inhibitor]
+diffusion = 1e-12
+[yield]
+type = "focal_adhesion"
+[[outputs]]
+type = "frames"
+every = 2
+)";
+  const Scenario s = load_scenario_text(text, "all.toml", ".");
+  const toml::table resolved = s.resolved();
+  std::vector<std::string> keys;
+  for (const auto& [key, node] : resolved) keys.emplace_back(key.str());
+  for (const SectionEntry& section : section_registry()) {
+    const bool present = !s.objects(section.name).empty();
+    EXPECT_EQ(resolved.contains(section.name), present) << section.name;
+  }
+  EXPECT_EQ(s.sections.size(), keys.size());
+  const Scenario again = load_scenario_text(format_toml(resolved), "again.toml", ".");
+  EXPECT_EQ(format_toml(again.resolved()), format_toml(resolved));
+}
+
+// A section that needs another names what it needs, at its own line.
+TEST(SectionRegistry, NeedsAreReportedAtTheSection) {
+  try {
+    (void)load_scenario_text(std::string(kSmall) + "[traction]\ntype = \"fma\"\n", "t.toml", ".");
+    ADD_FAILURE() << "[traction] without [substrate] was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "traction");
+    EXPECT_NE(std::string(e.what()).find("needs a [substrate]"), std::string::npos) << e.what();
   }
 }
 
