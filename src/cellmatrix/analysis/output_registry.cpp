@@ -147,21 +147,20 @@ StrainOverlay substrate_overlay(const ParamValues& v, const OutputSources& s) {
   if (s.substrate == nullptr) return overlay;
   FieldRegistry& fields = *s.fields;
   overlay.every = static_cast<int>(v.integer("strain_line_every"));
-  if (v.boolean("strain_lines")) overlay.strain = &fields.get<Principal>("strain");
+  if (v.boolean("strain_lines")) overlay.strain = &fields.read<Principal>("strain");
   const std::string background = v.text("frame_background");
   if (background == "principal_strain") {
     overlay.background = FrameBackground::kPrincipalStrain;
-    overlay.background_strain = &fields.get<Principal>("strain");
+    overlay.background_strain = &fields.read<Principal>("strain");
   } else if (background == "hydrostatic_stress") {
     overlay.background = FrameBackground::kHydrostaticStress;
-    overlay.background_scalar = &fields.get<double>("hydrostatic_stress");
-    s.substrate->set_stress_needed(true);
+    overlay.background_scalar = &fields.read<double>("hydrostatic_stress");
   } else if (background == "youngs_modulus") {
     overlay.background = FrameBackground::kYoungsModulus;
-    overlay.background_scalar = &fields.get<double>("youngs_modulus");
+    overlay.background_scalar = &fields.read<double>("youngs_modulus");
   }
   if (s.adhesions != nullptr) {
-    overlay.adhesion_size = &fields.get<double>("adhesion_size");
+    overlay.adhesion_size = &fields.read<double>("adhesion_size");
     overlay.adhesion_max = s.adhesions->params().max_size;
   }
   if (v.boolean("traction_arrows")) overlay.nodal_force = s.nodal_force;
@@ -178,7 +177,7 @@ OutputFactory frames_output() {
             style.scale_bar_um = v.real("scale_bar_um");
             FieldMap field_map;
             if (const std::string name = v.text("frame_field"); !name.empty()) {
-              field_map.field = &s.fields->get<double>(name);
+              field_map.field = &s.fields->read<double>(name);
               field_map.colour_map = v.text("field_colour_map") == "colour"
                                          ? FieldColourMap::kColour
                                          : FieldColourMap::kGrey;
@@ -196,7 +195,7 @@ OutputFactory lattice_vti_output() {
           no_check,
           [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
             const SiteField<double>* adhesion_size =
-                s.adhesions != nullptr ? &s.fields->get<double>("adhesion_size") : nullptr;
+                s.adhesions != nullptr ? &s.fields->read<double>("adhesion_size") : nullptr;
             return std::make_unique<LatticeVtiObserver>(out / "lattice", s.spacing_um,
                                                         adhesion_size);
           }};
@@ -210,7 +209,6 @@ OutputFactory substrate_vti_output() {
             require(s.substrate != nullptr, v, "substrate_vti", "[substrate]");
           },
           [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
-            s.substrate->set_stress_needed(true);
             return std::make_unique<SubstrateVtiObserver>(out / "substrate", s.spacing_um,
                                                           *s.fields, s.substrate->displacement());
           }};
@@ -232,7 +230,7 @@ OutputFactory field_vti_output() {
           [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
             std::vector<NamedField> fields;
             for (const std::string& name : s.chemical_fields) {
-              fields.push_back({name, &s.fields->get<double>(name)});
+              fields.push_back({name, &s.fields->read<double>(name)});
             }
             return std::make_unique<FieldVtiObserver>(out / "fields", s.spacing_um,
                                                       std::move(fields));

@@ -13,7 +13,11 @@ SubstrateVtiObserver::SubstrateVtiObserver(std::filesystem::path directory, doub
                                            const std::vector<double>& displacement)
     : directory_(std::move(directory)),
       spacing_um_(spacing_um),
-      fields_(fields),
+      strain_(fields.read<SymTensor2>("strain_tensor")),
+      principal_(fields.read<Principal>("strain")),
+      stress_(fields.read<SymTensor2>("stress")),
+      hydrostatic_(fields.read<double>("hydrostatic_stress")),
+      modulus_(fields.read<double>("youngs_modulus")),
       displacement_(displacement) {
   std::filesystem::create_directories(directory_);
 }
@@ -24,22 +28,17 @@ void SubstrateVtiObserver::observe(const Observation& observation) {
   const auto n = static_cast<std::size_t>(w) * h;
   std::vector<double> strain(3 * n), principal(2 * n), stress(3 * n), hydrostatic(n), modulus(n),
       displacement(2 * n);
-  const auto& strain_field = fields_.get<SymTensor2>("strain_tensor");
-  const auto& principal_field = fields_.get<Principal>("strain");
-  const auto& stress_field = fields_.get<SymTensor2>("stress");
-  const auto& hydrostatic_field = fields_.get<double>("hydrostatic_stress");
-  const auto& modulus_field = fields_.get<double>("youngs_modulus");
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t k = static_cast<std::size_t>(x + y * w);
-      const SymTensor2& e = strain_field.at(x, y);
-      const SymTensor2& s = stress_field.at(x, y);
+      const SymTensor2& e = strain_.at(x, y);
+      const SymTensor2& s = stress_.at(x, y);
       strain[3 * k] = e.xx, strain[3 * k + 1] = e.yy, strain[3 * k + 2] = e.xy;
       stress[3 * k] = s.xx, stress[3 * k + 1] = s.yy, stress[3 * k + 2] = s.xy;
-      principal[2 * k] = principal_field.at(x, y).first;
-      principal[2 * k + 1] = principal_field.at(x, y).second;
-      hydrostatic[k] = hydrostatic_field.at(x, y);
-      modulus[k] = modulus_field.at(x, y);
+      principal[2 * k] = principal_.at(x, y).first;
+      principal[2 * k + 1] = principal_.at(x, y).second;
+      hydrostatic[k] = hydrostatic_.at(x, y);
+      modulus[k] = modulus_.at(x, y);
       // Mean of the four corner nodes (i + j·(w+1)), in µm.
       for (int c = 0; c < 2; ++c) {
         double sum = 0;

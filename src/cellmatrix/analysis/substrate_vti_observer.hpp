@@ -25,7 +25,12 @@ class SubstrateVtiObserver final : public Observer {
  private:
   std::filesystem::path directory_;
   double spacing_um_;
-  const FieldRegistry& fields_;
+  // Taken with FieldRegistry::read at construction: the substrate then computes stresses.
+  const SiteField<SymTensor2>& strain_;
+  const SiteField<Principal>& principal_;
+  const SiteField<SymTensor2>& stress_;
+  const SiteField<double>& hydrostatic_;
+  const SiteField<double>& modulus_;
   const std::vector<double>& displacement_;
 };
 

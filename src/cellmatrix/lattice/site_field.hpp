@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <span>
@@ -15,6 +16,7 @@
 #include <string>
 #include <type_traits>
 #include <typeinfo>
+#include <utility>
 #include <vector>
 
 #include "cellmatrix/lattice/lattice.hpp"
@@ -45,6 +47,22 @@ class FieldBase {
   virtual std::size_t value_size() const = 0;
   virtual std::span<const std::byte> raw_bytes() const = 0;
   virtual std::span<std::byte> raw_bytes() = 0;
+
+  // Readers declare themselves (FieldRegistry::read), so that a producer can skip work that
+  // nobody reads (the substrate's stresses cost as much as its strains). The producer's hook
+  // runs once, when the first reader declares itself: a field produced before its first reader
+  // arrived (a substrate solved once at build) is then brought up to date.
+  bool is_read() const { return read_; }
+  void mark_read() const {
+    if (read_) return;
+    read_ = true;
+    if (on_first_read_) on_first_read_();
+  }
+  void set_on_first_read(std::function<void()> hook) { on_first_read_ = std::move(hook); }
+
+ private:
+  mutable bool read_ = false;
+  std::function<void()> on_first_read_;
 };
 
 template <class T>
@@ -98,6 +116,15 @@ class FieldRegistry {
     auto* typed = dynamic_cast<SiteField<T>*>(it->second.get());
     if (typed == nullptr) throw std::logic_error("field '" + name + "' has another type");
     return *typed;
+  }
+  // A reader's access: as get(), and the field is marked as read (FieldBase::mark_read).
+  // Terms, yields, phases and observers that read a field take it this way; its producer
+  // uses get().
+  template <class T>
+  const SiteField<T>& read(const std::string& name) const {
+    const SiteField<T>& field = get<T>(name);
+    field.mark_read();
+    return field;
   }
   bool has(const std::string& name) const { return fields_.count(name) > 0; }
   // Every field by name, in name order (for checkpoints).

@@ -163,7 +163,7 @@ double pair_axis_angle(const MeasureContext& c) {
 
 double mean_adhesion_size(const MeasureContext& c) {
   if (c.fields == nullptr || !c.fields->has(std::string(kAdhesionSizeField))) return kUndefined;
-  const auto& size = c.fields->get<double>(std::string(kAdhesionSizeField));
+  const auto& size = c.fields->read<double>(std::string(kAdhesionSizeField));
   const SizeHistogram h = adhesion_size_histogram(lattice_of(c), size);
   return h.sites > 0 ? h.mean : kUndefined;
 }

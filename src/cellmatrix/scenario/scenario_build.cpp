@@ -132,7 +132,6 @@ Simulation build_simulation(const Scenario& s) {
     adhesions = std::make_unique<FocalAdhesionModel>(adhesion_params_from(*s.adhesions()),
                                                      state.lattice(), size, diagonal);
     adhesion_listener = std::make_unique<AdhesionCopyListener>(*adhesions);
-    substrate->set_stress_needed(true);  // the yield's matrix-stress reinforcement (M2)
   }
   // Chemical fields before the terms that read them.
   std::vector<std::unique_ptr<FieldPhase>> field_phases;
@@ -181,9 +180,11 @@ Simulation build_simulation(const Scenario& s) {
     // Per MCS (model-spec §5): stall forces → force build-up and cluster growth over t_FA →
     // solve with the built-up forces → strains and stresses → CPM sweep with the yield →
     // re-seed nascent adhesions.
-    const StallReinforcement reinforcement{s.adhesions()->real("stall_reinforcement"),
-                                           s.adhesions()->real("stall_stress_half"),
-                                           &simulation.fields().get<double>("hydrostatic_stress")};
+    const double stall_reinforcement = s.adhesions()->real("stall_reinforcement");
+    const StallReinforcement reinforcement{
+        stall_reinforcement, s.adhesions()->real("stall_stress_half"),
+        stall_reinforcement > 0.0 ? &simulation.fields().read<double>("hydrostatic_stress")
+                                  : nullptr};
     simulation.add_phase(std::make_unique<StallForcePhase>(
         find_traction(s.traction()->type)->make(s.traction()->values, context), stall,
         reinforcement));

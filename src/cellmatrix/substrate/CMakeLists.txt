@@ -8,4 +8,5 @@ add_library(cellmatrix_substrate STATIC
 target_include_directories(cellmatrix_substrate PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cellmatrix_substrate PUBLIC cellmatrix_lattice PRIVATE ${CHOLMOD_LIBRARY})
 cellmatrix_add_test(substrate_test LABEL fast
-  SOURCES elastic_problem_test.cpp multigrid_solver_test.cpp LIBS cellmatrix_substrate)
+  SOURCES elastic_problem_test.cpp multigrid_solver_test.cpp substrate_test.cpp
+  LIBS cellmatrix_substrate)

@@ -36,6 +36,16 @@ Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solve
       fields_.youngs_modulus->at(i, j) = problem_.youngs_modulus[i + j * problem_.mesh.nx];
     }
   }
+  for (FieldBase* stress : {static_cast<FieldBase*>(fields_.stress),
+                            static_cast<FieldBase*>(fields_.hydrostatic_stress)}) {
+    stress->set_on_first_read([this] {
+      if (solves_ > 0) update_fields();
+    });
+  }
+}
+
+bool Substrate::stress_needed() const {
+  return fields_.stress->is_read() || fields_.hydrostatic_stress->is_read();
 }
 
 const SolveReport& Substrate::solve() {
@@ -70,7 +80,7 @@ void Substrate::save_state(CheckpointWriter& out) const {
   out.write(total_seconds_);
   out.write(max_residual_);
   out.write(solves_);
-  out.write(static_cast<std::uint8_t>(stress_needed_));
+  out.write(static_cast<std::uint8_t>(stress_needed()));
   out.write(uniform_stress_modulus_);
   solver_->save_state(out);
 }
@@ -90,7 +100,9 @@ void Substrate::load_state(CheckpointReader& in) {
   total_seconds_ = in.read<double>();
   max_residual_ = in.read<double>();
   solves_ = in.read<int>();
-  stress_needed_ = in.read<std::uint8_t>() != 0;
+  // Whether stresses were computed is decided by the readers of the simulation the checkpoint
+  // is loaded into (built from the same scenario); the byte stays for the format.
+  (void)in.read<std::uint8_t>();
   uniform_stress_modulus_ = in.read<double>();
   solver_->load_state(in);
 }
@@ -98,13 +110,14 @@ void Substrate::load_state(CheckpointReader& in) {
 void Substrate::update_fields() {
   const StructuredMesh& mesh = problem_.mesh;
   const LatticeGeometry& geometry = fields_.strain->geometry();
+  const bool stress_needed = this->stress_needed();
   for (int j = 0; j < mesh.ny; ++j) {
     SiteIndex site = geometry.index(0, j);
     for (int i = 0; i < mesh.nx; ++i, ++site) {
       const SymTensor2 strain = element_strain(mesh, displacement_, i, j);
       (*fields_.strain_tensor)[site] = strain;
       (*fields_.strain)[site] = principal_of(strain);
-      if (!stress_needed_) continue;
+      if (!stress_needed) continue;
       const double e = uniform_stress_modulus_ > 0.0 ? uniform_stress_modulus_
                                                      : problem_.youngs_modulus[i + j * mesh.nx];
       const SymTensor2 stress = plane_stress(strain, e, problem_.poisson_ratio);

@@ -6,8 +6,8 @@
 // from the previous solution), then update_fields() writes, for every site/element:
 //   strain            Principal     principal strains ε₁ ≥ ε₂ and directions (eq. 3.3–3.5)
 //   strain_tensor     SymTensor2    (ε_xx, ε_yy, ε_xy)
-//   stress            SymTensor2    σ = D ε with the element's own E (Pa)
-//   hydrostatic_stress double       max(0, (σ_xx + σ_yy)/2) (eq. 4.12), Pa
+//   stress            SymTensor2    σ = D ε with the element's own E (Pa), if read
+//   hydrostatic_stress double       max(0, (σ_xx + σ_yy)/2) (eq. 4.12), Pa, if read
 //   youngs_modulus    double        E of the element, Pa (constant)
 #pragma once
 
@@ -36,22 +36,23 @@ class Substrate {
   // `problem` must match the lattice (mesh nx × ny = lattice width × height).
   Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solver, SubstrateFields fields,
             std::vector<double> boundary_load);
+  // The fields' first-read hooks point here: a substrate stays where it was built.
+  Substrate(const Substrate&) = delete;
+  Substrate& operator=(const Substrate&) = delete;
 
   // Nodal loads from cells (two entries per node); the boundary load (stretch) is added.
   std::vector<double>& cell_load() { return cell_load_; }
   const SolveReport& solve();
-  // Writes the strain fields, and the stress fields when something reads them (see
-  // set_stress_needed): stresses cost as much as the strains and only some models use them.
+  // Writes the strain fields, and the stress fields when something reads them (a term, a
+  // phase or an output took `stress` or `hydrostatic_stress` with FieldRegistry::read):
+  // stresses cost as much as the strains and only some models use them. A first reader that
+  // arrives after a solve gets the fields refreshed at once.
   void update_fields();
+  bool stress_needed() const;
   // Stresses with one Young's modulus for every element (the original code's behaviour on
   // gradient substrates, model-spec §3) instead of each element's own; 0 = own E.
   void set_uniform_stress_modulus(double youngs_modulus) {
     uniform_stress_modulus_ = youngs_modulus;
-  }
-  // Turning it on after a solve refreshes the fields at once.
-  void set_stress_needed(bool needed) {
-    stress_needed_ = needed;
-    if (needed && solves_ > 0) update_fields();
   }
 
   const ElasticProblem& problem() const { return problem_; }
@@ -85,7 +86,6 @@ class Substrate {
   double total_seconds_ = 0.0;
   double max_residual_ = 0.0;
   int solves_ = 0;
-  bool stress_needed_ = false;
   double uniform_stress_modulus_ = 0.0;
   bool solver_ready_ = false;
   double setup_seconds_ = 0.0;

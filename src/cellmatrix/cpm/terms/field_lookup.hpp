@@ -28,7 +28,7 @@ const SiteField<T>& field_named(const ParamValues& values, const std::string& ke
   }
   const SiteField<T>* field = nullptr;
   try {
-    field = &ctx.fields.get<T>(name);
+    field = &ctx.fields.read<T>(name);
   } catch (const std::logic_error&) {
     throw values.error(key, quoted + ": the field does not hold " + what);
   }

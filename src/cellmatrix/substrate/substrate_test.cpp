@@ -1,0 +1,68 @@
+#include "cellmatrix/substrate/substrate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "cellmatrix/substrate/boundary_conditions.hpp"
+#include "cellmatrix/substrate/solver_registry.hpp"
+
+namespace cellmatrix {
+namespace {
+
+// A 12×10 plate under a uniaxial stretch of 100 Pa along y: a uniform stress field, so the
+// hydrostatic stress is σ/2 = 50 Pa everywhere once it is computed.
+struct StretchedPlate {
+  Lattice lattice{12, 10, Boundary::kWall, Boundary::kWall, 2};
+  FieldRegistry fields;
+  std::unique_ptr<Substrate> substrate;
+
+  StretchedPlate() {
+    ElasticProblem problem;
+    problem.mesh = {lattice.width(), lattice.height(), 2.5e-6};
+    problem.poisson_ratio = 0.45;
+    problem.youngs_modulus.assign(static_cast<std::size_t>(lattice.width() * lattice.height()),
+                                  10000.0);
+    problem.fixed = pinned_rigid_modes(problem.mesh);
+    std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
+    add_uniaxial_stretch_loads(problem.mesh, 100.0, 0.0, load);
+    substrate = std::make_unique<Substrate>(std::move(problem), find_solver("direct")->make({}),
+                                            add_substrate_fields(fields, LatticeGeometry(lattice)),
+                                            std::move(load));
+  }
+  void solve() {
+    substrate->solve();
+    substrate->update_fields();
+  }
+  double hydrostatic_at_centre() const { return fields.get<double>("hydrostatic_stress").at(6, 5); }
+};
+
+// Nobody reads the stresses: they are not computed (the strains are).
+TEST(Substrate, StressesAreComputedOnlyWhenRead) {
+  StretchedPlate plate;
+  plate.solve();
+  EXPECT_FALSE(plate.substrate->stress_needed());
+  EXPECT_EQ(plate.hydrostatic_at_centre(), 0.0);
+  EXPECT_GT(plate.fields.get<Principal>("strain").at(6, 5).first, 0.0);
+}
+
+// A reader declared before the solve gets them from the first solve on; one that arrives
+// after a solve (an output attached to a substrate solved once at build) gets them at once.
+TEST(Substrate, AReaderBeforeOrAfterTheSolveSeesTheStresses) {
+  StretchedPlate before;
+  (void)before.fields.read<double>("hydrostatic_stress");
+  before.solve();
+  EXPECT_TRUE(before.substrate->stress_needed());
+  // 1e-6 relative: the direct solve of a uniform state is exact to rounding.
+  EXPECT_NEAR(before.hydrostatic_at_centre(), 50.0, 50.0 * 1e-6);
+
+  StretchedPlate after;
+  after.solve();
+  EXPECT_EQ(after.hydrostatic_at_centre(), 0.0);
+  (void)after.fields.read<SymTensor2>("stress");
+  EXPECT_NEAR(after.hydrostatic_at_centre(), 50.0, 50.0 * 1e-6);
+  EXPECT_NEAR(after.fields.get<SymTensor2>("stress").at(6, 5).yy, 100.0, 100.0 * 1e-6);
+}
+
+}  // namespace
+}  // namespace cellmatrix
