@@ -84,7 +84,7 @@ void BM_SubstrateSolve(benchmark::State& bench_state, const char* solver_name) {
   const int n = static_cast<int>(bench_state.range(0));
   ElasticProblem problem;
   problem.mesh = {n, n, 2.5e-6};
-  problem.youngs_modulus.assign(static_cast<std::size_t>(n * n), 10e3);
+  problem.youngs_modulus = ElementModuli(n, n, 10e3);
   problem.fixed = fixed_border(problem.mesh);
   std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
   RandomStream random(1, stream_number(StreamId::kStatisticalTest), 0);

@@ -34,7 +34,7 @@ struct FaWorld {
     size = &add_adhesion_fields(fields, LatticeGeometry(state.lattice()));
     ElasticProblem problem;
     problem.mesh = StructuredMesh{width, height, kSpacing};
-    problem.youngs_modulus.assign(static_cast<std::size_t>(width) * height, youngs_modulus);
+    problem.youngs_modulus = ElementModuli(width, height, youngs_modulus);
     problem.fixed = fixed_border(problem.mesh);
     diagonal = stiffness_diagonal(problem, unit_element_stiffness(problem.poisson_ratio));
   }

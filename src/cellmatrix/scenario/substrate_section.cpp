@@ -102,23 +102,30 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   ElasticProblem problem;
   problem.mesh = {lattice.width(), lattice.height(), lattice.spacing_m()};
   problem.poisson_ratio = v.real("poisson_ratio");
+  // E is written once, into the youngs_modulus field, which the problem and the solvers view.
+  SubstrateFields substrate_fields = add_substrate_fields(fields, LatticeGeometry(lattice));
+  SiteField<double>& e = *substrate_fields.youngs_modulus;
   const double e0 = v.real("youngs_modulus");
   const std::string modulus = v.text("modulus");
   if (modulus == "file") {
-    problem.youngs_modulus = read_modulus_csv(v, scenario_dir, lattice.width(), lattice.height());
+    const std::vector<double> from_file =
+        read_modulus_csv(v, scenario_dir, lattice.width(), lattice.height());
+    for (int j = 0; j < lattice.height(); ++j) {
+      for (int i = 0; i < lattice.width(); ++i) {
+        e.at(i, j) = from_file[static_cast<std::size_t>(i + j * lattice.width())];
+      }
+    }
   } else {
-    problem.youngs_modulus.assign(static_cast<std::size_t>(lattice.width()) * lattice.height(), e0);
-    if (modulus == "gradient") {
-      const double slope = v.real("gradient_slope"), origin = v.real("gradient_origin");
-      for (int j = 0; j < lattice.height(); ++j) {
-        for (int i = 0; i < lattice.width(); ++i) {
-          const double x_um = i * lattice.spacing_um();
-          problem.youngs_modulus[static_cast<std::size_t>(i + j * lattice.width())] =
-              std::max(1.0, e0 + slope * (x_um - origin));
-        }
+    const double slope = modulus == "gradient" ? v.real("gradient_slope") : 0.0;
+    const double origin = v.real("gradient_origin");
+    for (int j = 0; j < lattice.height(); ++j) {
+      for (int i = 0; i < lattice.width(); ++i) {
+        const double x_um = i * lattice.spacing_um();
+        e.at(i, j) = modulus == "gradient" ? std::max(1.0, e0 + slope * (x_um - origin)) : e0;
       }
     }
   }
+  problem.youngs_modulus = moduli_view(e);
   std::vector<double> boundary_load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
   if (v.text("boundary") == "stretch") {
     problem.fixed = pinned_rigid_modes(problem.mesh);
@@ -130,7 +137,6 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   const IterativeSolverParams iterative{v.real("tolerance"),
                                         static_cast<int>(v.integer("max_iterations"))};
   std::unique_ptr<LinearSolver> solver = find_solver(v.text("solver"))->make(iterative);
-  SubstrateFields substrate_fields = add_substrate_fields(fields, LatticeGeometry(lattice));
   auto substrate = std::make_unique<Substrate>(std::move(problem), std::move(solver),
                                                substrate_fields, std::move(boundary_load));
   if (v.text("stress_modulus") == "uniform") substrate->set_uniform_stress_modulus(e0);

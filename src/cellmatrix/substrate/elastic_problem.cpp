@@ -4,8 +4,74 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace cellmatrix {
+
+ElementModuli::ElementModuli(int nx, int ny, double value)
+    : owned_(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), value), nx_(nx), ny_(ny) {
+  point_at_owned();
+}
+
+ElementModuli ElementModuli::view(const double* origin, std::ptrdiff_t stride, int nx, int ny) {
+  ElementModuli moduli;
+  moduli.origin_ = origin;
+  moduli.stride_ = stride;
+  moduli.nx_ = nx;
+  moduli.ny_ = ny;
+  return moduli;
+}
+
+void ElementModuli::point_at_owned() {
+  if (owned_.empty()) return;
+  origin_ = owned_.data();
+  stride_ = nx_;
+}
+
+ElementModuli::ElementModuli(const ElementModuli& other)
+    : owned_(other.owned_),
+      origin_(other.origin_),
+      stride_(other.stride_),
+      nx_(other.nx_),
+      ny_(other.ny_) {
+  point_at_owned();
+}
+
+ElementModuli& ElementModuli::operator=(const ElementModuli& other) {
+  if (this == &other) return *this;
+  owned_ = other.owned_;
+  origin_ = other.origin_;
+  stride_ = other.stride_;
+  nx_ = other.nx_;
+  ny_ = other.ny_;
+  point_at_owned();
+  return *this;
+}
+
+ElementModuli::ElementModuli(ElementModuli&& other) noexcept
+    : owned_(std::move(other.owned_)),
+      origin_(other.origin_),
+      stride_(other.stride_),
+      nx_(other.nx_),
+      ny_(other.ny_) {
+  point_at_owned();  // a moved vector keeps its buffer, so this is the same pointer
+}
+
+ElementModuli& ElementModuli::operator=(ElementModuli&& other) noexcept {
+  owned_ = std::move(other.owned_);
+  origin_ = other.origin_;
+  stride_ = other.stride_;
+  nx_ = other.nx_;
+  ny_ = other.ny_;
+  point_at_owned();
+  return *this;
+}
+
+void ElementModuli::set(int i, int j, double value) {
+  if (owned_.empty()) throw std::logic_error("ElementModuli::set on a view");
+  owned_[static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx_] = value;
+}
+
 namespace {
 
 constexpr std::array<double, 4> kXi = {-1, 1, 1, -1};  // natural coordinates of the corners
@@ -53,7 +119,7 @@ void apply_stiffness(const ElasticProblem& problem, const ElementMatrix& ke,
   for (int j = 0; j < mesh.ny; ++j) {
     for (int i = 0; i < mesh.nx; ++i) {
       const auto dofs = mesh.element_dofs(i, j);
-      const double e = problem.youngs_modulus[i + j * mesh.nx];
+      const double e = problem.youngs_modulus(i, j);
       double local[8];
       for (int a = 0; a < 8; ++a) local[a] = problem.fixed[dofs[a]] ? 0.0 : u[dofs[a]];
       for (int r = 0; r < 8; ++r) {
@@ -74,7 +140,7 @@ std::vector<double> stiffness_diagonal(const ElasticProblem& problem, const Elem
   for (int j = 0; j < mesh.ny; ++j) {
     for (int i = 0; i < mesh.nx; ++i) {
       const auto dofs = mesh.element_dofs(i, j);
-      const double e = problem.youngs_modulus[i + j * mesh.nx];
+      const double e = problem.youngs_modulus(i, j);
       for (int a = 0; a < 8; ++a) diagonal[dofs[a]] += e * ke[a * 8 + a];
     }
   }
@@ -108,7 +174,7 @@ CsrMatrix assemble_stiffness(const ElasticProblem& problem) {
   for (int j = 0; j < mesh.ny; ++j) {
     for (int i = 0; i < mesh.nx; ++i) {
       const auto dofs = mesh.element_dofs(i, j);
-      const double e = problem.youngs_modulus[i + j * mesh.nx];
+      const double e = problem.youngs_modulus(i, j);
       for (int r = 0; r < 8; ++r) {
         if (problem.fixed[dofs[r]]) continue;
         for (int c = 0; c < 8; ++c) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -38,9 +39,43 @@ struct StructuredMesh {
   }
 };
 
+// Young's modulus per element (Pa), read in place. A substrate's moduli view its
+// `youngs_modulus` SiteField, the one storage of E (Substrate re-points them there), so that
+// the assembly, the solvers and the terms that read E all see the same values; a problem built
+// without a lattice (tests, benchmarks) owns its values instead. Copies of an owning
+// ElementModuli own a copy; copies of a view view the same field.
+class ElementModuli {
+ public:
+  ElementModuli() = default;
+  // Owned: nx × ny elements of modulus `value`.
+  ElementModuli(int nx, int ny, double value);
+  // A view of nx × ny values, element (i, j) at origin[i + j·stride], that outlive it.
+  static ElementModuli view(const double* origin, std::ptrdiff_t stride, int nx, int ny);
+  ElementModuli(const ElementModuli& other);
+  ElementModuli& operator=(const ElementModuli& other);
+  ElementModuli(ElementModuli&& other) noexcept;
+  ElementModuli& operator=(ElementModuli&& other) noexcept;
+
+  double operator()(int i, int j) const { return origin_[i + j * stride_]; }
+  // Row j: elements i = 0 … nx − 1, contiguous.
+  const double* row(int j) const { return origin_ + j * stride_; }
+  // Owned values only (std::logic_error for a view).
+  void set(int i, int j, double value);
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  bool owns_values() const { return !owned_.empty(); }
+
+ private:
+  void point_at_owned();
+  std::vector<double> owned_;
+  const double* origin_ = nullptr;
+  std::ptrdiff_t stride_ = 0;
+  int nx_ = 0, ny_ = 0;
+};
+
 struct ElasticProblem {
   StructuredMesh mesh;
-  std::vector<double> youngs_modulus;  // Pa, per element i + j·nx
+  ElementModuli youngs_modulus;  // Pa, per element (i, j)
   double poisson_ratio = 0.45;
   std::vector<std::uint8_t> fixed;  // per DOF: 1 = displacement fixed at 0
 };

@@ -15,7 +15,7 @@ namespace {
 ElasticProblem uniform_problem(int nx, int ny, double e = 10e3, double nu = 0.45) {
   ElasticProblem p;
   p.mesh = {nx, ny, 2.5e-6};
-  p.youngs_modulus.assign(static_cast<std::size_t>(nx * ny), e);
+  p.youngs_modulus = ElementModuli(nx, ny, e);
   p.poisson_ratio = nu;
   p.fixed = fixed_border(p.mesh);
   return p;
@@ -208,7 +208,7 @@ TEST(Substrate, RefinementConverges) {
 
 TEST(Solvers, JacobiPcgMatchesDirectAtTightTolerance) {
   ElasticProblem p = uniform_problem(30, 22);
-  for (int i = 0; i < 30 * 22; i += 7) p.youngs_modulus[i] = 50e3;  // heterogeneous
+  for (int i = 0; i < 30 * 22; i += 7) p.youngs_modulus.set(i % 30, i / 30, 50e3);  // heterogeneous
   const auto f = random_interior_loads(p, 2);
   auto direct = make_direct_solver();
   auto pcg = make_jacobi_pcg_solver({1e-24, 100000});

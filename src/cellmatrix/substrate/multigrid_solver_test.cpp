@@ -22,9 +22,9 @@ using Modulus = std::function<double(int i, int j)>;  // Pa, per element
 ElasticProblem make_problem(int nx, int ny, const Modulus& modulus) {
   ElasticProblem p;
   p.mesh = {nx, ny, 2.5e-6};
-  p.youngs_modulus.resize(static_cast<std::size_t>(nx) * ny);
+  p.youngs_modulus = ElementModuli(nx, ny, 0.0);
   for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) p.youngs_modulus[i + j * nx] = modulus(i, j);
+    for (int i = 0; i < nx; ++i) p.youngs_modulus.set(i, j, modulus(i, j));
   }
   p.poisson_ratio = 0.45;
   p.fixed = fixed_border(p.mesh);
@@ -352,10 +352,11 @@ TEST(MultigridSolver, RejectsInconsistentInput) {
   std::vector<double> f(8, 0.0), u(8, 0.0);
   EXPECT_THROW(solver->solve(f, u), std::logic_error);  // before setup
   ElasticProblem p = uniform_problem(5, 4);
-  p.youngs_modulus.pop_back();
+  p.youngs_modulus = ElementModuli(5, 3, 10e3);  // one row short
   EXPECT_THROW(solver->setup(p), std::invalid_argument);
   p = uniform_problem(5, 4);
-  p.youngs_modulus[7] = 0.0;  // an element without stiffness is fine while others hold its nodes
+  p.youngs_modulus.set(2, 1,
+                       0.0);  // an element without stiffness is fine while others hold its nodes
   solver->setup(p);
   std::vector<double> wrong(10, 0.0);
   EXPECT_THROW(solver->solve(wrong, wrong), std::invalid_argument);

@@ -16,6 +16,11 @@ SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeome
           &registry.add<double>("youngs_modulus", geometry, 0.0)};
 }
 
+ElementModuli moduli_view(const SiteField<double>& youngs_modulus) {
+  const LatticeGeometry& g = youngs_modulus.geometry();
+  return ElementModuli::view(&youngs_modulus.at(0, 0), g.stride(), g.width, g.height);
+}
+
 Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solver,
                      SubstrateFields fields, std::vector<double> boundary_load)
     : problem_(std::move(problem)),
@@ -31,10 +36,16 @@ Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solve
   cell_load_.assign(dofs, 0.0);
   total_load_.assign(dofs, 0.0);
   displacement_.assign(dofs, 0.0);
-  for (int j = 0; j < problem_.mesh.ny; ++j) {
-    for (int i = 0; i < problem_.mesh.nx; ++i) {
-      fields_.youngs_modulus->at(i, j) = problem_.youngs_modulus[i + j * problem_.mesh.nx];
+  if (problem_.youngs_modulus.nx() != problem_.mesh.nx ||
+      problem_.youngs_modulus.ny() != problem_.mesh.ny) {
+    throw std::invalid_argument("substrate moduli do not match the mesh");
+  }
+  SiteField<double>& modulus = *fields_.youngs_modulus;
+  if (problem_.youngs_modulus.row(0) != &modulus.at(0, 0)) {
+    for (int j = 0; j < problem_.mesh.ny; ++j) {
+      for (int i = 0; i < problem_.mesh.nx; ++i) modulus.at(i, j) = problem_.youngs_modulus(i, j);
     }
+    problem_.youngs_modulus = moduli_view(modulus);
   }
   for (FieldBase* stress : {static_cast<FieldBase*>(fields_.stress),
                             static_cast<FieldBase*>(fields_.hydrostatic_stress)}) {
@@ -118,8 +129,8 @@ void Substrate::update_fields() {
       (*fields_.strain_tensor)[site] = strain;
       (*fields_.strain)[site] = principal_of(strain);
       if (!stress_needed) continue;
-      const double e = uniform_stress_modulus_ > 0.0 ? uniform_stress_modulus_
-                                                     : problem_.youngs_modulus[i + j * mesh.nx];
+      const double e =
+          uniform_stress_modulus_ > 0.0 ? uniform_stress_modulus_ : problem_.youngs_modulus(i, j);
       const SymTensor2 stress = plane_stress(strain, e, problem_.poisson_ratio);
       (*fields_.stress)[site] = stress;
       (*fields_.hydrostatic_stress)[site] = std::max(0.0, 0.5 * (stress.xx + stress.yy));

@@ -8,7 +8,8 @@
 //   strain_tensor     SymTensor2    (ε_xx, ε_yy, ε_xy)
 //   stress            SymTensor2    σ = D ε with the element's own E (Pa), if read
 //   hydrostatic_stress double       max(0, (σ_xx + σ_yy)/2) (eq. 4.12), Pa, if read
-//   youngs_modulus    double        E of the element, Pa (constant)
+//   youngs_modulus    double        E of the element, Pa (constant; the one storage of E: the
+//                                   problem and the solvers view it, ElementModuli)
 #pragma once
 
 #include <memory>
@@ -30,10 +31,15 @@ struct SubstrateFields {
 
 // Creates the substrate's fields in `registry` (names above).
 SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeometry& geometry);
+// The moduli of a substrate as a view of its youngs_modulus field (element (i, j) = site (i, j)).
+ElementModuli moduli_view(const SiteField<double>& youngs_modulus);
 
 class Substrate {
  public:
-  // `problem` must match the lattice (mesh nx × ny = lattice width × height).
+  // `problem` must match the lattice (mesh nx × ny = lattice width × height). Its moduli end
+  // up in the youngs_modulus field, which the problem then views (one storage of E): a
+  // problem that already views that field (build_substrate) is taken as it is, one that owns
+  // its values has them copied into the field.
   Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solver, SubstrateFields fields,
             std::vector<double> boundary_load);
   // The fields' first-read hooks point here: a substrate stays where it was built.

@@ -21,8 +21,7 @@ struct StretchedPlate {
     ElasticProblem problem;
     problem.mesh = {lattice.width(), lattice.height(), 2.5e-6};
     problem.poisson_ratio = 0.45;
-    problem.youngs_modulus.assign(static_cast<std::size_t>(lattice.width() * lattice.height()),
-                                  10000.0);
+    problem.youngs_modulus = ElementModuli(lattice.width(), lattice.height(), 10000.0);
     problem.fixed = pinned_rigid_modes(problem.mesh);
     std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
     add_uniaxial_stretch_loads(problem.mesh, 100.0, 0.0, load);
@@ -62,6 +61,34 @@ TEST(Substrate, AReaderBeforeOrAfterTheSolveSeesTheStresses) {
   (void)after.fields.read<SymTensor2>("stress");
   EXPECT_NEAR(after.hydrostatic_at_centre(), 50.0, 50.0 * 1e-6);
   EXPECT_NEAR(after.fields.get<SymTensor2>("stress").at(6, 5).yy, 100.0, 100.0 * 1e-6);
+}
+
+// E is stored once: the substrate's problem (and so every solver) reads the youngs_modulus
+// field in place.
+TEST(Substrate, TheProblemViewsTheModulusField) {
+  StretchedPlate plate;
+  const SiteField<double>& field = plate.fields.get<double>("youngs_modulus");
+  const ElementModuli& moduli = plate.substrate->problem().youngs_modulus;
+  EXPECT_FALSE(moduli.owns_values());
+  EXPECT_EQ(moduli.row(0), &field.at(0, 0));
+  EXPECT_EQ(moduli.row(3), &field.at(0, 3));
+  EXPECT_EQ(moduli(11, 9), 10000.0);
+}
+
+// An owning ElementModuli copies its values; a view's copy views the same values.
+TEST(ElementModuli, CopiesOwnOrViewAsTheOriginal) {
+  ElementModuli owned(3, 2, 5.0);
+  ElementModuli copy = owned;
+  copy.set(1, 1, 7.0);
+  EXPECT_EQ(owned(1, 1), 5.0);
+  EXPECT_EQ(copy(1, 1), 7.0);
+  EXPECT_NE(copy.row(0), owned.row(0));
+  const ElementModuli view = ElementModuli::view(owned.row(0), 3, 3, 2);
+  const ElementModuli view_copy = view;  // NOLINT(performance-unnecessary-copy-initialization)
+  EXPECT_EQ(view_copy.row(1), owned.row(1));
+  EXPECT_THROW(ElementModuli(view).set(0, 0, 1.0), std::logic_error);
+  ElementModuli moved = std::move(copy);
+  EXPECT_EQ(moved(1, 1), 7.0);
 }
 
 }  // namespace

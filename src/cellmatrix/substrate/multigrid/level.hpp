@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "cellmatrix/substrate/elastic_problem.hpp"
+
 namespace cellmatrix::multigrid {
 
 constexpr int kCoarsestMaxDofs = 2000;
@@ -92,7 +94,7 @@ struct Level {
   std::size_t plane = 0;            // padded nodes: px · (ny + 3)
   std::size_t padded_dofs = 0;      // 2 · plane: x plane, then y plane
   bool elementwise = false;         // level 0 of a multilevel hierarchy
-  std::vector<double> moduli;       // elementwise: per padded element (i+1) + (j+1)·(nx+2)
+  ElementModuli moduli;             // elementwise: the problem's (a view of the substrate's E)
   ElementMatrix unit{};             // elementwise: K_e for E = 1
   double poisson = 0.0;             // elementwise
   std::vector<double> stencil;      // otherwise: kStencilPlanes padded planes

@@ -31,8 +31,9 @@
 // numbered along the shorter side first), computed at setup.
 //
 // Layout. Vectors hold an x plane and a y plane of nodes padded with a ring of ghost nodes
-// kept at 0 (level 0's moduli likewise with ghost elements of modulus 0; coarse stencils one
-// such plane per coefficient), so that the loops along a node row have unit stride, need no
+// kept at 0 (coarse stencils one such plane per coefficient), so that the loops along a node
+// row have unit stride and need no bounds tests. Level 0 reads the problem's moduli in place,
+// row by row (the substrate's youngs_modulus field: E is stored once).
 //
 // The parts live beside this file: level.hpp (levels and layout), operators.hpp (level operators
 // and row kernels), smoother.hpp (Chebyshev), transfer.hpp (restriction, prolongation, Galerkin
@@ -66,7 +67,7 @@ class MultigridSolver final : public LinearSolver {
   void setup(const ElasticProblem& problem) override {
     const StructuredMesh& mesh = problem.mesh;
     if (mesh.nx < 1 || mesh.ny < 1) throw std::invalid_argument("multigrid: empty mesh");
-    if (problem.youngs_modulus.size() != static_cast<std::size_t>(mesh.element_count()) ||
+    if (problem.youngs_modulus.nx() != mesh.nx || problem.youngs_modulus.ny() != mesh.ny ||
         problem.fixed.size() != static_cast<std::size_t>(mesh.dof_count())) {
       throw std::invalid_argument("multigrid: moduli or fixed DOFs do not match the mesh");
     }
@@ -79,12 +80,7 @@ class MultigridSolver final : public LinearSolver {
       fine.unit = unit_element_stiffness(problem.poisson_ratio);
       fine.poisson = problem.poisson_ratio;
       for (ElementRow& row : fine.element_rows) row.resize(mesh.nx);
-      fine.moduli.assign(static_cast<std::size_t>(mesh.nx + 2) * (mesh.ny + 2), 0.0);
-      for (int j = 0; j < mesh.ny; ++j) {
-        for (int i = 0; i < mesh.nx; ++i) {
-          fine.moduli[(i + 1) + (j + 1) * (mesh.nx + 2)] = problem.youngs_modulus[i + j * mesh.nx];
-        }
-      }
+      fine.moduli = problem.youngs_modulus;
       finish_level(fine);
       check_element_operator(fine.poisson, fine.unit);
       levels_.push_back(std::move(fine));

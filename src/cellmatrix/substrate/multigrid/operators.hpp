@@ -86,9 +86,8 @@ class ElementOperator {
     const double* lower = u + level_.padded(0, j);      // corners 0 (i) and 1 (i + 1)
     const double* upper = u + level_.padded(0, j + 1);  // corners 3 (i) and 2 (i + 1)
     element_kernel(level_.nx, lower, lower + level_.plane, upper, upper + level_.plane,
-                   &level_.moduli[1 + static_cast<std::size_t>(j + 1) * (level_.nx + 2)],
-                   out.a.data() + 1, out.b.data() + 1, out.t.data() + 1, out.hx.data() + 1,
-                   out.hy.data() + 1);
+                   level_.moduli.row(j), out.a.data() + 1, out.b.data() + 1, out.t.data() + 1,
+                   out.hx.data() + 1, out.hy.data() + 1);
   }
 
   // The kernels take restrict pointers so that they vectorise (too many pointers for run-time
@@ -162,7 +161,7 @@ inline void operator_block(const Level& level, int i, int j, int dx, int dy, dou
     for (int ej = std::max(j, mj) - 1; ej <= std::min(j, mj); ++ej) {
       for (int ei = std::max(i, mi) - 1; ei <= std::min(i, mi); ++ei) {
         if (ei < 0 || ej < 0 || ei >= level.nx || ej >= level.ny) continue;
-        const double e = level.moduli[(ei + 1) + (ej + 1) * (level.nx + 2)];
+        const double e = level.moduli(ei, ej);
         const int a = kCorner[i - ei][j - ej], b = kCorner[mi - ei][mj - ej];
         for (int r = 0; r < 2; ++r) {
           for (int c = 0; c < 2; ++c) out[2 * r + c] += e * level.unit[(2 * a + r) * 8 + 2 * b + c];
@@ -273,8 +272,7 @@ inline void check_element_operator(double poisson, const ElementMatrix& unit) {
   level.elementwise = true;
   level.unit = unit;
   level.poisson = poisson;
-  level.moduli.assign(9, 0.0);
-  level.moduli[4] = 1.0;
+  level.moduli = ElementModuli(1, 1, 1.0);
   for (ElementRow& row : level.element_rows) row.resize(1);
   const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   for (const auto& node : corner) {
