@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cellmatrix/core/stream_ids.hpp"
+#include "cellmatrix/coupling/cell_sources.hpp"
 #include "cellmatrix/fields/reaction_diffusion.hpp"
 #include "cellmatrix/nodal/nodal_model.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
@@ -129,11 +130,11 @@ void BM_ReactionDiffusion450(benchmark::State& bench_state) {
   ReactionDiffusionParams params;
   params.diffusion = 1.5e-12;
   params.spacing = 2e-6;
-  params.secretion = {0.0, 5e-4};
-  params.decay = 5e-3;
-  params.decay_region = DecayRegion::kMedium;
+  CellSources sources({{0.0, 5e-4}, {}, 5e-3, DecayRegion::kMedium});
+  params.max_rate = sources.max_rate();
   ReactionDiffusion rd(params, state.lattice(), field);
-  for (auto _ : bench_state) rd.advance(0.2, 15, state);
+  sources.update(state, rd);
+  for (auto _ : bench_state) rd.advance(0.2, 15);
 }
 BENCHMARK(BM_ReactionDiffusion450)->Unit(benchmark::kMillisecond);
 

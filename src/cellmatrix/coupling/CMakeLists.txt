@@ -1,7 +1,10 @@
-add_library(cellmatrix_coupling STATIC simulation.cpp mechanics_phases.cpp adhesion_phases.cpp)
+add_library(cellmatrix_coupling STATIC simulation.cpp mechanics_phases.cpp adhesion_phases.cpp
+                                       cell_sources.cpp)
 target_link_libraries(cellmatrix_coupling PUBLIC cellmatrix_cpm cellmatrix_analysis
                                                  cellmatrix_substrate cellmatrix_traction
                                                  cellmatrix_adhesions cellmatrix_fields
                                                  cellmatrix_io)
 cellmatrix_add_test(checkpoint_test LABEL fast SOURCES checkpoint_test.cpp
                     LIBS cellmatrix_coupling cellmatrix_scenario)
+cellmatrix_add_test(cell_sources_test LABEL fast SOURCES cell_sources_test.cpp
+                    LIBS cellmatrix_coupling)

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "cellmatrix/coupling/cell_sources.hpp"
 #include "cellmatrix/coupling/simulation.hpp"
 #include "cellmatrix/fields/reaction_diffusion.hpp"
 
@@ -13,16 +14,19 @@ namespace cellmatrix {
 
 class FieldPhase final : public Operation {
  public:
-  FieldPhase(std::string name, std::unique_ptr<ReactionDiffusion> field, double time_step_s,
-             int steps_per_mcs, std::int64_t start_mcs)
+  FieldPhase(std::string name, std::unique_ptr<ReactionDiffusion> field, CellSources sources,
+             double time_step_s, int steps_per_mcs, std::int64_t start_mcs)
       : name_("field:" + std::move(name)),
         field_(std::move(field)),
+        sources_(std::move(sources)),
         time_step_s_(time_step_s),
         steps_per_mcs_(steps_per_mcs),
         start_mcs_(start_mcs) {}
   std::string_view name() const override { return name_; }
   void apply(SimulationContext& context) override {
-    if (context.mcs >= start_mcs_) field_->advance(time_step_s_, steps_per_mcs_, context.state);
+    if (context.mcs < start_mcs_) return;
+    sources_.update(context.state, *field_);
+    field_->advance(time_step_s_, steps_per_mcs_);
   }
   const ReactionDiffusion& field() const { return *field_; }
   void save_state(CheckpointWriter& out) const override { field_->save_state(out); }
@@ -31,6 +35,7 @@ class FieldPhase final : public Operation {
  private:
   std::string name_;
   std::unique_ptr<ReactionDiffusion> field_;
+  CellSources sources_;
   double time_step_s_;
   int steps_per_mcs_;
   std::int64_t start_mcs_;

@@ -23,17 +23,6 @@ double combine(const double (&lanes)[kLanes]) {
   return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
 }
 
-void check_rates(const std::vector<double>& rates, const char* name) {
-  for (const double r : rates) {
-    if (!std::isfinite(r) || r < 0.0)
-      throw std::invalid_argument(std::string("reaction-diffusion: ") + name +
-                                  " rates must be finite and >= 0");
-  }
-  if (!rates.empty() && rates[0] != 0.0)
-    throw std::invalid_argument(std::string("reaction-diffusion: ") + name +
-                                "[0] (the medium) must be 0: only cell sites take part");
-}
-
 }  // namespace
 
 ReactionDiffusion::ReactionDiffusion(ReactionDiffusionParams params, const Lattice& lattice,
@@ -50,24 +39,14 @@ ReactionDiffusion::ReactionDiffusion(ReactionDiffusionParams params, const Latti
     throw std::invalid_argument("reaction-diffusion: D must be finite and >= 0");
   if (!(params_.spacing > 0.0) || !std::isfinite(params_.spacing))
     throw std::invalid_argument("reaction-diffusion: lattice spacing must be > 0");
-  if (!(params_.decay >= 0.0) || !std::isfinite(params_.decay))
-    throw std::invalid_argument("reaction-diffusion: decay rate must be finite and >= 0");
-  for (const double a : params_.secretion) {
-    if (!std::isfinite(a)) throw std::invalid_argument("reaction-diffusion: secretion not finite");
-  }
-  if (!params_.secretion.empty() && params_.secretion[0] != 0.0)
-    throw std::invalid_argument(
-        "reaction-diffusion: secretion[0] (the medium) must be 0: only cells secrete (eq. 6.10)");
-  check_rates(params_.uptake, "uptake");
+  if (!(params_.max_rate >= 0.0) || !std::isfinite(params_.max_rate))
+    throw std::invalid_argument("reaction-diffusion: the maximum rate must be finite and >= 0");
   if (params_.scheme == TimeScheme::kImplicit &&
       (!(params_.cg_tolerance > 0.0) || params_.cg_max_iterations < 1))
     throw std::invalid_argument("reaction-diffusion: CG tolerance and iteration cap must be > 0");
 
   d_over_h2_ = params_.diffusion / (params_.spacing * params_.spacing);
-  // The largest first-order rate any site can have (for the stability bound).
-  double max_uptake = 0.0;
-  for (const double u : params_.uptake) max_uptake = std::max(max_uptake, u);
-  max_rate_ = params_.decay + max_uptake;
+  max_rate_ = params_.max_rate;
 
   const std::size_t n = geometry_.padded_size();
   scratch_.assign(n, 0.0);
@@ -97,38 +76,19 @@ int ReactionDiffusion::substeps_for(double dt) const {
   return n;
 }
 
-void ReactionDiffusion::rebuild_rates(const CpmState& state) {
-  if (rates_state_ == &state && rates_version_ == state.version()) return;
-  const Lattice& lattice = state.lattice();
-  if (lattice.width() != geometry_.width || lattice.height() != geometry_.height ||
-      lattice.halo() != geometry_.halo)
-    throw std::invalid_argument("reaction-diffusion: CPM lattice geometry differs from the field");
-  const CellRegistry& cells = state.cells();
-  const bool decay_medium = params_.decay_region != DecayRegion::kCells;
-  const bool decay_cells = params_.decay_region != DecayRegion::kMedium;
+void ReactionDiffusion::rates_changed() {
   double lanes[kLanes] = {0.0, 0.0, 0.0, 0.0};
   for (int y = 0; y < geometry_.height; ++y) {
     for (int x = 0; x < geometry_.width; ++x) {
-      const SiteIndex i = geometry_.index(x, y);
-      const CellId id = lattice.at(i);
-      double alpha = 0.0;
-      double rate = 0.0;
-      if (id == kMediumCell) {
-        if (decay_medium) rate = params_.decay;
-      } else {
-        const KindId kind = cells.kind(id);
-        if (kind < params_.secretion.size()) alpha = params_.secretion[kind];
-        if (kind < params_.uptake.size()) rate = params_.uptake[kind];
-        if (decay_cells) rate += params_.decay;
-      }
-      source_[static_cast<std::size_t>(i)] = alpha;
-      rate_[static_cast<std::size_t>(i)] = rate;
-      lanes[x % kLanes] += alpha;
+      const auto i = static_cast<std::size_t>(geometry_.index(x, y));
+      if (!std::isfinite(source_[i]))
+        throw std::invalid_argument("reaction-diffusion: a source is not finite");
+      if (!(rate_[i] >= 0.0) || rate_[i] > max_rate_)
+        throw std::invalid_argument("reaction-diffusion: a rate is outside [0, max_rate]");
+      lanes[x % kLanes] += source_[i];
     }
   }
   total_source_ = combine(lanes);
-  rates_state_ = &state;
-  rates_version_ = state.version();
 }
 
 void ReactionDiffusion::fill_ghosts(double* c) const {
@@ -334,11 +294,10 @@ void ReactionDiffusion::implicit_step(double dt) {
   ledger_.solver_defect += combine(defect);
 }
 
-void ReactionDiffusion::advance(double dt, int steps, const CpmState& state) {
+void ReactionDiffusion::advance(double dt, int steps) {
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("reaction-diffusion: dt must be finite and > 0");
   if (steps < 0) throw std::invalid_argument("reaction-diffusion: steps must be >= 0");
-  rebuild_rates(state);
   if (steps == 0) return;
   if (params_.scheme == TimeScheme::kImplicit) {
     for (int n = 0; n < steps; ++n) implicit_step(dt);

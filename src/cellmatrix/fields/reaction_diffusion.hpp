@@ -1,9 +1,11 @@
-// A reaction–diffusion field on the CPM lattice (thesis ch. 6, eq. 6.4/6.10):
+// A reaction–diffusion field on the lattice (thesis ch. 6, eq. 6.4/6.10):
 //
-//   ∂c/∂t = D∇²c + α(τ(σ))·1[σ>0] − ε·c·1[x in decay region] − u(τ(σ))·c·1[σ>0]
+//   ∂c/∂t = D∇²c + s(x) − k(x)·c
 //
-// α: secretion rate per cell kind (concentration per s), ε: decay rate (1/s) in the medium,
-// in cells or everywhere, u: first-order uptake rate per cell kind (1/s). The field is a
+// with a source s (concentration per s) and a first-order removal rate k (1/s) per site. The
+// field knows nothing about cells: the coupling phase (coupling/cell_sources.hpp) writes
+// s = α(τ(σ))·1[σ>0] and k = ε·1[x in decay region] + u(τ(σ))·1[σ>0] from the CPM
+// configuration (eq. 6.10) into source() and rate() whenever it changes. The field is a
 // SiteField<double> in the lattice's padded index space, so the chemoinhibition term
 // (eq. 6.11) reads c(x′) as `field[attempt.target]`.
 //
@@ -29,9 +31,9 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
-#include "cellmatrix/cpm/cpm_state.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
@@ -39,7 +41,6 @@ namespace cellmatrix {
 class CheckpointWriter;
 class CheckpointReader;
 
-enum class DecayRegion { kMedium, kCells, kEverywhere };
 enum class WallBoundary { kSink, kNoFlux };
 enum class UnstablePolicy { kError, kSubstep };
 enum class TimeScheme { kExplicit, kImplicit };
@@ -47,13 +48,9 @@ enum class TimeScheme { kExplicit, kImplicit };
 struct ReactionDiffusionParams {
   double diffusion = 0.0;  // D, m²/s
   double spacing = 1.0;    // h = Δx = Δy, m
-  // α per cell kind, indexed by KindId (concentration per s); missing kinds secrete nothing;
-  // entry 0 (the medium) must be 0, since only cell sites secrete (1[σ>0] in eq. 6.10).
-  std::vector<double> secretion;
-  // u per cell kind (1/s), indexed by KindId; entry 0 must be 0.
-  std::vector<double> uptake;
-  double decay = 0.0;  // ε, 1/s
-  DecayRegion decay_region = DecayRegion::kMedium;
+  // k_max: the largest removal rate a site may get (1/s), for the stability limit of the
+  // explicit scheme; rates_changed() refuses a larger one.
+  double max_rate = 0.0;
   WallBoundary walls = WallBoundary::kSink;
   UnstablePolicy on_unstable = UnstablePolicy::kError;
   TimeScheme scheme = TimeScheme::kExplicit;
@@ -74,9 +71,19 @@ class ReactionDiffusion {
   ReactionDiffusion(ReactionDiffusionParams params, const Lattice& lattice,
                     SiteField<double>& field);
 
-  // `steps` steps of length dt (s) with the sources of `state` (whose lattice must have the
-  // geometry of the field). Throws std::invalid_argument if dt is unstable under kError.
-  void advance(double dt, int steps, const CpmState& state);
+  // The source s and removal rate k per padded site (0 until written; halo entries unused).
+  // Write them, then call rates_changed(); they hold for every advance() until the next change.
+  std::span<double> source() { return source_; }
+  std::span<double> rate() { return rate_; }
+  std::span<const double> source() const { return source_; }
+  std::span<const double> rate() const { return rate_; }
+  // Takes new sources and rates: Σ s for the ledger; std::invalid_argument for a source that
+  // is not finite or a rate outside [0, max_rate].
+  void rates_changed();
+
+  // `steps` steps of length dt (s) with the current sources and rates. Throws
+  // std::invalid_argument if dt is unstable under kError.
+  void advance(double dt, int steps);
 
   // Sub-steps per step of length dt (1 when stable, or for the implicit scheme).
   int substeps_for(double dt) const;
@@ -91,13 +98,12 @@ class ReactionDiffusion {
 
   // Checkpoints: the ledger, the CG iteration count and the work buffers (an odd number of
   // forward-Euler steps copies the scratch buffer's halo into the field). The concentration
-  // itself is the field, saved with the other fields; the source and rate caches are a pure
-  // function of the configuration and are rebuilt at the next advance().
+  // itself is the field, saved with the other fields; the sources and rates are a pure
+  // function of the configuration, written again by the coupling phase.
   void save_state(CheckpointWriter& out) const;
   void load_state(CheckpointReader& in);
 
  private:
-  void rebuild_rates(const CpmState& state);
   void fill_ghosts(double* c) const;
   double sink_edge_sum(const double* c) const;
   void explicit_step(double* in, double* out, double dt);
@@ -114,12 +120,9 @@ class ReactionDiffusion {
   double d_over_h2_;
   double max_rate_;
   std::vector<double> scratch_;  // the other forward-Euler buffer
-  std::vector<double> source_;   // α(τ(σ)) per padded site
-  std::vector<double> rate_;     // ε·1[region] + u(τ(σ)) per padded site
-  double total_source_ = 0.0;    // Σ source_
-  // source_ and rate_ hold the kinds of this state at this version (CpmState::version()).
-  const CpmState* rates_state_ = nullptr;
-  std::uint64_t rates_version_ = 0;
+  std::vector<double> source_;   // s per padded site
+  std::vector<double> rate_;     // k per padded site
+  double total_source_ = 0.0;    // Σ source_ over real sites
   // Conjugate-gradient work vectors (sized only for the implicit scheme).
   std::vector<double> cg_b_, cg_r_, cg_z_, cg_p_, cg_q_;
   int last_cg_iterations_ = 0;

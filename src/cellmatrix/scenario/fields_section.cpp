@@ -1,5 +1,7 @@
 #include "cellmatrix/scenario/fields_section.hpp"
 
+#include <optional>
+
 #include "cellmatrix/cpm/terms/kind_params.hpp"
 
 namespace cellmatrix {
@@ -40,18 +42,22 @@ std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValu
   ReactionDiffusionParams p;
   p.diffusion = v.real("diffusion");
   p.spacing = state.lattice().spacing_m();
-  p.secretion = per_kind_values(v, "secretion", state.cells());
-  p.decay = v.real("decay");
+  CellSourceParams cell_params;
+  cell_params.secretion = per_kind_values(v, "secretion", state.cells());
+  cell_params.decay = v.real("decay");
   const std::string region = v.text("decay_region");
-  p.decay_region = region == "cells"        ? DecayRegion::kCells
-                   : region == "everywhere" ? DecayRegion::kEverywhere
-                                            : DecayRegion::kMedium;
+  cell_params.decay_region = region == "cells"        ? DecayRegion::kCells
+                             : region == "everywhere" ? DecayRegion::kEverywhere
+                                                      : DecayRegion::kMedium;
   p.walls = v.text("boundary") == "no_flux" ? WallBoundary::kNoFlux : WallBoundary::kSink;
   p.scheme = v.text("scheme") == "implicit" ? TimeScheme::kImplicit : TimeScheme::kExplicit;
   p.on_unstable =
       v.text("on_unstable") == "substep" ? UnstablePolicy::kSubstep : UnstablePolicy::kError;
   std::unique_ptr<ReactionDiffusion> rd;
+  std::optional<CellSources> sources;
   try {
+    sources.emplace(std::move(cell_params));
+    p.max_rate = sources->max_rate();
     rd = std::make_unique<ReactionDiffusion>(p, state.lattice(), field);
     // Refuse an unstable explicit step at load time, naming the key.
     if (p.scheme == TimeScheme::kExplicit && p.on_unstable == UnstablePolicy::kError &&
@@ -65,7 +71,7 @@ std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValu
   } catch (const std::invalid_argument& e) {
     throw v.error("diffusion", e.what());
   }
-  return std::make_unique<FieldPhase>(name, std::move(rd), v.real("time_step"),
+  return std::make_unique<FieldPhase>(name, std::move(rd), std::move(*sources), v.real("time_step"),
                                       static_cast<int>(v.integer("steps_per_mcs")),
                                       v.integer("start_mcs"));
 }
