@@ -275,6 +275,45 @@ TEST(Analyze, AnalysisCsvEqualsTheLiveMetrics) {
   EXPECT_NEAR(j["head_to_tail"]["obtuse_fraction"].get<double>(), obtuse / pairs, 1e-12);
 }
 
+// --tracks-only reads cells.csv, metrics.csv and summary.json alone (a folder without lattice
+// frames): its track measures are the full analysis's, each cell's own D averages to the
+// pooled across-cells D (the mean of the cells' slopes, motility.hpp), and the contacts made
+// are the rising edges of metrics.csv's contact_pairs.
+TEST(Analyze, TracksOnlyNeedsNoFramesAndMatchesTheFullAnalysis) {
+  const fs::path dir = test_dir();
+  const fs::path run = dir / "run";
+  run_ok(small_run(run), dir);
+  run_ok({"analyze", run.string()}, dir);
+  const nlohmann::json full = read_json(run / "analysis.json");
+  fs::remove_all(run / "lattice");
+  const fs::path out = dir / "tracks.json";
+  run_ok({"analyze", run.string(), "--tracks-only", "--out", out.string()}, dir);
+  const nlohmann::json tracks = read_json(out);
+  EXPECT_EQ(tracks["kind"], "tracks");
+  EXPECT_EQ(tracks["tracks"], full["tracks"]);
+  const nlohmann::json& per_cell = tracks["tracks"]["dispersion"]["per_cell"];
+  ASSERT_EQ(per_cell.size(), 30u);
+  double sum = 0.0;
+  for (const nlohmann::json& cell : per_cell) {
+    sum += cell["d_sites2_per_mcs"].get<double>();
+    EXPECT_TRUE(cell["origin_d_sites2_per_mcs"].is_number()) << cell.dump();
+  }
+  EXPECT_NEAR(sum / 30.0, tracks["tracks"]["dispersion"]["d_sites2_per_mcs"].get<double>(),
+              1e-12 * std::abs(sum));
+  const Table metrics = read_table(run / "metrics.csv");
+  int events = 0;
+  for (std::size_t i = 1; i < metrics.rows.size(); ++i) {
+    const std::size_t c = column(metrics, "contact_pairs");
+    events += number(metrics.rows[i][c]) > 0 && !(number(metrics.rows[i - 1][c]) > 0);
+  }
+  EXPECT_EQ(tracks["metrics_contacts"]["events"], events);
+  EXPECT_EQ(tracks["metrics_contacts"]["samples"], metrics.rows.size());
+  EXPECT_EQ(tracks["H_cum"], full["H_cum"]);
+  const Result both =
+      run_cli({"analyze", run.string(), "--tracks-only", "--measures", "area"}, dir);
+  EXPECT_EQ(both.status, 2) << both.err;
+}
+
 TEST(Analyze, ChosenMeasuresIntoAnotherFile) {
   const fs::path dir = test_dir();
   const fs::path run = dir / "run";

@@ -1,5 +1,6 @@
 // `cellmatrix analyze RUN_DIR [--measures a,b,...] [--out FILE]`: the measures of a finished
 // run from its saved lattices, without running it again (scenario/run_analysis.hpp).
+// `--tracks-only [--out FILE.json]`: only what cells.csv and metrics.csv give (no frames).
 #include <cstdio>
 #include <exception>
 
@@ -11,6 +12,14 @@ namespace cellmatrix::cli {
 
 int analyze_command(const AnalyzeOptions& options) {
   try {
+    if (options.tracks_only) {
+      if (!options.measures.empty()) {
+        throw InputError("--measures", 0, "", "--tracks-only reads no frames: no --measures");
+      }
+      const RunAnalysis result = analyse_tracks(options.run_dir, options.out);
+      std::printf("analysis: %s (tracks only)\n", result.json.string().c_str());
+      return 0;
+    }
     RunAnalysisOptions analysis;
     analysis.measures = options.measures;
     analysis.csv = options.out;

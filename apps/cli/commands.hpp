@@ -30,6 +30,7 @@ struct AnalyzeOptions {
   std::string run_dir;
   std::vector<std::string> measures;  // empty: the scenario's output.metrics, without H_cum
   std::string out;                    // analysis.csv path (analysis.json beside it); empty: RUN_DIR
+  bool tracks_only = false;           // analysis.json from cells.csv/metrics.csv, no frames
 };
 int analyze_command(const AnalyzeOptions& options);
 

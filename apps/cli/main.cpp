@@ -53,7 +53,12 @@ int main(int argc, char** argv) {
       ->add_option("--measures", analyze.measures,
                    "comma-separated measure names (default: the scenario's output.metrics)")
       ->delimiter(',');
-  analyze_app->add_option("--out", analyze.out, "analysis.csv path (analysis.json beside it)");
+  analyze_app->add_option("--out", analyze.out,
+                          "analysis.csv path (analysis.json beside it); with --tracks-only the "
+                          "JSON path");
+  analyze_app->add_flag("--tracks-only", analyze.tracks_only,
+                        "only the track and metrics.csv measures (D, D from the origin, speed, "
+                        "contacts made, H_cum) into analysis.json: no lattice frames needed");
 
   try {
     app.parse(argc, argv);

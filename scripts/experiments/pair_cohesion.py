@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts" / "figures"))
 
 from catalogue import msd_dispersion, pair_separation  # noqa: E402
-from figlib import cell_rows, read_csv, stat  # noqa: E402
+from figlib import Context, cell_rows, read_csv, stat  # noqa: E402
 
 CONDITIONS = {
     "published": [],
@@ -65,8 +65,10 @@ def main() -> int:
     args = parser.parse_args()
     binary = (REPO / args.build / "cellmatrix").resolve()
     out = (REPO / args.out).resolve()
+    # The C++ analysis of each run folder (analysis.json) needs only the binary.
+    ctx = Context(binary=binary, out=out, size="quick", jobs=args.jobs)
     singles = sweep(binary, "scenarios/ch2/single_cell.toml", out / "singles", [], args)
-    d_single = stat([msd_dispersion(cell_rows(r["dir"])) for r in singles])
+    d_single = stat([msd_dispersion(ctx, r["dir"]) for r in singles])
     table = []
     for name, sets in CONDITIONS.items():
         if args.only and name not in args.only:
@@ -75,8 +77,8 @@ def main() -> int:
         times = [t for t in (500, 1000, 2000) if t <= args.mcs]
         tables = [cell_rows(r["dir"]) for r in pairs]  # read once
         sep = {t: stat([pair_separation(cells, t) for cells in tables]) for t in times}
-        d_pair = stat([0.5 * (msd_dispersion(cells, "1") + msd_dispersion(cells, "2"))
-                       for cells in tables])
+        d_pair = stat([0.5 * (msd_dispersion(ctx, r["dir"], 1) + msd_dispersion(ctx, r["dir"], 2))
+                       for r in pairs])
         line = [name, " ".join(sets)] + [v for t in times for v in (sep[t].mean, sep[t].sd)] + \
             [d_pair.mean, d_pair.sem, d_single.mean, d_single.sem, d_pair.n]
         table.append(line)

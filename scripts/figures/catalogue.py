@@ -15,9 +15,10 @@ import numpy as np
 
 from catalogue_ch3 import FIGURES_CH3
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
-                    cell_rows, column, group, last_frame, last_metric, last_sample,
+                    cell_rows, column, group, last_frame, last_metric, last_sample, number,
                     plot_errorbars, plot_frames, read_csv, run_single, run_sweep, sample_at,
-                    scenario_spacing, stat, stretch_axis_deg, welch_greater, write_table)
+                    scenario_spacing, stat, stretch_axis_deg, track_analysis, welch_greater,
+                    write_table)
 
 
 def final_mean(run_dir, name: str) -> float:
@@ -40,12 +41,10 @@ def final_area_um2(run_dir) -> float:
     return final_mean(run_dir, "area_px") * scenario_spacing(run_dir) ** 2
 
 
-def x_speed_um_per_h(run_dir) -> float:
-    """Durotaxis speed: slope of the cell's centroid x (µm) against time (h), least squares."""
-    rows = cell_rows(run_dir)
-    t_h = column(rows, "time_s") / 3600.0
-    x_um = column(rows, "centroid_x_px") * scenario_spacing(run_dir)
-    return float(np.polyfit(t_h, x_um, 1)[0])
+def x_speed_um_per_h(ctx: Context, run_dir) -> float:
+    """Durotaxis speed (µm/h): the slope of the cell's centroid x against time, least squares,
+    from analysis.json (morphometry::durotaxis_speed)."""
+    return number(track_analysis(ctx, run_dir)["tracks"]["durotaxis"]["mean_fit_um_per_h"])
 
 
 def per_value_table(ctx: Context, rows, key: str, measures: dict) -> dict[str, dict[str, Stat]]:
@@ -102,30 +101,22 @@ def fig_2_1(ctx: Context) -> Verdict:
                    f" (worst {worst:.0f}°)")
 
 
-def cell_track(cells: list[dict], cell_id: str = "1"):
-    """(t, x, y) of one cell's centroid (sites) from the rows of a run's cells.csv."""
-    cell = [r for r in cells if r["cell"] == cell_id]
-    return column(cell, "mcs"), column(cell, "centroid_x_px"), column(cell, "centroid_y_px")
+def cell_dispersion(ctx: Context, run_dir, cell_id: int = 1, key: str = "d_sites2_per_mcs"):
+    """One cell's D (sites²/MCS) from analysis.json's per-cell dispersion: by default the
+    time-averaged MSD(τ) = 4Dτ + c over lags from the sampling interval to a quarter of the
+    track (eq. 2.13); key "origin_d_sites2_per_mcs": the thesis's MSD from the origin (eq. 2.10,
+    a line with intercept through (C(t) − C(0))² over the whole track; the mean of these
+    per-track slopes is the slope of the fit to the ensemble's MSD(t))."""
+    cells = track_analysis(ctx, run_dir)["tracks"]["dispersion"]["per_cell"]
+    return number(next(c[key] for c in cells if c["cell"] == cell_id))
 
 
-def msd_dispersion(cells: list[dict], cell_id: str = "1") -> float:
-    """D (sites²/MCS) from the time-averaged MSD(τ) = 4Dτ (every pair of samples τ apart),
-    fitted over lags up to a quarter of the track; `cells`: the rows of cells.csv."""
-    t, x, y = cell_track(cells, cell_id)
-    lags = range(1, max(2, len(t) // 4))
-    msd = [np.mean((x[k:] - x[:-k]) ** 2 + (y[k:] - y[:-k]) ** 2) for k in lags]
-    tau = [t[k] - t[0] for k in lags]
-    return float(np.polyfit(tau, msd, 1)[0] / 4.0)
+def msd_dispersion(ctx: Context, run_dir, cell_id: int = 1) -> float:
+    return cell_dispersion(ctx, run_dir, cell_id)
 
 
-def origin_dispersion(cells: list[dict], cell_id: str = "1") -> float:
-    """D (sites²/MCS) from the thesis's MSD from the origin, eq. 2.10: the slope/4 of a linear
-    fit (with intercept: the CPM's shape fluctuations add a constant) of (C(t) − C(0))² over
-    the whole track. Least squares is linear in the data, so the mean of these per-track
-    slopes is the slope of the fit to the ensemble's MSD(t), eq. 2.13's D."""
-    t, x, y = cell_track(cells, cell_id)
-    sq = (x - x[0]) ** 2 + (y - y[0]) ** 2
-    return float(np.polyfit(t - t[0], sq, 1)[0] / 4.0)
+def origin_dispersion(ctx: Context, run_dir, cell_id: int = 1) -> float:
+    return cell_dispersion(ctx, run_dir, cell_id, "origin_d_sites2_per_mcs")
 
 
 def fig_2_3(ctx: Context) -> Verdict:
@@ -160,7 +151,7 @@ def fig_2_3(ctx: Context) -> Verdict:
         "area_px": shape_mean("area_px"),
         "length_px": shape_mean("length_px"),
         "eccentricity": lambda r: caption_eccentricity(shapes[r["run"]]),
-        "dispersion": lambda r: msd_dispersion(tables[r["run"]])})
+        "dispersion": lambda r: msd_dispersion(ctx, r["dir"])})
     area, length, ecc = s["area_px"], s["length_px"], s["eccentricity"]
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png", {"length (sites)": (kpa, [length[m] for m in moduli]),
@@ -207,11 +198,10 @@ def fig_2_8(ctx: Context) -> Verdict:
                   replicates=40 if ctx.quick else 1000, mcs=1000 if ctx.quick else 2000,
                   sets=["output.cells_every=5", "output.frame_every=0"])
     rows = run_sweep(ctx, "sweep", sweep)
-    tables = {r["run"]: cell_rows(r["dir"]) for r in rows}  # read once
     s = per_value_table(ctx, rows, "substrate.youngs_modulus",
-                        {"D_origin_px2_per_mcs": lambda r: origin_dispersion(tables[r["run"]]),
+                        {"D_origin_px2_per_mcs": lambda r: origin_dispersion(ctx, r["dir"]),
                          "D_time_averaged_px2_per_mcs":
-                             lambda r: msd_dispersion(tables[r["run"]])})
+                             lambda r: msd_dispersion(ctx, r["dir"])})
     d, d_avg = s["D_origin_px2_per_mcs"], s["D_time_averaged_px2_per_mcs"]
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png",
@@ -247,10 +237,10 @@ def pair_separation(cells: list[dict], mcs: int) -> float:
     return float(math.hypot(x[1] - x[0], y[1] - y[0]))
 
 
-def contact_events(metrics_rows) -> int:
-    """Contacts made (fig. 2.4E): samples at which the pair touches after not touching."""
-    touching = column(metrics_rows, "contact_pairs") > 0
-    return int(np.count_nonzero(touching[1:] & ~touching[:-1]))
+def contact_events(ctx: Context, run_dir) -> float:
+    """Contacts made (fig. 2.4E): samples of metrics.csv at which the pair touches after a
+    sample at which it did not, from analysis.json."""
+    return number(track_analysis(ctx, run_dir)["metrics_contacts"]["events"])
 
 
 def obtuse_fraction(metrics_rows, from_mcs: int = 20) -> float:
@@ -280,13 +270,12 @@ def fig_2_4(ctx: Context) -> Verdict:
     singles = run_sweep(ctx, "singles_5000", Sweep("scenarios/ch2/single_cell.toml", long_vary,
                                                    long_reps, 5000, track_sets))
     key = "substrate.youngs_modulus"
-    d_single = group(singles, key, lambda r: msd_dispersion(cell_rows(r["dir"])))
-    long_tables = {r["run"]: cell_rows(r["dir"]) for r in pairs_long}  # read once
+    d_single = group(singles, key, lambda r: msd_dispersion(ctx, r["dir"]))
     d_pair = group(pairs_long, key,
-                   lambda r: 0.5 * (msd_dispersion(long_tables[r["run"]], "1") +
-                                    msd_dispersion(long_tables[r["run"]], "2")))
+                   lambda r: 0.5 * (msd_dispersion(ctx, r["dir"], 1) +
+                                    msd_dispersion(ctx, r["dir"], 2)))
     pair_metrics = {r["run"]: read_csv(r["dir"] / "metrics.csv") for r in pairs}  # read once
-    contacts = group(pairs, key, lambda r: contact_events(pair_metrics[r["run"]]))
+    contacts = group(pairs, key, lambda r: contact_events(ctx, r["dir"]))
     obtuse = group(pairs, key, lambda r: obtuse_fraction(pair_metrics[r["run"]]))
     missing = Stat(math.nan, math.nan, 0)
     write_table(ctx.out / "figure.csv",
@@ -319,6 +308,7 @@ def fig_2_4(ctx: Context) -> Verdict:
     passed = slower and more_contacts and aligned
     # Whether the pairs stay together decides B–D: their centroid separation (sites) over time.
     at_mid = [r for r in pairs_long if r[key] == mid]
+    long_tables = {r["run"]: cell_rows(r["dir"]) for r in at_mid}  # read once
     separation = {t: stat([pair_separation(long_tables[r["run"]], t) for r in at_mid])
                   for t in (500, 1000, 2000, 5000)}
     # The authors' original ch. 2 code on the same set-up (one rank of its public MPI port,
@@ -488,7 +478,7 @@ def fig_4_5(ctx: Context) -> Verdict:
                   replicates=4 if ctx.quick else 25, mcs=1500 if ctx.quick else 10000)
     rows = run_sweep(ctx, "sweep", sweep)
     s = per_value_table(ctx, rows, "substrate.gradient_slope",
-                        {"speed_um_per_h": lambda r: x_speed_um_per_h(r["dir"])})["speed_um_per_h"]
+                        {"speed_um_per_h": lambda r: x_speed_um_per_h(ctx, r["dir"])})["speed_um_per_h"]
     plot_errorbars(ctx.out / "plot.png", {"durotaxis": (xs(slopes), [s[v] for v in slopes])},
                    "gradient slope (Pa/µm)", "speed up the gradient (µm/h)",
                    "Fig. 4.5B: durotaxis speed vs slope")

@@ -125,6 +125,22 @@ def run_single(ctx: Context, name: str, scenario: str, sets: list[str]) -> Path:
     return out
 
 
+def track_analysis(ctx: Context, run_dir: Path) -> dict:
+    """RUN_DIR/analysis.json from `cellmatrix analyze RUN_DIR --tracks-only`: the C++ measures
+    of a run's cells.csv and metrics.csv (D pooled and per cell, D from the origin eq. 2.10,
+    durotaxis speed, contacts made). The figures read these rather than computing them here,
+    so that a figure, `cellmatrix analyze` and the Python API give one number."""
+    subprocess.run([str(ctx.binary), "analyze", str(run_dir), "--tracks-only"], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(Path(run_dir) / "analysis.json") as f:
+        return json.load(f)
+
+
+def number(value) -> float:
+    """A JSON number, or NaN for null (a measure the run could not give)."""
+    return math.nan if value is None else float(value)
+
+
 def read_csv(path: Path) -> list[dict]:
     with open(path, newline="") as f:
         return list(csv.DictReader(f))

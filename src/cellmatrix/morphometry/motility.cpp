@@ -132,6 +132,18 @@ DispersionFit fit_dispersion(std::span<const Track> tracks, const DispersionOpti
   return out;
 }
 
+double origin_dispersion(const Track& track) {
+  if (track.size() < 3)
+    throw std::invalid_argument("origin_dispersion: needs three or more points");
+  std::vector<double> t, squared;
+  for (const TrackPoint& p : track) {
+    t.push_back(static_cast<double>(p.mcs - track.front().mcs));
+    const double dx = p.x - track.front().x, dy = p.y - track.front().y;
+    squared.push_back(dx * dx + dy * dy);
+  }
+  return fit_line(t, squared).slope / 4.0;
+}
+
 DurotaxisSpeed durotaxis_speed(const Track& track, double spacing_um, double seconds_per_mcs) {
   if (track.size() < 2) throw std::invalid_argument("durotaxis_speed: needs two or more points");
   std::vector<double> hours, x_um;

@@ -74,6 +74,13 @@ struct DispersionFit {
 // when there are too few lags (or, across cells, fewer than two usable tracks).
 DispersionFit fit_dispersion(std::span<const Track> tracks, const DispersionOptions& options = {});
 
+// D from the thesis's MSD from the origin (eq. 2.10 with t = 0 only): slope/4 of the
+// least-squares line (with intercept: a CPM cell's shape fluctuations add a constant) through
+// |C(t) − C(0)|² against t − t₀ over the whole track, in sites²/MCS. Least squares is linear in
+// the data, so over tracks sampled alike the mean of these slopes is the slope of the fit to
+// the ensemble's MSD(t) (eq. 2.13's D). Needs three or more points (std::invalid_argument).
+double origin_dispersion(const Track& track);
+
 struct DurotaxisSpeed {
   double fit_um_per_h = 0.0;       // slope of a least-squares line x(t)
   double net_x_um_per_h = 0.0;     // (x_last − x_first) / (t_last − t_first)

@@ -159,5 +159,18 @@ TEST(Durotaxis, SpeedInMicrometresPerHour) {
   EXPECT_THROW(durotaxis_speed(Track{{0, 0, 0}}, 2.5, 10.0), std::invalid_argument);
 }
 
+// A track whose squared distance from its start is exactly 4Dt (D = 0.05, heading in a fixed
+// direction): the fit returns D to rounding (1e-12 relative).
+TEST(Dispersion, FromTheOriginIsTheSlopeOfTheSquaredDistance) {
+  Track track;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 10.0 * k;
+    const double r = std::sqrt(4.0 * 0.05 * t);
+    track.push_back({static_cast<std::int64_t>(t), 3.0 + 0.6 * r, 7.0 - 0.8 * r});
+  }
+  EXPECT_NEAR(origin_dispersion(track), 0.05, 0.05 * 1e-12);
+  EXPECT_THROW(origin_dispersion(Track(track.begin(), track.begin() + 2)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cellmatrix::morphometry

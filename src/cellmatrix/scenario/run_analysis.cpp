@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -175,6 +177,26 @@ json dispersion_json(const CellTracks& tracks, double spacing_um) {
     j["d_sites2_per_mcs"] = nullptr;
     j["note"] = e.what();
   }
+  // Each cell's own time-averaged D over the same lags, and its D from the origin (eq. 2.10):
+  // what an ensemble of one-cell runs averages over runs.
+  mm::DispersionOptions one = options;
+  one.interval = mm::CiMethod::kFitResiduals;
+  json per_cell = json::array();
+  for (std::size_t i = 0; i < tracks.tracks.size(); ++i) {
+    json cell{{"cell", tracks.cells[i]}};
+    try {
+      cell["d_sites2_per_mcs"] = mm::fit_dispersion(std::span(&tracks.tracks[i], 1), one).d;
+    } catch (const std::invalid_argument&) {
+      cell["d_sites2_per_mcs"] = nullptr;
+    }
+    try {
+      cell["origin_d_sites2_per_mcs"] = mm::origin_dispersion(tracks.tracks[i]);
+    } catch (const std::invalid_argument&) {
+      cell["origin_d_sites2_per_mcs"] = nullptr;
+    }
+    per_cell.push_back(std::move(cell));
+  }
+  j["per_cell"] = std::move(per_cell);
   return j;
 }
 
@@ -247,6 +269,24 @@ json alignment_json(const FrameSeries& series) {
   return {{"contact_pairs", series.pairs},
           {"obtuse_fraction", fraction(series.obtuse)},
           {"triangle_fraction", fraction(series.triangle)}};
+}
+
+// Contacts made from metrics.csv's contact_pairs column (fig. 2.4E): the samples at which some
+// pair touches after a sample at which none did. Needs no lattice frames.
+json metrics_contacts_json(const fs::path& run_dir) {
+  const fs::path path = run_dir / "metrics.csv";
+  const std::optional<CsvTable> table = read_csv_table(path);
+  const std::optional<std::size_t> column = table ? table->column("contact_pairs") : std::nullopt;
+  if (!column) return nullptr;
+  std::int64_t events = 0;
+  bool touching_before = false;
+  for (std::size_t i = 0; i < table->rows.size(); ++i) {
+    const bool touching = number_at(table->rows[i], *column, path) > 0.0;
+    if (i > 0 && touching && !touching_before) ++events;
+    touching_before = touching;
+  }
+  return {
+      {"source", "metrics.csv contact_pairs"}, {"samples", table->rows.size()}, {"events", events}};
 }
 
 json cumulative_energy_json(const fs::path& run_dir) {
@@ -393,6 +433,7 @@ RunAnalysis analyse_run(const fs::path& run_dir, const RunAnalysisOptions& optio
                           {"measures", settings.measures},
                           {"tracks", track_measures(run_dir, spacing_um)},
                           {"contacts", contacts_json(series.contacts)},
+                          {"metrics_contacts", metrics_contacts_json(run_dir)},
                           {"head_to_tail", alignment_json(series)},
                           {"H_cum", cumulative_energy_json(run_dir)}};
     write_file_atomically(result.json, result.summary.dump(2) + "\n");
@@ -403,6 +444,36 @@ RunAnalysis analyse_run(const fs::path& run_dir, const RunAnalysisOptions& optio
     fs::remove(fs::path(result.csv) += ".partial", ignored);
     throw;
   }
+  return result;
+}
+
+namespace {
+
+// The run's spacing in µm: summary.json's lattice.spacing_um (every finished run folder has it).
+double run_spacing_um(const fs::path& run_dir) {
+  const fs::path path = run_dir / "summary.json";
+  std::ifstream in(path);
+  if (!in) throw file_error(run_dir, "not a finished run folder (no summary.json)");
+  try {
+    return json::parse(in).at("lattice").at("spacing_um").get<double>();
+  } catch (const json::exception& e) {
+    throw file_error(path, std::string("no lattice.spacing_um: ") + e.what());
+  }
+}
+
+}  // namespace
+
+RunAnalysis analyse_tracks(const fs::path& run_dir, const fs::path& json_path) {
+  const double spacing_um = run_spacing_um(run_dir);
+  RunAnalysis result;
+  result.json = json_path.empty() ? run_dir / "analysis.json" : json_path;
+  result.summary = json{{"run_dir", run_dir.string()},
+                        {"kind", "tracks"},
+                        {"spacing_um", spacing_um},
+                        {"tracks", track_measures(run_dir, spacing_um)},
+                        {"metrics_contacts", metrics_contacts_json(run_dir)},
+                        {"H_cum", cumulative_energy_json(run_dir)}};
+  write_file_atomically(result.json, result.summary.dump(2) + "\n");
   return result;
 }
 

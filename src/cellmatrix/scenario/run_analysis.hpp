@@ -44,7 +44,8 @@ void load_frame(const VtiImage& image, const std::filesystem::path& file, Simula
                 double spacing_um);
 
 // The cells.csv track measures of a run folder: D (eq. 2.13) with its interval, and the
-// durotaxis speeds ({"note": "no cells.csv"} without the table).
+// durotaxis speeds ({"note": "no cells.csv"} without the table); per cell, its own D over the
+// same lags and its D from the origin (eq. 2.10).
 nlohmann::json track_measures(const std::filesystem::path& run_dir, double spacing_um);
 
 struct RunAnalysisOptions {
@@ -59,6 +60,14 @@ struct RunAnalysis {
   std::size_t frames = 0;
   nlohmann::json summary;  // what analysis.json holds
 };
+
+// The measures that need no lattice frames and no rebuilt scenario, from cells.csv, metrics.csv
+// and summary.json alone: the track measures (D pooled and per cell, D from the origin
+// eq. 2.10, durotaxis speed), contacts made from metrics.csv's contact_pairs, H_cum. Written
+// to `json_path` (RUN_DIR/analysis.json if empty) with "kind": "tracks"; the figure scripts
+// read it instead of computing these in Python. InputError for a folder without summary.json.
+RunAnalysis analyse_tracks(const std::filesystem::path& run_dir,
+                           const std::filesystem::path& json_path = {});
 
 // Writes analysis.csv and analysis.json (atomically; nothing half-written on failure) and
 // returns what it wrote. InputError (or VtiReadError) for a folder that is no run folder of a
