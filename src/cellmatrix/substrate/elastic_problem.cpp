@@ -28,37 +28,29 @@ void ElementModuli::point_at_owned() {
   stride_ = nx_;
 }
 
-ElementModuli::ElementModuli(const ElementModuli& other)
-    : owned_(other.owned_),
-      origin_(other.origin_),
-      stride_(other.stride_),
-      nx_(other.nx_),
-      ny_(other.ny_) {
-  point_at_owned();
+// The copies keep the source's storage rule: an owning copy points at its own values.
+ElementModuli::ElementModuli(const ElementModuli& other) {
+  *this = other;
+}
+
+ElementModuli::ElementModuli(ElementModuli&& other) noexcept {
+  *this = std::move(other);
 }
 
 ElementModuli& ElementModuli::operator=(const ElementModuli& other) {
-  if (this == &other) return *this;
-  owned_ = other.owned_;
-  origin_ = other.origin_;
-  stride_ = other.stride_;
-  nx_ = other.nx_;
-  ny_ = other.ny_;
-  point_at_owned();
+  if (this != &other) {
+    owned_ = other.owned_;
+    origin_ = other.origin_;
+    stride_ = other.stride_;
+    nx_ = other.nx_;
+    ny_ = other.ny_;
+    point_at_owned();
+  }
   return *this;
 }
 
-ElementModuli::ElementModuli(ElementModuli&& other) noexcept
-    : owned_(std::move(other.owned_)),
-      origin_(other.origin_),
-      stride_(other.stride_),
-      nx_(other.nx_),
-      ny_(other.ny_) {
-  point_at_owned();  // a moved vector keeps its buffer, so this is the same pointer
-}
-
 ElementModuli& ElementModuli::operator=(ElementModuli&& other) noexcept {
-  owned_ = std::move(other.owned_);
+  owned_ = std::move(other.owned_);  // a moved vector keeps its buffer
   origin_ = other.origin_;
   stride_ = other.stride_;
   nx_ = other.nx_;
