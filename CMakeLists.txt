@@ -92,8 +92,32 @@ function(cellmatrix_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The Python API (python/, pybind11 from python3-pybind11): an extension module linking the
+# static libraries, which are then compiled position-independent (Debian's GCC builds PIE
+# executables anyway). Not in the sanitizer build (Python is not instrumented).
+option(CELLMATRIX_PYTHON "Build the Python module cellmatrix._core" ON)
+set(CELLMATRIX_WITH_PYTHON OFF)
+if(CELLMATRIX_PYTHON AND NOT CELLMATRIX_SANITIZE)
+  # Debian's interpreter, where python3-pybind11, -numpy and -pandas live (not one first on
+  # PATH, e.g. a pyenv shim).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(CELLMATRIX_WITH_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "cellmatrix: no python3-pybind11/python3-dev: the Python module is not built")
+  endif()
+endif()
+
 add_subdirectory(src/cellmatrix)
 add_subdirectory(apps/cli)
+if(CELLMATRIX_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CELLMATRIX_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

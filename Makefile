@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build run test test-fast bench asan format format-check clean
+.PHONY: deps configure build run test test-fast bench asan format format-check clean install
 
 deps:
 	@bash scripts/install-deps.sh
@@ -22,6 +22,12 @@ build: configure
 run: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	./$(BUILD)/cellmatrix run --out runs/default
+
+# The CLI to PREFIX/bin and the Python package to PREFIX/lib/python3.X/dist-packages
+# (PREFIX=/usr/local by default: `cellmatrix` on PATH, `import cellmatrix` in Debian's python3).
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
   python3-matplotlib python3-numpy
+  python3-dev python3-pybind11 python3-pandas python3-pytest
   libopenmpi-dev openmpi-bin
   libboost-dev
 )

@@ -15,3 +15,5 @@ if(CELLMATRIX_HAVE_MPI)
 endif()
 # `analyze RUN_DIR`: measures of the saved lattices (analysis.csv/json).
 target_sources(cellmatrix_cli PRIVATE analyze_command.cpp)
+# `make install` (cmake --install): the CLI on PATH (PREFIX/bin).
+install(TARGETS cellmatrix_cli RUNTIME DESTINATION bin)

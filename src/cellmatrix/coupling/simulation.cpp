@@ -1,5 +1,6 @@
 #include "cellmatrix/coupling/simulation.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 #include "cellmatrix/core/build_info.hpp"
@@ -149,6 +150,17 @@ void Simulation::run(std::int64_t mcs, const std::function<void(std::int64_t)>& 
   while (mcs_ < last) {
     step();
     observe(last);
+    if (on_step) on_step(mcs_);
+  }
+}
+
+void Simulation::advance(std::int64_t mcs, const std::function<void(std::int64_t)>& on_step) {
+  constexpr std::int64_t kNoLastMcs = std::numeric_limits<std::int64_t>::max();
+  const std::int64_t last = mcs_ + mcs;
+  observe(kNoLastMcs);
+  while (mcs_ < last) {
+    step();
+    observe(kNoLastMcs);
     if (on_step) on_step(mcs_);
   }
 }

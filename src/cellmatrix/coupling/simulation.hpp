@@ -97,6 +97,10 @@ class Simulation {
   // Runs `mcs` MCS; observers fire on their triggers (MCS 0 before the first step, the last
   // MCS after the final one). `on_step` (optional) is called after every MCS.
   void run(std::int64_t mcs, const std::function<void(std::int64_t done)>& on_step = {});
+  // As run(), without its end rule: observers fire on their triggers only (MCS 0 included),
+  // so that many short calls (the Python API's step()) observe what one long run would
+  // observe before its last MCS.
+  void advance(std::int64_t mcs, const std::function<void(std::int64_t done)>& on_step = {});
   void step();
   void finish();  // completes every observer's output
 

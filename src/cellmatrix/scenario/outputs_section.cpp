@@ -146,4 +146,21 @@ MetricsSettings metrics_settings(Simulation& simulation, const Scenario& s) {
   return metrics_settings(shorthand_values(s, *metrics), output_sources(simulation, s));
 }
 
+void add_output(Simulation& simulation, const Scenario& s, const std::string& type,
+                const toml::table& options, const std::filesystem::path& out,
+                const std::string& source) {
+  const OutputFactory* factory = find_output(type);
+  if (factory == nullptr) {
+    std::vector<std::string> types;
+    for (const OutputFactory& f : output_registry()) types.push_back(f.spec.type);
+    std::string message = "unknown output type '" + type + "'";
+    if (auto near = closest_match(type, types)) message += " (did you mean '" + *near + "'?)";
+    throw InputError(source, 0, "type", message);
+  }
+  const ParamValues values = validate_object(options, factory->spec, source, "outputs." + type);
+  const OutputSources sources = output_sources(simulation, s);
+  factory->check(values, sources);
+  add_output(simulation, type, values, sources, out);
+}
+
 }  // namespace cellmatrix

@@ -28,6 +28,14 @@ void check_outputs(Simulation& simulation, const Scenario& s);
 // Adds every observer of the scenario, writing under the run folder `out`.
 void add_outputs(Simulation& simulation, const Scenario& s, const std::filesystem::path& out);
 
+// One more output of `type` (an output registry type) writing under `out`, from its options
+// (`every` and the type's keys; validated against its spec, errors naming `source` as the
+// file), checked against the simulation like an [[outputs]] table. The Python API's
+// add_output.
+void add_output(Simulation& simulation, const Scenario& s, const std::string& type,
+                const toml::table& options, const std::filesystem::path& out,
+                const std::string& source);
+
 // The columns and context of metrics.csv for the [output] shorthand of `simulation` (built
 // from `s`), as the metrics output computes them. `cellmatrix analyze` uses the same, so that
 // analysis.csv matches metrics.csv.

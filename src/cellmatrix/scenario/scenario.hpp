@@ -87,6 +87,10 @@ struct ScenarioOptions {
 Scenario load_scenario(const std::string& path, const ScenarioOptions& options = {});
 Scenario load_scenario_text(const std::string& text, const std::string& name,
                             const std::string& directory, const ScenarioOptions& options = {});
+// The same from a TOML table already built (the Python API's dicts): `name` stands for the file
+// in errors; values have no lines unless the table carries source regions.
+Scenario load_scenario_table(toml::table root, const std::string& name,
+                             const std::string& directory, const ScenarioOptions& options = {});
 // The built-in default scenario (scenarios/default.toml, compiled in).
 const std::string& default_scenario_text();
 

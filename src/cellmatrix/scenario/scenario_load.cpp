@@ -215,6 +215,11 @@ Scenario load_scenario(const std::string& path, const ScenarioOptions& options) 
   return finish_loading(load_toml_file(path), path, directory.empty() ? "." : directory, options);
 }
 
+Scenario load_scenario_table(toml::table root, const std::string& name,
+                             const std::string& directory, const ScenarioOptions& options) {
+  return finish_loading(std::move(root), name, directory, options);
+}
+
 Scenario load_scenario_text(const std::string& text, const std::string& name,
                             const std::string& directory, const ScenarioOptions& options) {
   toml::table root;

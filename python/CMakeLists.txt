@@ -1,0 +1,45 @@
+# cellmatrix._core and the cellmatrix package, assembled in BUILD/python/cellmatrix so that
+# PYTHONPATH=BUILD/python imports the build tree (the install puts the same folder into the
+# system's Python path).
+pybind11_add_module(cellmatrix_python NO_EXTRAS src/module.cpp)
+set_target_properties(cellmatrix_python PROPERTIES
+  OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cellmatrix
+  CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(cellmatrix_python PRIVATE cellmatrix::cellmatrix)
+
+file(GLOB CELLMATRIX_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cellmatrix/*.py)
+set(copied)
+foreach(source ${CELLMATRIX_PY_SOURCES})
+  get_filename_component(name ${source} NAME)
+  set(target_file ${CMAKE_BINARY_DIR}/python/cellmatrix/${name})
+  add_custom_command(OUTPUT ${target_file} COMMAND ${CMAKE_COMMAND} -E copy ${source} ${target_file}
+                     DEPENDS ${source})
+  list(APPEND copied ${target_file})
+endforeach()
+add_custom_target(cellmatrix_python_package ALL DEPENDS ${copied})
+add_dependencies(cellmatrix_python cellmatrix_python_package)
+
+if(CELLMATRIX_BUILD_TESTS)
+  add_test(NAME python_api
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_api PROPERTIES LABELS fast
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CELLMATRIX_BINARY=${CMAKE_BINARY_DIR}/cellmatrix;CELLMATRIX_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
+
+# `make install`: the package where Debian's python3 finds it (PREFIX/lib/python3.X/dist-packages,
+# /usr/local/lib/python3.11/dist-packages by default).
+set(CELLMATRIX_PYTHON_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages/cellmatrix)
+install(TARGETS cellmatrix_python LIBRARY DESTINATION ${CELLMATRIX_PYTHON_DIR})
+install(FILES ${CELLMATRIX_PY_SOURCES} DESTINATION ${CELLMATRIX_PYTHON_DIR})
+
+# The install as a user gets it: into a scratch prefix, then the CLI and `import cellmatrix`
+# from there, with nothing of the build tree on the path.
+if(CELLMATRIX_BUILD_TESTS)
+  add_test(NAME install_tree
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh ${CMAKE_BINARY_DIR}
+                   ${Python3_EXECUTABLE} ${CELLMATRIX_PYTHON_DIR})
+  set_tests_properties(install_tree PROPERTIES LABELS fast)
+endif()

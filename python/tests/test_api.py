@@ -1,0 +1,142 @@
+"""The Python API against the C++ library and the CLI (run by ctest as python_api; needs the
+build tree on PYTHONPATH and CELLMATRIX_BINARY, which ctest sets)."""
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cellmatrix as cm
+
+SOURCE = Path(os.environ.get("CELLMATRIX_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+BINARY = os.environ.get("CELLMATRIX_BINARY", str(SOURCE / "build" / "cellmatrix"))
+SORTING = SOURCE / "scenarios" / "cpm" / "cell_sorting.toml"
+NETWORK = SOURCE / "scenarios" / "ch2" / "network.toml"
+SMALL_SORTING = {"lattice.width": 40, "lattice.height": 40, "init.0.count": 12}
+SMALL_NETWORK = {"lattice.width": 40, "lattice.height": 40}
+
+
+def test_lattice_is_a_read_only_view_that_follows_the_simulation():
+    sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=5)
+    ids = sim.lattice
+    assert ids.shape == (40, 40) and ids.dtype == np.uint32
+    assert not ids.flags.writeable
+    with pytest.raises(ValueError):
+        ids[0, 0] = 1
+    before = ids.copy()
+    sim.step(5)
+    assert sim.mcs == 5
+    assert not np.array_equal(before, ids)  # the view shows the new configuration
+    cells = sim.cells()
+    assert list(cells.columns) == ["cell", "kind", "area_px", "perimeter_px", "centroid_x_px",
+                                   "centroid_y_px", "length_px", "eccentricity",
+                                   "orientation_deg"]
+    # The table and the lattice agree: every cell's area is its count of sites.
+    counts = np.bincount(ids.ravel(), minlength=int(cells["cell"].max()) + 1)
+    assert (counts[cells["cell"].to_numpy()] == cells["area_px"].to_numpy()).all()
+    kinds = sim.kinds
+    assert set(np.unique(kinds)) <= set(range(len(sim.kind_names)))
+
+
+def test_same_seed_same_numbers_as_the_cli(tmp_path):
+    sets = {**SMALL_SORTING, "output.cells_every": 5, "output.frame_every": 0}
+    args = [BINARY, "run", str(SORTING), "--quiet", "--mcs", "20", "--seed", "9",
+            "--out", str(tmp_path / "cli")]
+    for key, value in sets.items():
+        args += ["--set", f"{key}={value}"]
+    subprocess.run(args, check=True)
+    sim = cm.Simulation.from_file(SORTING, overrides=sets, seed=9)
+    sim.add_output("cells", tmp_path / "py", every=5)
+    sim.run(20)
+    sim.finish()
+    assert (tmp_path / "py" / "cells.csv").read_bytes() == \
+        (tmp_path / "cli" / "cells.csv").read_bytes()
+    run = cm.open_run(tmp_path / "cli")
+    assert run.cells["mcs"].max() == 20
+    assert run.scenario["simulation"]["seed"] == 9
+
+
+def test_fields_measures_and_energies_of_a_substrate_scenario():
+    sim = cm.Simulation.from_file(NETWORK, overrides=SMALL_NETWORK, seed=2)
+    sim.step(3)
+    e = sim.field("youngs_modulus")
+    assert e.shape == (40, 40) and np.all(e == e[0, 0]) and e[0, 0] > 0
+    strain = sim.field("strain")
+    assert strain.shape == (40, 40, 4)
+    assert np.all(strain[..., 0] >= strain[..., 1])  # ε₁ ≥ ε₂
+    assert np.allclose(strain[..., 2] ** 2 + strain[..., 3] ** 2, 1.0)
+    stress = sim.field("hydrostatic_stress")  # a reader: computed from now on
+    assert np.all(stress >= 0)
+    assert "strain_tensor" in sim.field_names()
+    with pytest.raises(KeyError, match="did you mean 'strain'"):
+        sim.field("strian")
+    energy = sim.energy()
+    assert abs(energy["total"] - sum(v for k, v in energy.items() if k != "total")) < 1e-9
+    count = sim.measure("cell_count")
+    assert count == len(sim.cells())
+    with pytest.raises(KeyError, match="compactness"):
+        sim.measure("compactnes")
+    assert set(cm.measure_names()) >= {"compactness", "order_parameter", "contact_pairs"}
+
+
+def test_from_dict_validates_like_a_file():
+    scenario = {
+        "simulation": {"seed": 4, "mcs": 3},
+        "lattice": {"width": 30, "height": 30},
+        "kinds": [{"name": "cell", "target_area": 20}],
+        "energy": {"adhesion": {"J": {"cell:medium": 8, "cell:cell": 4}},
+                   "area": {"type": "area_absolute", "lambda": {"cell": 1}}},
+        "init": [{"type": "scatter", "kind": "cell", "count": 5, "seed_area": 4}],
+    }
+    sim = cm.Simulation.from_dict(scenario)
+    sim.run()
+    assert sim.mcs == 3 and len(sim.cells()) == 5
+    bad = dict(scenario, cpm={"temprature": 2})
+    with pytest.raises(cm.ScenarioError) as error:
+        cm.Simulation.from_dict(bad)
+    assert error.value.key == "cpm.temprature"
+    assert "did you mean 'cpm.temperature'" in str(error.value)
+    with pytest.raises(cm.ScenarioError) as error:
+        cm.Simulation.from_file(SORTING, overrides={"cpm.temperature": -1})
+    assert error.value.key == "cpm.temperature" and error.value.file == "--set"
+
+
+def test_callbacks_between_mcs_and_checkpoints_resume_bit_identically(tmp_path):
+    seen = []
+    sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=11)
+    sim.run(10, every=5, callback=lambda s: seen.append((s.mcs, s.lattice.copy())))
+    assert [m for m, _ in seen] == [5, 10]
+    sim.save_checkpoint(tmp_path / "at10.bin")
+    sim.run(10)
+    straight = sim.lattice.copy()
+    again = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=11)
+    again.load_checkpoint(tmp_path / "at10.bin")
+    assert again.mcs == 10 and np.array_equal(again.lattice, seen[1][1])
+    again.run(10)
+    assert np.array_equal(again.lattice, straight)
+
+
+def test_describe_lists_sections_with_units():
+    entries = cm.describe()
+    sections = {e["section"] for e in entries}
+    assert {"simulation", "lattice", "substrate", "adhesions", "fields", "outputs"} <= sections
+    temperature = next(p for e in entries if e["section"] == "cpm" for p in e["params"]
+                       if p["key"] == "temperature")
+    assert temperature["type"] == "real" and temperature["min"] == 0
+
+
+def test_open_run_reads_the_vti_frames(tmp_path):
+    args = [BINARY, "run", str(SORTING), "--quiet", "--mcs", "4", "--out", str(tmp_path / "r"),
+            "--set", "output.vti_every=2", "--set", "output.frame_every=2"]
+    for key, value in SMALL_SORTING.items():
+        args += ["--set", f"{key}={value}"]
+    subprocess.run(args, check=True)
+    run = cm.open_run(tmp_path / "r")
+    assert sorted(run.frames) == [0, 2, 4]
+    ids = run.lattice(4)
+    assert ids.shape == (40, 40)
+    sim = cm.Simulation.from_file(tmp_path / "r" / "scenario.toml")
+    sim.run(4)
+    assert np.array_equal(ids, sim.lattice)  # the saved frame is the simulation's state
