@@ -29,7 +29,7 @@ from . import _core
 from ._core import ScenarioError, measure_names, read_vti
 
 __all__ = ["Simulation", "ScenarioError", "describe", "measure_names", "read_vti", "open_run",
-           "Run"]
+           "Run", "open_sweep", "Sweep"]
 
 
 def _dataframe(columns: dict):
@@ -119,6 +119,12 @@ class Simulation:
         (strain: ε₁, ε₂, cos, sin of ε₁'s direction). Reading stress switches its
         computation on."""
         return self._core.field(name)
+
+    @property
+    def displacement(self) -> np.ndarray | None:
+        """The substrate's nodal displacement in m, (height + 1, width + 1, 2) (x, y), a
+        read-only view; None without a substrate."""
+        return self._core.displacement
 
     def field_names(self) -> list[str]:
         return self._core.field_names()
@@ -244,3 +250,31 @@ class Run:
 
 def open_run(path) -> Run:
     return Run(path)
+
+
+class Sweep:
+    """A sweep folder of `cellmatrix sweep`: runs.csv (plan and status), summary.csv (one row of
+    summary measures per finished run) and the run folders."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        if not (self.path / "runs.csv").is_file():
+            raise FileNotFoundError(f"{self.path}: not a sweep folder (no runs.csv)")
+
+    @property
+    def runs(self):
+        import pandas as pd
+        return pd.read_csv(self.path / "runs.csv")
+
+    @property
+    def summary(self):
+        import pandas as pd
+        path = self.path / "summary.csv"
+        return pd.read_csv(path) if path.exists() else None
+
+    def run(self, number: int) -> Run:
+        return Run(self.path / "runs" / f"run_{int(number):06d}")
+
+
+def open_sweep(path) -> Sweep:
+    return Sweep(path)

@@ -183,6 +183,21 @@ py::array field_view(const py::object& self, const std::string& name) {
   throw py::type_error("field '" + name + "' holds values the API cannot show");
 }
 
+// The substrate's nodal displacement (m) as a read-only (ny + 1, nx + 1, 2) view; None without
+// a substrate.
+py::object displacement_view(const py::object& self) {
+  const Substrate* substrate = self.cast<PySimulation&>().simulation->substrate();
+  if (substrate == nullptr) return py::none();
+  const StructuredMesh& mesh = substrate->problem().mesh;
+  py::array array(
+      py::dtype::of<double>(), std::vector<py::ssize_t>{mesh.ny + 1, mesh.nx + 1, 2},
+      std::vector<py::ssize_t>{static_cast<py::ssize_t>(2 * (mesh.nx + 1) * sizeof(double)),
+                               2 * sizeof(double), sizeof(double)},
+      substrate->displacement().data(), self);
+  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return array;
+}
+
 py::dict cells_columns(const PySimulation& self) {
   const CellRegistry& cells = self.simulation->state().cells();
   std::vector<std::int64_t> id, area, perimeter;
@@ -379,6 +394,7 @@ PYBIND11_MODULE(_core, m) {
           "spacing_um",
           [](const PySimulation& s) { return s.simulation->state().lattice().spacing_um(); })
       .def("field", &field_view, py::arg("name"))
+      .def_property_readonly("displacement", &displacement_view)
       .def("field_names",
            [](const PySimulation& s) {
              std::vector<std::string> names;

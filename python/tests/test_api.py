@@ -54,6 +54,14 @@ def test_same_seed_same_numbers_as_the_cli(tmp_path):
     assert (tmp_path / "py" / "cells.csv").read_bytes() == \
         (tmp_path / "cli" / "cells.csv").read_bytes()
     run = cm.open_run(tmp_path / "cli")
+    sweep_args = [BINARY, "sweep", str(SORTING), "--vary", "cpm.temperature=2,4",
+                  "--mcs", "4", "--jobs", "1", "--quiet", "--out", str(tmp_path / "sweep")]
+    for key, value in SMALL_SORTING.items():
+        sweep_args += ["--set", f"{key}={value}"]
+    subprocess.run(sweep_args, check=True)
+    sweep = cm.open_sweep(tmp_path / "sweep")
+    assert list(sweep.runs["status"]) == ["done", "done"]
+    assert len(sweep.summary) == 2 and sweep.run(1).cells["mcs"].max() == 4
     assert run.cells["mcs"].max() == 20
     assert run.scenario["simulation"]["seed"] == 9
 
@@ -79,6 +87,27 @@ def test_fields_measures_and_energies_of_a_substrate_scenario():
     with pytest.raises(KeyError, match="compactness"):
         sim.measure("compactnes")
     assert set(cm.measure_names()) >= {"compactness", "order_parameter", "contact_pairs"}
+
+
+def test_displacement_and_the_gil_is_released_while_stepping():
+    import threading
+    import time
+    sim = cm.Simulation.from_file(NETWORK, overrides={"lattice.width": 60, "lattice.height": 60},
+                                  seed=1)
+    u = sim.displacement
+    assert u.shape == (61, 61, 2) and not u.flags.writeable
+    ticks = []
+    worker = threading.Thread(target=lambda: sim.run(60))
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.monotonic())
+        time.sleep(0.001)
+    worker.join()
+    assert sim.mcs == 60
+    assert np.abs(u).max() > 0  # the view shows the solved displacement
+    # With the GIL held through the C++ steps this thread could not run until they ended:
+    # at 1 ms per tick, a run of ~0.1 s or more gives tens of ticks.
+    assert len(ticks) > 10, len(ticks)
 
 
 def test_from_dict_validates_like_a_file():
