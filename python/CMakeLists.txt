@@ -43,3 +43,17 @@ if(CELLMATRIX_BUILD_TESTS)
                    ${Python3_EXECUTABLE} ${CELLMATRIX_PYTHON_DIR})
   set_tests_properties(install_tree PROPERTIES LABELS fast)
 endif()
+
+# The examples (examples/*.py), each at its --small size, writing their figures to a scratch
+# folder: what a user runs first must keep working.
+if(CELLMATRIX_BUILD_TESTS)
+  file(GLOB CELLMATRIX_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/ch*.py)
+  foreach(example ${CELLMATRIX_EXAMPLES})
+    get_filename_component(stem ${example} NAME_WE)
+    add_test(NAME example_${stem}
+             COMMAND ${Python3_EXECUTABLE} ${example} --small
+                     --out ${CMAKE_BINARY_DIR}/examples-test/${stem})
+    set_tests_properties(example_${stem} PROPERTIES LABELS fast
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_BINARY_DIR}/examples-test/mpl")
+  endforeach()
+endif()

@@ -17,3 +17,7 @@ endif()
 target_sources(cellmatrix_cli PRIVATE analyze_command.cpp)
 # `make install` (cmake --install): the CLI on PATH (PREFIX/bin).
 install(TARGETS cellmatrix_cli RUNTIME DESTINATION bin)
+# The shipped scenarios and the Python examples, for users of an installed cellmatrix.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenarios/ DESTINATION share/cellmatrix/scenarios)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/ DESTINATION share/cellmatrix/examples
+        FILES_MATCHING PATTERN "*.py" PATTERN "*.md")

@@ -6,6 +6,8 @@ build=$1 python=$2 package_dir=$3
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" > /dev/null
+test -f "$prefix/share/cellmatrix/scenarios/default.toml"
+test -f "$prefix/share/cellmatrix/examples/ch2_network_strain.py"
 "$prefix/bin/cellmatrix" --version
 cd "$prefix"
 PYTHONPATH="$prefix/$(dirname "$package_dir")" "$python" -c '
