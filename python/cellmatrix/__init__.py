@@ -149,6 +149,15 @@ class Simulation:
         """The scenario with every default filled in (TOML, as a run folder's scenario.toml)."""
         return self._core.resolved_scenario()
 
+    def set(self, key: str, value) -> None:
+        """Changes a parameter between MCS, validated as in a scenario file (ScenarioError
+        otherwise): any energy.NAME key but type and the neighbourhood (the term is rebuilt),
+        cpm.temperature, and a stretch's substrate.stretch_stress / stretch_angle_deg (the new
+        load; solved at once when no traction re-solves it). Per-kind values take a dotted
+        key: set("energy.area.lambda.cell", 2). Not saved in checkpoints (but the stretch
+        load is)."""
+        self._core.set(key, value)
+
     # Outputs and checkpoints.
     def add_output(self, type: str, out, **options) -> None:
         """Attaches an output of the output registry writing under `out` (e.g.

@@ -19,6 +19,7 @@
 
 #include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/validate.hpp"
+#include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/io/vti_reader.hpp"
 #include "cellmatrix/morphometry/measures.hpp"
 #include "cellmatrix/nodal/nodal_model.hpp"
@@ -78,29 +79,32 @@ toml::table table_of(const py::dict& dict, const std::string& path) {
   return table;
 }
 
+std::string override_text(const py::handle& key, const py::handle& value);
+
 std::vector<std::string> override_texts(const py::dict& overrides) {
   std::vector<std::string> texts;
-  for (const auto& [key, value] : overrides) {
-    // A TOML literal of the value: repr of a str is quoted; bools become true/false.
-    std::string literal;
-    if (py::isinstance<py::bool_>(value)) {
-      literal = value.cast<bool>() ? "true" : "false";
-    } else if (py::isinstance<py::str>(value)) {
-      literal = toml::value<std::string>(value.cast<std::string>()).get();
-      literal = "\"" + literal + "\"";
-    } else if (py::isinstance<py::float_>(value)) {
-      toml::table t;
-      t.insert("v", value.cast<double>());
-      literal = format_toml(t).substr(4);  // "v = " …
-      while (!literal.empty() && (literal.back() == '\n' || literal.back() == ' ')) {
-        literal.pop_back();
-      }
-    } else {
-      literal = py::str(value);
-    }
-    texts.push_back(std::string(py::str(key)) + "=" + literal);
-  }
+  for (const auto& [key, value] : overrides) texts.push_back(override_text(key, value));
   return texts;
+}
+
+// "KEY=LITERAL" as --set takes it: the value written by the TOML formatter (strings quoted
+// and escaped, floats to 17 digits so they read back bit-exactly). A dict is refused: give
+// one dotted key per entry ("energy.area.lambda.cell").
+std::string override_text(const py::handle& key, const py::handle& value) {
+  const std::string name = py::str(key);
+  if (py::isinstance<py::dict>(value)) {
+    throw InputError(
+        "--set", 0, name,
+        "'" + name + "': give a dict as one dotted key per entry (" + name + ".ENTRY = value)");
+  }
+  toml::table holder;
+  std::unique_ptr<toml::node> node = node_of(value, name);
+  node->visit([&](auto&& n) { holder.insert("v", std::move(n)); });
+  std::string literal = format_toml(holder);
+  literal = literal.substr(literal.find('=') + 1);
+  while (!literal.empty() && (literal.back() == '\n' || literal.back() == ' ')) literal.pop_back();
+  while (!literal.empty() && literal.front() == ' ') literal.erase(literal.begin());
+  return name + "=" + literal;
 }
 
 // ---- The simulation object.
@@ -283,6 +287,50 @@ void run(PySimulation& self, std::int64_t n, std::int64_t every, const py::objec
   }
 }
 
+// A parameter changed between MCS (the steppable pattern of CompuCell3D): the scenario with
+// the new value is validated as a whole (errors as from a file, at "<set>"), then applied to
+// the running simulation where that is meaningful. Energy terms and biases are rebuilt from
+// their tables (they are pure functions of them); the temperature goes to the CPM sweep; a
+// stretch becomes the substrate's new boundary load (solved at once when no traction re-solves
+// it every MCS). Anything else would need another simulation and is refused.
+void set_parameter(PySimulation& self, const std::string& key, const py::object& value) {
+  toml::table root = self.scenario.resolved();
+  apply_override(root, parse_override(override_text(py::str(key), value)));
+  Scenario next = load_scenario_table(std::move(root), "<set>", self.scenario.directory);
+  Simulation& sim = *self.simulation;
+  const std::string section = key.substr(0, key.find('.'));
+  const std::string leaf = key.substr(key.rfind('.') + 1);
+  if (section == "energy" && leaf != "type" && leaf != "neighbourhood" && leaf != "order" &&
+      leaf != "radius") {
+    Hamiltonian& hamiltonian = sim.hamiltonian();
+    hamiltonian.clear_terms_and_biases();
+    for (const NamedObject& e : next.energy()) {
+      hamiltonian.add(find_energy_term(e.type)->make(
+          e.values, {sim.state().lattice(), sim.state().cells(), sim.fields()}));
+    }
+  } else if (key == "cpm.temperature") {
+    sim.cpm_sweep()->set_temperature(next.cpm().real("temperature"));
+  } else if ((key == "substrate.stretch_stress" || key == "substrate.stretch_angle_deg") &&
+             next.substrate() != nullptr && next.substrate()->text("boundary") == "stretch") {
+    Substrate& substrate = *sim.substrate();
+    std::vector<double> load(static_cast<std::size_t>(substrate.problem().mesh.dof_count()), 0.0);
+    add_uniaxial_stretch_loads(substrate.problem().mesh, next.substrate()->real("stretch_stress"),
+                               next.substrate()->real("stretch_angle_deg"), load);
+    substrate.set_boundary_load(std::move(load));
+    if (next.traction() == nullptr) {
+      substrate.solve();
+      substrate.update_fields();
+    }
+  } else {
+    throw InputError("<set>", 0, key,
+                     "'" + key +
+                         "' cannot change during a run (energy.NAME keys other than type and "
+                         "the neighbourhood, cpm.temperature and a stretch's stretch_stress or "
+                         "stretch_angle_deg can): build a new Simulation");
+  }
+  self.scenario = std::move(next);
+}
+
 py::list describe() {
   py::list sections;
   for (const SectionEntry& section : section_registry()) {
@@ -415,6 +463,7 @@ PYBIND11_MODULE(_core, m) {
                        "<add_output>");
           },
           py::arg("type"), py::arg("out"), py::arg("options") = py::dict())
+      .def("set", &set_parameter, py::arg("key"), py::arg("value"))
       .def("finish", [](PySimulation& s) { s.simulation->finish(); })
       .def(
           "save_checkpoint",

@@ -169,3 +169,45 @@ def test_open_run_reads_the_vti_frames(tmp_path):
     sim = cm.Simulation.from_file(tmp_path / "r" / "scenario.toml")
     sim.run(4)
     assert np.array_equal(ids, sim.lattice)  # the saved frame is the simulation's state
+
+
+def test_a_parameter_set_between_mcs_acts_as_if_it_had_been_there(tmp_path):
+    # Ten MCS at λ_area = 1 and T = default, then λ = 3 and T = 4 for ten more, equal bit for
+    # bit to a simulation built with λ = 3 and T = 4 that resumes from the first one's MCS 10.
+    sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=13)
+    sim.run(10)
+    sim.save_checkpoint(tmp_path / "at10.bin")
+    sim.set("energy.area.lambda", 3.0)
+    sim.set("cpm.temperature", 4)
+    sim.run(10)
+    built = cm.Simulation.from_file(SORTING, overrides={**SMALL_SORTING, "energy.area.lambda": 3,
+                                                        "cpm.temperature": 4}, seed=13)
+    built.load_checkpoint(tmp_path / "at10.bin")
+    built.run(10)
+    assert np.array_equal(sim.lattice, built.lattice)
+    assert "lambda = 3.0" in sim.resolved_scenario()
+
+
+def test_a_stretch_set_between_mcs_is_solved_at_once():
+    static = SOURCE / "scenarios" / "ch2" / "static_strain.toml"
+    small = {"lattice.width": 30, "lattice.height": 30}
+    sim = cm.Simulation.from_file(static, overrides=small, seed=1)
+    before = sim.field("strain")[..., 0].copy()
+    sim.set("substrate.stretch_stress", 1000)
+    doubled = cm.Simulation.from_file(static, overrides={**small, "substrate.stretch_stress": 1000},
+                                      seed=1)
+    assert np.array_equal(sim.field("strain"), doubled.field("strain"))
+    # linear elasticity: twice the stress, twice the strain (1e-9: the solver's round-off)
+    assert np.allclose(sim.field("strain")[..., 0], 2 * before, rtol=1e-9, atol=1e-15)
+
+
+def test_setting_what_cannot_change_or_a_bad_value_is_a_scenario_error():
+    sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=1)
+    with pytest.raises(cm.ScenarioError) as error:
+        sim.set("lattice.width", 50)
+    assert error.value.key == "lattice.width" and "cannot change during a run" in str(error.value)
+    with pytest.raises(cm.ScenarioError) as error:
+        sim.set("cpm.temperature", -1)
+    assert error.value.key == "cpm.temperature"
+    with pytest.raises(cm.ScenarioError):
+        sim.set("energy.area.lambada", 1)

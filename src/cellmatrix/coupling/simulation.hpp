@@ -30,6 +30,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
@@ -69,6 +70,8 @@ class CpmSweep final : public Operation {
   void apply(SimulationContext& context) override;
   const SweepStatistics& totals() const { return totals_; }
   double temperature() const { return temperature_; }
+  // Between MCS (the Python API's parameter setter); not saved in checkpoints.
+  void set_temperature(double temperature) { temperature_ = temperature; }
   const MetropolisSampler& sampler() const { return *sampler_; }
   // The totals and the sampler's state.
   void save_state(CheckpointWriter& out) const override;
@@ -122,6 +125,8 @@ class Simulation {
   const CpmState& state() const { return state_; }
   CpmState& state() { return state_; }
   const Hamiltonian& hamiltonian() const { return *hamiltonian_; }
+  // Between MCS only (terms rebuilt with new parameters).
+  Hamiltonian& hamiltonian() { return *hamiltonian_; }
   FieldRegistry& fields() const { return *fields_; }
   std::int64_t mcs() const { return mcs_; }
   std::uint64_t seed() const { return seed_; }
@@ -129,6 +134,7 @@ class Simulation {
   const std::vector<PhaseTiming>& phase_timings() const { return timings_; }
   double observer_seconds() const { return observer_seconds_; }
   const CpmSweep* cpm_sweep() const;
+  CpmSweep* cpm_sweep() { return const_cast<CpmSweep*>(std::as_const(*this).cpm_sweep()); }
   // The first phase of type T, or nullptr.
   template <class T>
   const T* phase() const {

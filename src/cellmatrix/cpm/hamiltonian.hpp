@@ -39,6 +39,14 @@ class Hamiltonian {
     if (parts.term) add_term(std::move(parts.term));
     if (parts.bias) add_bias(std::move(parts.bias));
   }
+  // Removes every energy term and copy bias (constraints, yield and listeners stay): a caller
+  // changing a term's parameters between MCS adds the terms again, rebuilt (terms are pure, so
+  // a rebuilt term with the old values is the same term).
+  void clear_terms_and_biases() {
+    terms_.clear();
+    biases_.clear();
+    order_.clear();
+  }
   void add_constraint(std::unique_ptr<CopyConstraint> c) { constraints_.push_back(std::move(c)); }
   void set_yield(std::unique_ptr<YieldEnergy> yield) { yield_ = std::move(yield); }
   // Listeners are borrowed (their owner outlives the Hamiltonian's use).

@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cellmatrix/lattice/site_field.hpp"
@@ -48,6 +49,9 @@ class Substrate {
 
   // Nodal loads from cells (two entries per node); the boundary load (stretch) is added.
   std::vector<double>& cell_load() { return cell_load_; }
+  // A new boundary load (a changed stretch between MCS), used from the next solve on; saved in
+  // checkpoints with the other loads.
+  void set_boundary_load(std::vector<double> load) { boundary_load_ = std::move(load); }
   const SolveReport& solve();
   // Writes the strain fields, and the stress fields when something reads them (a term, a
   // phase or an output took `stress` or `hydrostatic_stress` with FieldRegistry::read):
