@@ -124,3 +124,18 @@ endif()
 if(CELLMATRIX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# `make package`: a Debian package of the install (CLI, libraries, headers, CMake package,
+# Python package, scenarios, examples) under /usr; its shared-library dependencies are found by
+# dpkg-shlibdeps, the Python ones listed.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME cellmatrix)
+set(CPACK_PACKAGE_CONTACT "cellmatrix developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Cellular Potts Model coupled to a finite-element substrate: cell-ECM mechanics")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-pandas")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)

@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build run test test-fast bench asan format format-check clean install
+.PHONY: deps configure build run test test-fast bench asan format format-check clean install package
 
 deps:
 	@bash scripts/install-deps.sh
@@ -28,6 +28,10 @@ run: configure
 PREFIX ?= /usr/local
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# A .deb of the install (build/cellmatrix_VERSION_ARCH.deb): `apt install ./build/cellmatrix_*.deb`.
+package: build
+	cd $(BUILD) && cpack -G DEB
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

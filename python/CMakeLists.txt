@@ -57,3 +57,10 @@ if(CELLMATRIX_BUILD_TESTS)
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_BINARY_DIR}/examples-test/mpl")
   endforeach()
 endif()
+
+# The .deb of `make package` (cpack) holds what an install holds and names its dependencies.
+if(CELLMATRIX_BUILD_TESTS)
+  add_test(NAME deb_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/deb_test.sh
+                                         ${CMAKE_BINARY_DIR})
+  set_tests_properties(deb_package PROPERTIES LABELS slow)
+endif()
