@@ -64,3 +64,15 @@ if(CELLMATRIX_BUILD_TESTS)
                                          ${CMAKE_BINARY_DIR})
   set_tests_properties(deb_package PROPERTIES LABELS slow)
 endif()
+
+# The notebook, executed as Jupyter would (nbconvert --execute, Debian's jupyter-nbconvert and
+# python3-ipykernel), at its small size.
+find_program(CELLMATRIX_JUPYTER jupyter)
+if(CELLMATRIX_BUILD_TESTS AND CELLMATRIX_JUPYTER)
+  add_test(NAME example_notebook
+           COMMAND ${CELLMATRIX_JUPYTER} nbconvert --to notebook --execute
+                   ${CMAKE_SOURCE_DIR}/examples/getting_started.ipynb
+                   --output-dir ${CMAKE_BINARY_DIR}/examples-test/notebook)
+  set_tests_properties(example_notebook PROPERTIES LABELS fast
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_BINARY_DIR}/examples-test/mpl;CELLMATRIX_SCENARIOS=${CMAKE_SOURCE_DIR}/scenarios;PYDEVD_DISABLE_FILE_VALIDATION=1")
+endif()
