@@ -76,3 +76,12 @@ if(CELLMATRIX_BUILD_TESTS AND CELLMATRIX_JUPYTER)
   set_tests_properties(example_notebook PROPERTIES LABELS fast
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_BINARY_DIR}/examples-test/mpl;CELLMATRIX_SCENARIOS=${CMAKE_SOURCE_DIR}/scenarios;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()
+
+# The bash completion and the man page (written at build time when help2man is installed).
+if(CELLMATRIX_BUILD_TESTS AND CELLMATRIX_HELP2MAN)
+  add_test(NAME completion_and_manpage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/completion_test.sh
+                   ${CMAKE_BINARY_DIR}/cellmatrix ${CMAKE_SOURCE_DIR}/share/cellmatrix-completion.bash
+                   ${CMAKE_BINARY_DIR}/cellmatrix.1)
+  set_tests_properties(completion_and_manpage PROPERTIES LABELS fast)
+endif()

@@ -11,7 +11,7 @@ packages=(
   clang-format
   python3-matplotlib python3-numpy
   python3-dev python3-pybind11 python3-pandas python3-pytest
-  jupyter-nbconvert python3-ipykernel
+  jupyter-nbconvert python3-ipykernel help2man
   libopenmpi-dev openmpi-bin
   libboost-dev
 )

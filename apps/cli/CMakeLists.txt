@@ -21,3 +21,16 @@ install(TARGETS cellmatrix_cli RUNTIME DESTINATION bin)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenarios/ DESTINATION share/cellmatrix/scenarios)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/ DESTINATION share/cellmatrix/examples
         FILES_MATCHING PATTERN "*.py" PATTERN "*.md")
+# The man page, written from the binary's own help by help2man (share/make-manpage.sh), and the
+# bash completion, which reads the binary's help at completion time.
+find_program(CELLMATRIX_HELP2MAN help2man)
+if(CELLMATRIX_HELP2MAN)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/cellmatrix.1
+                     COMMAND bash ${CMAKE_SOURCE_DIR}/share/make-manpage.sh
+                             $<TARGET_FILE:cellmatrix_cli> ${CMAKE_BINARY_DIR}/cellmatrix.1
+                     DEPENDS cellmatrix_cli ${CMAKE_SOURCE_DIR}/share/make-manpage.sh)
+  add_custom_target(cellmatrix_manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/cellmatrix.1)
+  install(FILES ${CMAKE_BINARY_DIR}/cellmatrix.1 DESTINATION share/man/man1)
+endif()
+install(FILES ${CMAKE_SOURCE_DIR}/share/cellmatrix-completion.bash
+        DESTINATION share/bash-completion/completions RENAME cellmatrix)
