@@ -172,9 +172,12 @@ class Simulation:
     def save_checkpoint(self, path) -> None:
         self._core.save_checkpoint(str(path))
 
-    def load_checkpoint(self, path) -> None:
-        """Restores a checkpoint of a simulation built from the same scenario (and outputs)."""
-        self._core.load_checkpoint(str(path))
+    def load_checkpoint(self, path, other_scenario: bool = False) -> None:
+        """Restores a checkpoint of a simulation built from the same scenario (overrides
+        included) and outputs; a checkpoint of another scenario is refused (RuntimeError)
+        unless `other_scenario` (a state continued with other parameters, for comparisons).
+        After a failed load the simulation is unusable: build a new one."""
+        self._core.load_checkpoint(str(path), other_scenario)
 
 
 def describe() -> list[dict]:

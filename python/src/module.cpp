@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/cpm/terms/register_terms.hpp"
@@ -39,14 +40,25 @@ namespace {
 toml::table table_of(const py::dict& dict, const std::string& path);
 
 std::unique_ptr<toml::node> node_of(const py::handle& value, const std::string& path) {
-  if (py::isinstance<py::bool_>(value)) {
-    return std::make_unique<toml::value<bool>>(value.cast<bool>());
+  // bool before int (a Python bool is an int); NumPy scalars by their protocols.
+  const bool numpy_bool = py::hasattr(value, "dtype") &&
+                          py::str(value.attr("dtype").attr("kind")).cast<std::string>() == "b";
+  if (py::isinstance<py::bool_>(value) || numpy_bool) {
+    return std::make_unique<toml::value<bool>>(PyObject_IsTrue(value.ptr()) == 1);
   }
-  if (py::isinstance<py::int_>(value)) {
-    return std::make_unique<toml::value<std::int64_t>>(value.cast<std::int64_t>());
+  if (PyIndex_Check(value.ptr()) != 0) {
+    int overflow = 0;
+    const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+    if (!index) throw py::error_already_set();
+    const long long v = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+    if (overflow != 0) {
+      throw InputError("<dict>", 0, path, "'" + path + "': the integer does not fit 64 bits");
+    }
+    return std::make_unique<toml::value<std::int64_t>>(static_cast<std::int64_t>(v));
   }
-  if (py::isinstance<py::float_>(value)) {
-    return std::make_unique<toml::value<double>>(value.cast<double>());
+  if (py::isinstance<py::float_>(value) || py::hasattr(value, "__float__")) {
+    return std::make_unique<toml::value<double>>(
+        py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>());
   }
   if (py::isinstance<py::str>(value)) {
     return std::make_unique<toml::value<std::string>>(value.cast<std::string>());
@@ -97,6 +109,17 @@ std::string override_text(const py::handle& key, const py::handle& value) {
         "--set", 0, name,
         "'" + name + "': give a dict as one dotted key per entry (" + name + ".ENTRY = value)");
   }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    for (const py::handle item : value) {
+      if (py::isinstance<py::dict>(item)) {
+        throw InputError("--set", 0, name,
+                         "'" + name +
+                             "': a list of tables cannot be an override (give one dotted "
+                             "key per entry, e.g. " +
+                             name + ".0.KEY)");
+      }
+    }
+  }
   toml::table holder;
   std::unique_ptr<toml::node> node = node_of(value, name);
   node->visit([&](auto&& n) { holder.insert("v", std::move(n)); });
@@ -112,10 +135,29 @@ std::string override_text(const py::handle& key, const py::handle& value) {
 struct PySimulation {
   Scenario scenario;
   std::unique_ptr<Simulation> simulation;
+  // While run()/step() works without the GIL, other threads must not touch the simulation;
+  // its own callback (between MCS, with the GIL) may.
+  bool running = false;
+  bool in_callback = false;
+  bool broken = false;  // a failed checkpoint load may have overwritten part of the state
 
   explicit PySimulation(Scenario s)
       : scenario(std::move(s)),
-        simulation(std::make_unique<Simulation>(build_simulation(scenario))) {}
+        simulation(std::make_unique<Simulation>(build_simulation(scenario))) {
+    // A checkpoint belongs to the scenario the simulation was built from.
+    simulation->set_scenario_hash(content_hash(format_toml(scenario.resolved())));
+  }
+
+  // Every method but the views calls this first.
+  void check_usable() const {
+    if (broken) {
+      throw std::runtime_error(
+          "this simulation was partly overwritten by a failed checkpoint load: build a new one");
+    }
+    if (running && !in_callback) {
+      throw std::runtime_error("the simulation is stepping in another thread");
+    }
+  }
 };
 
 ScenarioOptions options_of(const py::dict& overrides, const py::object& seed,
@@ -166,6 +208,7 @@ py::array kinds_array(const PySimulation& self) {
 }
 
 py::array field_view(const py::object& self, const std::string& name) {
+  self.cast<PySimulation&>().check_usable();  // a first read may refresh the stresses
   FieldRegistry& fields = self.cast<PySimulation&>().simulation->fields();
   if (!fields.has(name)) {
     std::vector<std::string> names;
@@ -235,6 +278,7 @@ py::dict cells_columns(const PySimulation& self) {
 }
 
 double measure(PySimulation& self, const std::string& name) {
+  self.check_usable();
   const morphometry::ScalarMeasure* m = morphometry::find_scalar_measure(name);
   if (m == nullptr) {
     std::vector<std::string> names;
@@ -268,6 +312,7 @@ py::dict energy(const PySimulation& self) {
 // called with the GIL every `every` MCS; Ctrl-C is honoured between MCS.
 void run(PySimulation& self, std::int64_t n, std::int64_t every, const py::object& callback,
          bool whole_run) {
+  self.check_usable();
   if (n < 0) throw py::value_error("mcs must be >= 0");
   if (every < 0) throw py::value_error("every must be >= 0");
   const bool calls = !callback.is_none() && every > 0;
@@ -277,14 +322,30 @@ void run(PySimulation& self, std::int64_t n, std::int64_t every, const py::objec
     if (!call && (done - start) % 16 != 0) return;
     py::gil_scoped_acquire held;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    if (call) callback();
+    if (!call) return;
+    self.in_callback = true;
+    try {
+      callback();
+    } catch (...) {
+      self.in_callback = false;
+      throw;
+    }
+    self.in_callback = false;
   };
-  py::gil_scoped_release released;
-  if (whole_run) {
-    self.simulation->run(n, on_step);
-  } else {
-    self.simulation->advance(n, on_step);
+  const bool was_running = self.running;  // a step() from inside a callback
+  self.running = true;
+  try {
+    py::gil_scoped_release released;
+    if (whole_run) {
+      self.simulation->run(n, on_step);
+    } else {
+      self.simulation->advance(n, on_step);
+    }
+  } catch (...) {
+    self.running = was_running;
+    throw;
   }
+  self.running = was_running;
 }
 
 // A parameter changed between MCS (the steppable pattern of CompuCell3D): the scenario with
@@ -294,20 +355,31 @@ void run(PySimulation& self, std::int64_t n, std::int64_t every, const py::objec
 // stretch becomes the substrate's new boundary load (solved at once when no traction re-solves
 // it every MCS). Anything else would need another simulation and is refused.
 void set_parameter(PySimulation& self, const std::string& key, const py::object& value) {
+  self.check_usable();
   toml::table root = self.scenario.resolved();
   apply_override(root, parse_override(override_text(py::str(key), value)));
   Scenario next = load_scenario_table(std::move(root), "<set>", self.scenario.directory);
   Simulation& sim = *self.simulation;
-  const std::string section = key.substr(0, key.find('.'));
-  const std::string leaf = key.substr(key.rfind('.') + 1);
-  if (section == "energy" && leaf != "type" && leaf != "neighbourhood" && leaf != "order" &&
-      leaf != "radius") {
-    Hamiltonian& hamiltonian = sim.hamiltonian();
-    hamiltonian.clear_terms_and_biases();
+  // energy.NAME.KEY...: KEY is the term's own key.
+  std::vector<std::string> parts;
+  for (std::size_t at = 0; at <= key.size();) {
+    const std::size_t dot = std::min(key.find('.', at), key.size());
+    parts.push_back(key.substr(at, dot - at));
+    at = dot + 1;
+  }
+  const std::string term_key = parts.size() > 2 ? parts[2] : "";
+  if (parts.front() == "energy" && !term_key.empty() && term_key != "type" &&
+      term_key != "neighbourhood" && term_key != "order" && term_key != "radius") {
+    // Every part is built before any is replaced: a term that refuses its new values (an
+    // unknown kind, a missing field) leaves the Hamiltonian as it was.
+    std::vector<HamiltonianParts> rebuilt;
     for (const NamedObject& e : next.energy()) {
-      hamiltonian.add(find_energy_term(e.type)->make(
+      rebuilt.push_back(find_energy_term(e.type)->make(
           e.values, {sim.state().lattice(), sim.state().cells(), sim.fields()}));
     }
+    Hamiltonian& hamiltonian = sim.hamiltonian();
+    hamiltonian.clear_terms_and_biases();
+    for (HamiltonianParts& part : rebuilt) hamiltonian.add(std::move(part));
   } else if (key == "cpm.temperature") {
     sim.cpm_sweep()->set_temperature(next.cpm().real("temperature"));
   } else if ((key == "substrate.stretch_stress" || key == "substrate.stretch_angle_deg") &&
@@ -316,10 +388,16 @@ void set_parameter(PySimulation& self, const std::string& key, const py::object&
     std::vector<double> load(static_cast<std::size_t>(substrate.problem().mesh.dof_count()), 0.0);
     add_uniaxial_stretch_loads(substrate.problem().mesh, next.substrate()->real("stretch_stress"),
                                next.substrate()->real("stretch_angle_deg"), load);
+    std::vector<double> previous = substrate.boundary_load();
     substrate.set_boundary_load(std::move(load));
     if (next.traction() == nullptr) {
-      substrate.solve();
-      substrate.update_fields();
+      try {
+        substrate.solve();
+        substrate.update_fields();
+      } catch (...) {
+        substrate.set_boundary_load(std::move(previous));  // the load as it was
+        throw;
+      }
     }
   } else {
     throw InputError("<set>", 0, key,
@@ -459,22 +537,43 @@ PYBIND11_MODULE(_core, m) {
           "add_output",
           [](PySimulation& self, const std::string& type, const std::string& out,
              const py::dict& options) {
+            self.check_usable();
             add_output(*self.simulation, self.scenario, type, table_of(options, ""), out,
                        "<add_output>");
           },
           py::arg("type"), py::arg("out"), py::arg("options") = py::dict())
       .def("set", &set_parameter, py::arg("key"), py::arg("value"))
-      .def("finish", [](PySimulation& s) { s.simulation->finish(); })
+      .def("finish",
+           [](PySimulation& s) {
+             s.check_usable();
+             s.simulation->finish();
+           })
       .def(
           "save_checkpoint",
           [](const PySimulation& s, const std::string& path) {
+            s.check_usable();
             s.simulation->write_checkpoint(path);
           },
           py::arg("path"))
       .def(
           "load_checkpoint",
-          [](PySimulation& s, const std::string& path) { s.simulation->read_checkpoint(path); },
-          py::arg("path"));
+          [](PySimulation& s, const std::string& path, bool other_scenario) {
+            s.check_usable();
+            const std::string own = s.simulation->scenario_hash();
+            // Opt-in: a state saved from other parameters (comparisons from one state).
+            if (other_scenario) {
+              s.simulation->set_scenario_hash(read_checkpoint_file(path).header.scenario_hash);
+            }
+            try {
+              s.simulation->read_checkpoint(path);
+            } catch (...) {
+              s.simulation->set_scenario_hash(own);
+              s.broken = true;
+              throw;
+            }
+            s.simulation->set_scenario_hash(own);
+          },
+          py::arg("path"), py::arg("other_scenario") = false);
 
   m.def("describe", &describe);
   m.def("measure_names", [] {

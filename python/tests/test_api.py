@@ -182,7 +182,10 @@ def test_a_parameter_set_between_mcs_acts_as_if_it_had_been_there(tmp_path):
     sim.run(10)
     built = cm.Simulation.from_file(SORTING, overrides={**SMALL_SORTING, "energy.area.lambda": 3,
                                                         "cpm.temperature": 4}, seed=13)
-    built.load_checkpoint(tmp_path / "at10.bin")
+    with pytest.raises(RuntimeError, match="another scenario"):
+        cm.Simulation.from_file(SORTING, overrides={**SMALL_SORTING, "energy.area.lambda": 3},
+                                seed=13).load_checkpoint(tmp_path / "at10.bin")
+    built.load_checkpoint(tmp_path / "at10.bin", other_scenario=True)
     built.run(10)
     assert np.array_equal(sim.lattice, built.lattice)
     assert "lambda = 3.0" in sim.resolved_scenario()
@@ -211,3 +214,34 @@ def test_setting_what_cannot_change_or_a_bad_value_is_a_scenario_error():
     assert error.value.key == "cpm.temperature"
     with pytest.raises(cm.ScenarioError):
         sim.set("energy.area.lambada", 1)
+    # A value that only the term's factory refuses (a kind that does not exist) leaves every
+    # term as it was.
+    energy = sim.energy()
+    with pytest.raises(cm.ScenarioError):
+        sim.set("energy.area.lambda.nosuchkind", 2)
+    assert sim.energy() == energy
+    sim.step(2)
+    assert sim.mcs == 2
+
+
+def test_numpy_scalars_are_scenario_values_and_other_threads_wait():
+    import threading
+    sim = cm.Simulation.from_file(SORTING, overrides={"lattice.width": np.int64(40),
+                                                      "lattice.height": 40,
+                                                      "init.0.count": 12,
+                                                      "cpm.temperature": np.float32(8.0)},
+                                  seed=np.uint8(3))
+    assert sim.seed == 3 and "temperature = 8.0" in sim.resolved_scenario()
+    with pytest.raises(cm.ScenarioError, match="64 bits"):
+        cm.Simulation.from_dict({"simulation": {"seed": 2 ** 70}})
+    errors = []
+    worker = threading.Thread(target=lambda: sim.run(400))
+    worker.start()
+    while worker.is_alive():
+        try:
+            sim.set("cpm.temperature", 3)
+        except RuntimeError as e:
+            errors.append(str(e))
+            break
+    worker.join()
+    assert errors and "another thread" in errors[0]

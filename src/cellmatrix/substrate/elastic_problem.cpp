@@ -50,12 +50,17 @@ ElementModuli& ElementModuli::operator=(const ElementModuli& other) {
 }
 
 ElementModuli& ElementModuli::operator=(ElementModuli&& other) noexcept {
+  if (this == &other) return *this;
   owned_ = std::move(other.owned_);  // a moved vector keeps its buffer
   origin_ = other.origin_;
   stride_ = other.stride_;
   nx_ = other.nx_;
   ny_ = other.ny_;
   point_at_owned();
+  other.owned_.clear();  // the moved-from object is empty, not a view of this one
+  other.origin_ = nullptr;
+  other.stride_ = 0;
+  other.nx_ = other.ny_ = 0;
   return *this;
 }
 

@@ -55,6 +55,11 @@ Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solve
   }
 }
 
+Substrate::~Substrate() {
+  fields_.stress->set_on_first_read({});
+  fields_.hydrostatic_stress->set_on_first_read({});
+}
+
 bool Substrate::stress_needed() const {
   return fields_.stress->is_read() || fields_.hydrostatic_stress->is_read();
 }

@@ -45,6 +45,7 @@ class Substrate {
             std::vector<double> boundary_load);
   // The fields' first-read hooks point here: a substrate stays where it was built.
   Substrate(const Substrate&) = delete;
+  ~Substrate();  // clears the first-read hooks of the fields, which may outlive it
   Substrate& operator=(const Substrate&) = delete;
 
   // Nodal loads from cells (two entries per node); the boundary load (stretch) is added.
@@ -52,6 +53,7 @@ class Substrate {
   // A new boundary load (a changed stretch between MCS), used from the next solve on; saved in
   // checkpoints with the other loads.
   void set_boundary_load(std::vector<double> load) { boundary_load_ = std::move(load); }
+  const std::vector<double>& boundary_load() const { return boundary_load_; }
   const SolveReport& solve();
   // Writes the strain fields, and the stress fields when something reads them (a term, a
   // phase or an output took `stress` or `hydrostatic_stress` with FieldRegistry::read):
