@@ -28,6 +28,8 @@ import numpy as np
 from . import _core
 from ._core import ScenarioError, measure_names, read_vti
 
+__version__ = _core.__version__  # the C++ library's version; _core.git_hash its commit
+
 __all__ = ["Simulation", "ScenarioError", "describe", "measure_names", "read_vti", "open_run",
            "Run", "open_sweep", "Sweep"]
 

@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "cellmatrix/core/build_info.hpp"
 #include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/validate.hpp"
@@ -459,6 +460,8 @@ py::dict read_vti_arrays(const std::string& path) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "cellmatrix's C++ core (use the cellmatrix package)";
+  m.attr("__version__") = CELLMATRIX_VERSION;
+  m.attr("git_hash") = CELLMATRIX_GIT_HASH;
   static py::exception<InputError> scenario_error(m, "ScenarioError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {

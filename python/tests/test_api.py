@@ -147,6 +147,11 @@ def test_callbacks_between_mcs_and_checkpoints_resume_bit_identically(tmp_path):
     assert np.array_equal(again.lattice, straight)
 
 
+def test_version_is_the_cli_s():
+    cli = subprocess.run([BINARY, "--version"], check=True, capture_output=True, text=True)
+    assert cli.stdout.split()[0] == cm.__version__
+
+
 def test_describe_lists_sections_with_units():
     entries = cm.describe()
     sections = {e["section"] for e in entries}
