@@ -47,11 +47,22 @@ Substrate::Substrate(ElasticProblem problem, std::unique_ptr<LinearSolver> solve
     }
     problem_.youngs_modulus = moduli_view(modulus);
   }
+  material_ =
+      std::make_unique<LinearIsotropicMaterial>(problem_.youngs_modulus, problem_.poisson_ratio);
   for (FieldBase* stress : {static_cast<FieldBase*>(fields_.stress),
                             static_cast<FieldBase*>(fields_.hydrostatic_stress)}) {
     stress->set_on_first_read([this] {
       if (solves_ > 0) update_fields();
     });
+  }
+}
+
+void Substrate::set_uniform_stress_modulus(double youngs_modulus) {
+  uniform_stress_modulus_ = youngs_modulus;
+  stress_material_.reset();
+  if (youngs_modulus > 0.0) {
+    stress_material_ = std::make_unique<LinearIsotropicMaterial>(
+        ElementModuli(problem_.mesh.nx, problem_.mesh.ny, youngs_modulus), problem_.poisson_ratio);
   }
 }
 
@@ -119,7 +130,7 @@ void Substrate::load_state(CheckpointReader& in) {
   // Whether stresses were computed is decided by the readers of the simulation the checkpoint
   // is loaded into (built from the same scenario); the byte stays for the format.
   (void)in.read<std::uint8_t>();
-  uniform_stress_modulus_ = in.read<double>();
+  set_uniform_stress_modulus(in.read<double>());
   solver_->load_state(in);
 }
 
@@ -127,6 +138,7 @@ void Substrate::update_fields() {
   const StructuredMesh& mesh = problem_.mesh;
   const LatticeGeometry& geometry = fields_.strain->geometry();
   const bool stress_needed = this->stress_needed();
+  const Material& material = stress_material();
   for (int j = 0; j < mesh.ny; ++j) {
     SiteIndex site = geometry.index(0, j);
     for (int i = 0; i < mesh.nx; ++i, ++site) {
@@ -134,9 +146,7 @@ void Substrate::update_fields() {
       (*fields_.strain_tensor)[site] = strain;
       (*fields_.strain)[site] = principal_of(strain);
       if (!stress_needed) continue;
-      const double e =
-          uniform_stress_modulus_ > 0.0 ? uniform_stress_modulus_ : problem_.youngs_modulus(i, j);
-      const SymTensor2 stress = plane_stress(strain, e, problem_.poisson_ratio);
+      const SymTensor2 stress = material.stress(strain, i, j);
       (*fields_.stress)[site] = stress;
       (*fields_.hydrostatic_stress)[site] = std::max(0.0, 0.5 * (stress.xx + stress.yy));
     }

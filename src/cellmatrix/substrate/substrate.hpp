@@ -19,6 +19,7 @@
 
 #include "cellmatrix/lattice/site_field.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
+#include "cellmatrix/substrate/material.hpp"
 
 namespace cellmatrix {
 
@@ -63,8 +64,13 @@ class Substrate {
   bool stress_needed() const;
   // Stresses with one Young's modulus for every element (the original code's behaviour on
   // gradient substrates, model-spec §3) instead of each element's own; 0 = own E.
-  void set_uniform_stress_modulus(double youngs_modulus) {
-    uniform_stress_modulus_ = youngs_modulus;
+  // The stresses then come from a linear isotropic material of that uniform E.
+  void set_uniform_stress_modulus(double youngs_modulus);
+  // The elements' constitutive law (linear isotropic, viewing the youngs_modulus field), and the
+  // one the stress fields use (the same unless set_uniform_stress_modulus).
+  const Material& material() const { return *material_; }
+  const Material& stress_material() const {
+    return stress_material_ ? *stress_material_ : *material_;
   }
 
   const ElasticProblem& problem() const { return problem_; }
@@ -98,7 +104,9 @@ class Substrate {
   double total_seconds_ = 0.0;
   double max_residual_ = 0.0;
   int solves_ = 0;
-  double uniform_stress_modulus_ = 0.0;
+  double uniform_stress_modulus_ = 0.0;  // 0: stresses from material_
+  std::unique_ptr<Material> material_;
+  std::unique_ptr<Material> stress_material_;  // the uniform-E material, if set
   bool solver_ready_ = false;
   double setup_seconds_ = 0.0;
 };

@@ -93,3 +93,34 @@ TEST(ElementModuli, CopiesOwnOrViewAsTheOriginal) {
 
 }  // namespace
 }  // namespace cellmatrix
+
+namespace cellmatrix {
+namespace {
+
+// The substrate's stresses are its material's: each element's σ = D(E(i, j), ν) ε for the
+// linear isotropic material (eq. 2.6), exactly; with a uniform stress modulus (the original
+// code on gradients) the stresses use that E instead, while the solve keeps each element's E.
+TEST(Material, SubstrateStressesAreTheMaterialsAndTheUniformModulusReplacesE) {
+  StretchedPlate plate;
+  const Material& material = plate.substrate->material();
+  EXPECT_EQ(material.name(), "linear_isotropic");
+  EXPECT_EQ(material.moduli().row(0), &plate.fields.get<double>("youngs_modulus").at(0, 0));
+  (void)plate.fields.read<SymTensor2>("stress");
+  plate.solve();
+  const SymTensor2 strain = plate.fields.get<SymTensor2>("strain_tensor").at(4, 3);
+  const SymTensor2 expected = plane_stress(strain, 10000.0, 0.45);
+  const SymTensor2 stress = plate.fields.get<SymTensor2>("stress").at(4, 3);
+  EXPECT_EQ(stress.xx, expected.xx);
+  EXPECT_EQ(stress.yy, expected.yy);
+  EXPECT_EQ(stress.xy, expected.xy);
+  plate.substrate->set_uniform_stress_modulus(20000.0);
+  EXPECT_NE(&plate.substrate->stress_material(), &material);
+  plate.substrate->update_fields();
+  EXPECT_EQ(plate.fields.get<SymTensor2>("stress").at(4, 3).yy,
+            plane_stress(strain, 20000.0, 0.45).yy);
+  plate.substrate->set_uniform_stress_modulus(0.0);
+  EXPECT_EQ(&plate.substrate->stress_material(), &material);
+}
+
+}  // namespace
+}  // namespace cellmatrix
