@@ -144,25 +144,24 @@ void Simulation::observe(std::int64_t last_mcs) {
   observer_seconds_ += seconds_since(start);
 }
 
-void Simulation::run(std::int64_t mcs, const std::function<void(std::int64_t)>& on_step) {
-  const std::int64_t last = mcs_ + mcs;
-  observe(last);
-  while (mcs_ < last) {
+void Simulation::run_observing(std::int64_t mcs, std::int64_t observed_as_last,
+                               const std::function<void(std::int64_t)>& on_step) {
+  const std::int64_t end = mcs_ + mcs;
+  observe(observed_as_last);
+  while (mcs_ < end) {
     step();
-    observe(last);
+    observe(observed_as_last);
     if (on_step) on_step(mcs_);
   }
 }
 
+void Simulation::run(std::int64_t mcs, const std::function<void(std::int64_t)>& on_step) {
+  run_observing(mcs, mcs_ + mcs, on_step);
+}
+
 void Simulation::advance(std::int64_t mcs, const std::function<void(std::int64_t)>& on_step) {
-  constexpr std::int64_t kNoLastMcs = std::numeric_limits<std::int64_t>::max();
-  const std::int64_t last = mcs_ + mcs;
-  observe(kNoLastMcs);
-  while (mcs_ < last) {
-    step();
-    observe(kNoLastMcs);
-    if (on_step) on_step(mcs_);
-  }
+  // No MCS is the last one: observers fire on their triggers only.
+  run_observing(mcs, std::numeric_limits<std::int64_t>::max(), on_step);
 }
 
 void Simulation::finish() {

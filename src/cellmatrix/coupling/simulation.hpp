@@ -166,6 +166,9 @@ class Simulation {
 
  private:
   void observe(std::int64_t last_mcs);
+  // `mcs` steps, observing after each with `observed_as_last` as the run's last MCS.
+  void run_observing(std::int64_t mcs, std::int64_t observed_as_last,
+                     const std::function<void(std::int64_t)>& on_step);
   CheckpointHeader checkpoint_header() const;
   void check_header(const CheckpointHeader& header, const std::string& source,
                     BuildCheck build) const;
