@@ -21,15 +21,12 @@
 #include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/validate.hpp"
-#include "cellmatrix/cpm/terms/register_terms.hpp"
 #include "cellmatrix/io/vti_reader.hpp"
 #include "cellmatrix/morphometry/measures.hpp"
-#include "cellmatrix/nodal/nodal_model.hpp"
-#include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/outputs_section.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
-#include "cellmatrix/substrate/boundary_conditions.hpp"
+#include "cellmatrix/scenario/substrate_section.hpp"
 
 namespace py = pybind11;
 using namespace cellmatrix;  // NOLINT(google-build-using-namespace): the module binds it all
@@ -373,11 +370,8 @@ void set_parameter(PySimulation& self, const std::string& key, const py::object&
       term_key != "neighbourhood" && term_key != "order" && term_key != "radius") {
     // Every part is built before any is replaced: a term that refuses its new values (an
     // unknown kind, a missing field) leaves the Hamiltonian as it was.
-    std::vector<HamiltonianParts> rebuilt;
-    for (const NamedObject& e : next.energy()) {
-      rebuilt.push_back(find_energy_term(e.type)->make(
-          e.values, {sim.state().lattice(), sim.state().cells(), sim.fields()}));
-    }
+    std::vector<HamiltonianParts> rebuilt =
+        energy_parts(next, {sim.state().lattice(), sim.state().cells(), sim.fields()});
     Hamiltonian& hamiltonian = sim.hamiltonian();
     hamiltonian.clear_terms_and_biases();
     for (HamiltonianParts& part : rebuilt) hamiltonian.add(std::move(part));
@@ -386,9 +380,7 @@ void set_parameter(PySimulation& self, const std::string& key, const py::object&
   } else if ((key == "substrate.stretch_stress" || key == "substrate.stretch_angle_deg") &&
              next.substrate() != nullptr && next.substrate()->text("boundary") == "stretch") {
     Substrate& substrate = *sim.substrate();
-    std::vector<double> load(static_cast<std::size_t>(substrate.problem().mesh.dof_count()), 0.0);
-    add_uniaxial_stretch_loads(substrate.problem().mesh, next.substrate()->real("stretch_stress"),
-                               next.substrate()->real("stretch_angle_deg"), load);
+    std::vector<double> load = boundary_load_from(*next.substrate(), substrate.problem().mesh);
     std::vector<double> previous = substrate.boundary_load();
     substrate.set_boundary_load(std::move(load));
     if (next.traction() == nullptr) {

@@ -29,6 +29,7 @@
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
 #include "cellmatrix/coupling/simulation.hpp"
+#include "cellmatrix/cpm/terms/register_terms.hpp"
 
 namespace cellmatrix {
 
@@ -97,6 +98,11 @@ const std::string& default_scenario_text();
 // Builds the configured Simulation without observers (the CLI adds those). Semantic errors
 // (an unknown kind name, a neighbourhood longer than a periodic axis) are InputErrors too.
 Simulation build_simulation(const Scenario& scenario);
+
+// The Hamiltonian's parts of the [energy.NAME] tables, in file order, all built before any is
+// used (build_simulation, and the Python API when a term's parameter changes between MCS).
+// InputError for values only a term's factory checks (an unknown kind, a missing field).
+std::vector<HamiltonianParts> energy_parts(const Scenario& s, const TermContext& context);
 
 // Physical time of one MCS in seconds (the time_s column of cells.csv, metrics.csv): the
 // scenario's simulation.seconds_per_mcs if set, else t_FA when it has focal adhesions (ch. 4:

@@ -69,6 +69,14 @@ toml::table Scenario::resolved() const {
   return root;
 }
 
+std::vector<HamiltonianParts> energy_parts(const Scenario& s, const TermContext& context) {
+  std::vector<HamiltonianParts> parts;
+  for (const NamedObject& e : s.energy()) {
+    parts.push_back(find_energy_term(e.type)->make(e.values, context));
+  }
+  return parts;
+}
+
 double seconds_per_mcs(const Scenario& scenario) {
   if (const double given = scenario.simulation().real("seconds_per_mcs"); given > 0) return given;
   if (scenario.adhesions()) return scenario.adhesions()->real("fa_time");
@@ -141,9 +149,8 @@ Simulation build_simulation(const Scenario& s) {
   check_field_vti_names(s);
   Hamiltonian hamiltonian;
   if (adhesion_listener) hamiltonian.add_copy_listener(*adhesion_listener);
-  for (const NamedObject& e : s.energy()) {
-    hamiltonian.add(
-        find_energy_term(e.type)->make(e.values, {state.lattice(), state.cells(), *fields}));
+  for (HamiltonianParts& part : energy_parts(s, {state.lattice(), state.cells(), *fields})) {
+    hamiltonian.add(std::move(part));
   }
   if (s.yield()) {
     hamiltonian.set_yield(find_yield(s.yield()->type)

@@ -97,6 +97,14 @@ const ObjectSpec& substrate_spec() {
   return s;
 }
 
+std::vector<double> boundary_load_from(const ParamValues& v, const StructuredMesh& mesh) {
+  std::vector<double> load(static_cast<std::size_t>(mesh.dof_count()), 0.0);
+  if (v.text("boundary") == "stretch") {
+    add_uniaxial_stretch_loads(mesh, v.real("stretch_stress"), v.real("stretch_angle_deg"), load);
+  }
+  return load;
+}
+
 std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& lattice,
                                            const std::string& scenario_dir, FieldRegistry& fields) {
   ElasticProblem problem;
@@ -126,14 +134,9 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
     }
   }
   problem.youngs_modulus = moduli_view(e);
-  std::vector<double> boundary_load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
-  if (v.text("boundary") == "stretch") {
-    problem.fixed = pinned_rigid_modes(problem.mesh);
-    add_uniaxial_stretch_loads(problem.mesh, v.real("stretch_stress"), v.real("stretch_angle_deg"),
-                               boundary_load);
-  } else {
-    problem.fixed = fixed_border(problem.mesh);
-  }
+  std::vector<double> boundary_load = boundary_load_from(v, problem.mesh);
+  problem.fixed = v.text("boundary") == "stretch" ? pinned_rigid_modes(problem.mesh)
+                                                  : fixed_border(problem.mesh);
   const IterativeSolverParams iterative{v.real("tolerance"),
                                         static_cast<int>(v.integer("max_iterations"))};
   std::unique_ptr<LinearSolver> solver = find_solver(v.text("solver"))->make(iterative);

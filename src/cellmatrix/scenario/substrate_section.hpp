@@ -37,6 +37,10 @@ void check_solver_keys(const toml::table& table, const ParamValues& values);
 // keys the chosen solver does not read (so that the run folder's scenario.toml runs again).
 toml::table resolved_substrate(const ParamValues& values);
 
+// The [substrate] table's boundary load on `mesh` (N/m per DOF): the uniaxial stretch, or
+// zero for a fixed border. build_substrate and a stretch changed between MCS use it.
+std::vector<double> boundary_load_from(const ParamValues& values, const StructuredMesh& mesh);
+
 // Builds the substrate for the lattice (fields are added to `fields`).
 std::unique_ptr<Substrate> build_substrate(const ParamValues& values, const Lattice& lattice,
                                            const std::string& scenario_dir, FieldRegistry& fields);
