@@ -125,15 +125,22 @@ def run_single(ctx: Context, name: str, scenario: str, sets: list[str]) -> Path:
     return out
 
 
+_TRACK_ANALYSES: dict[tuple[str, str], dict] = {}
+
+
 def track_analysis(ctx: Context, run_dir: Path) -> dict:
     """RUN_DIR/analysis.json from `cellmatrix analyze RUN_DIR --tracks-only`: the C++ measures
     of a run's cells.csv and metrics.csv (D pooled and per cell, D from the origin eq. 2.10,
     durotaxis speed, contacts made). The figures read these rather than computing them here,
-    so that a figure, `cellmatrix analyze` and the Python API give one number."""
-    subprocess.run([str(ctx.binary), "analyze", str(run_dir), "--tracks-only"], check=True,
-                   stdout=subprocess.DEVNULL)
-    with open(Path(run_dir) / "analysis.json") as f:
-        return json.load(f)
+    so that a figure, `cellmatrix analyze` and the Python API give one number. Analysed once
+    per run folder and binary in this process (a figure asks for several measures of a run)."""
+    key = (str(ctx.binary), str(Path(run_dir).resolve()))
+    if key not in _TRACK_ANALYSES:
+        subprocess.run([str(ctx.binary), "analyze", str(run_dir), "--tracks-only"], check=True,
+                       stdout=subprocess.DEVNULL)
+        with open(Path(run_dir) / "analysis.json") as f:
+            _TRACK_ANALYSES[key] = json.load(f)
+    return _TRACK_ANALYSES[key]
 
 
 def number(value) -> float:
