@@ -64,13 +64,9 @@ void check_metrics(const ParamValues& v, const OutputSources&) {
     }
     if (std::find(known.begin(), known.end(), name) != known.end()) continue;
     std::string message = "unknown measure '" + name + "' in '" + key + "'";
-    if (auto near = closest_match(name, known)) {
-      message += " (did you mean '" + *near + "'?)";
-    } else {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      message += " (measures: " + list + ")";
-    }
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    message += did_you_mean(name, known, " (measures: " + list + ")");
     throw v.error("metrics", message);
   }
 }
@@ -129,8 +125,8 @@ void check_frames(const ParamValues& v, const OutputSources& s) {
         "unknown chemical field '" + field + "' in '" + v.path() + ".frame_field'";
     if (names.empty()) {
       message += " (the scenario has no [fields.NAME] table)";
-    } else if (auto near = closest_match(field, names)) {
-      message += " (did you mean '" + *near + "'?)";
+    } else {
+      message += did_you_mean(field, names);
     }
     throw v.error("frame_field", message);
   }

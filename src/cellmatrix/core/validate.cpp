@@ -617,4 +617,10 @@ std::optional<std::string> closest_match(const std::string& word,
   return *best;
 }
 
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates,
+                         const std::string& otherwise) {
+  const std::optional<std::string> near = closest_match(word, candidates);
+  return near ? " (did you mean '" + *near + "'?)" : otherwise;
+}
+
 }  // namespace cellmatrix

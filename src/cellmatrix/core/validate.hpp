@@ -68,5 +68,9 @@ std::string format_toml(const toml::table& table);
 // typo: distance <= max(2, word length / 3). Ties go to the earlier candidate.
 std::optional<std::string> closest_match(const std::string& word,
                                          const std::vector<std::string>& candidates);
+// " (did you mean 'X'?)" for the closest match X of `word`, else `otherwise`: the tail of every
+// "unknown NAME" message.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates,
+                         const std::string& otherwise = "");
 
 }  // namespace cellmatrix

@@ -65,4 +65,22 @@ inline CpmState make_random_state(const TestLatticeOptions& o, std::uint64_t see
   return state;
 }
 
+// An empty 12×10 lattice (cells placed by hand) with the given x boundary: the bench of the
+// single-copy tests of directional terms.
+inline TestLatticeOptions empty_strip(Boundary boundary_x) {
+  TestLatticeOptions o;
+  o.width = 12;
+  o.height = 10;
+  o.cells = 0;
+  o.boundary_x = boundary_x;
+  return o;
+}
+
+// The attempt that copies σ(source) = from into the target (tx, ty), source = target + (dx, dy).
+inline CopyAttempt copy_attempt(const Lattice& lattice, int tx, int ty, int dx, int dy, CellId from,
+                                CellId into) {
+  const SiteIndex target = lattice.index(tx, ty);
+  return {target + lattice.padded_offset({dx, dy}), target, from, into, dx, dy};
+}
+
 }  // namespace cellmatrix::testing

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "cellmatrix/core/stream_ids.hpp"
+
 namespace cellmatrix {
 
 const ObjectSpec& adhesions_spec() {
@@ -53,6 +55,26 @@ FocalAdhesionParams adhesion_params_from(const ParamValues& v) {
     throw v.error("fa_time_step", e.what());
   }
   return p;
+}
+
+void add_adhesions(const Scenario& s, SimulationParts& parts) {
+  const Lattice& lattice = parts.state->lattice();
+  SiteField<double>& size = add_adhesion_fields(*parts.fields, LatticeGeometry(lattice));
+  const ElasticProblem& problem = parts.substrate->problem();
+  const std::vector<double> diagonal =
+      stiffness_diagonal(problem, unit_element_stiffness(problem.poisson_ratio));
+  parts.adhesions = std::make_unique<FocalAdhesionModel>(adhesion_params_from(*s.adhesions()),
+                                                         lattice, size, diagonal);
+  parts.adhesion_listener = std::make_unique<AdhesionCopyListener>(*parts.adhesions);
+  parts.hamiltonian.add_copy_listener(*parts.adhesion_listener);
+}
+
+void attach_adhesions(const Scenario& s, SimulationParts& parts, Simulation& simulation) {
+  FocalAdhesionModel& model = simulation.set_adhesions(std::move(parts.adhesions));
+  simulation.own(std::move(parts.adhesion_listener));
+  RandomStream seeding(s.seed(), stream_number(StreamId::kAdhesion), ~std::uint64_t{0});
+  model.initialise(simulation.state(), seeding);
+  parts.add_phase(PhaseStage::kAfterSweep, std::make_unique<AdhesionReseedPhase>(model));
 }
 
 }  // namespace cellmatrix

@@ -18,10 +18,19 @@
 #include "cellmatrix/adhesions/focal_adhesion_model.hpp"
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
+#include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/simulation_parts.hpp"
 
 namespace cellmatrix {
 
 const ObjectSpec& adhesions_spec();
 FocalAdhesionParams adhesion_params_from(const ParamValues& values);
+
+// [adhesions]' hooks (section_registry.hpp): the model and its "adhesion_size" field (which
+// the yield energy reads) after the substrate, whose stiffness diagonal it needs; handed to
+// the Simulation, seeded, and re-seeding nascent adhesions after each CPM sweep. The stall
+// force and growth phases are [traction]'s (traction_section.hpp).
+void add_adhesions(const Scenario& s, SimulationParts& parts);
+void attach_adhesions(const Scenario& s, SimulationParts& parts, Simulation& simulation);
 
 }  // namespace cellmatrix

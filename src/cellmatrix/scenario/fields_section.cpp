@@ -76,4 +76,30 @@ std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValu
                                       v.integer("start_mcs"));
 }
 
+namespace {
+
+// output.field_vti_every writes a cell_id array beside the fields; a field of that name would
+// clash with it (an [[outputs]] field_vti table has the same check in the output registry,
+// reported at its own `type` key).
+void check_field_vti_names(const Scenario& s) {
+  if (s.output().integer("field_vti_every") <= 0) return;
+  for (const NamedObject& f : s.fields()) {
+    if (f.name == "cell_id") {
+      throw s.output().error("field_vti_every",
+                             "'output.field_vti_every': a field named 'cell_id' clashes with "
+                             "the cell id array of fields/*.vti");
+    }
+  }
+}
+
+}  // namespace
+
+void add_fields(const Scenario& s, SimulationParts& parts) {
+  for (const NamedObject& f : s.fields()) {
+    parts.add_phase(PhaseStage::kChemistry,
+                    build_field(f.name, f.values, *parts.state, *parts.fields));
+  }
+  check_field_vti_names(s);
+}
+
 }  // namespace cellmatrix

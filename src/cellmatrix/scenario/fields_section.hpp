@@ -17,6 +17,8 @@
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
 #include "cellmatrix/coupling/field_phase.hpp"
+#include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/simulation_parts.hpp"
 
 namespace cellmatrix {
 
@@ -24,5 +26,9 @@ const ObjectSpec& field_spec();
 // Adds the field `name` to `fields` and returns its phase.
 std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValues& values,
                                         const CpmState& state, FieldRegistry& fields);
+
+// [fields.NAME]'s hook (section_registry.hpp): each field and its reaction–diffusion phase
+// (after the substrate's and adhesions' fields, before the terms that read it).
+void add_fields(const Scenario& s, SimulationParts& parts);
 
 }  // namespace cellmatrix

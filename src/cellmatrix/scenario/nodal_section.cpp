@@ -171,11 +171,8 @@ NodalScenario load_nodal_scenario_table(toml::table root, const std::string& fil
       continue;
     }
     std::string message = "unknown section '" + name + "' in a Nodal scenario";
-    if (auto near = closest_match(name, kNodalSections)) {
-      message += " (did you mean '" + *near + "'?)";
-    } else {
-      message += " (a scenario with a [nodal] table has only [nodal])";
-    }
+    message +=
+        did_you_mean(name, kNodalSections, " (a scenario with a [nodal] table has only [nodal])");
     throw error_at(node, file, name, message);
   }
   const toml::node* node = root.get("nodal");

@@ -154,7 +154,7 @@ void add_output(Simulation& simulation, const Scenario& s, const std::string& ty
     std::vector<std::string> types;
     for (const OutputFactory& f : output_registry()) types.push_back(f.spec.type);
     std::string message = "unknown output type '" + type + "'";
-    if (auto near = closest_match(type, types)) message += " (did you mean '" + *near + "'?)";
+    message += did_you_mean(type, types);
     throw InputError(source, 0, "type", message);
   }
   const ParamValues values = validate_object(options, factory->spec, source, "outputs." + type);

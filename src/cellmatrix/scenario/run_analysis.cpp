@@ -55,7 +55,7 @@ void check_analysis_measures(const std::vector<std::string>& asked) {
       message = "measure '" + name + "' is listed twice";
     } else if (std::find(known.begin(), known.end(), name) == known.end()) {
       message = "unknown measure '" + name + "'";
-      if (auto near = closest_match(name, known)) message += " (did you mean '" + *near + "'?)";
+      message += did_you_mean(name, known);
     }
     if (!message.empty()) throw InputError("--measures", 0, "", message);
   }

@@ -35,7 +35,7 @@ void check_top_level_keys(const toml::table& root, const std::string& file) {
     const std::string name(key.str());
     if (std::find(known.begin(), known.end(), name) != known.end()) continue;
     std::string message = "unknown section '" + name + "'";
-    if (auto near = closest_match(name, known)) message += " (did you mean '" + *near + "'?)";
+    message += did_you_mean(name, known);
     throw error_at(node, file, name, message);
   }
 }
@@ -111,7 +111,7 @@ std::pair<const ObjectSpec*, std::string> spec_of(const SectionEntry& section,
     known.push_back(spec->type);
   }
   std::string message = "unknown type '" + type + "' in '" + table.path + "'";
-  if (auto near = closest_match(type, known)) message += " (did you mean '" + *near + "'?)";
+  message += did_you_mean(type, known);
   const toml::node& where = node ? *node : static_cast<const toml::node&>(*table.table);
   throw error_at(where, file, table.path + ".type", message);
 }

@@ -305,5 +305,47 @@ TEST(SectionRegistry, NeedsAreReportedAtTheSection) {
   }
 }
 
+// The sections' hooks put the phases of one MCS in stage order whatever the file order:
+// mechanics (stall forces, adhesion growth, solve, strains) → chemistry → CPM sweep →
+// re-seeding (simulation_parts.hpp). The file lists [fields] and [adhesions] before the
+// substrate and traction, the reverse of the schedule.
+TEST(Scenario, PhasesFollowTheStagesNotTheFileOrder) {
+  const std::string text = R"(
+[fields.c]
+secretion = 5e-4
+decay = 5e-3
+[adhesions]
+preset = "original"
+[lattice]
+width = 30
+height = 30
+spacing = 2.5
+[[kinds]]
+name = "cell"
+target_area = 0
+[energy.compression]
+lambda = 2e-4
+[yield]
+type = "focal_adhesion"
+lambda = 4
+[traction]
+type = "fma"
+[substrate]
+youngs_modulus = 10000
+[[init]]
+type = "disc"
+kind = "cell"
+area = 50
+)";
+  Simulation sim = build_simulation(load_scenario_text(text, "stages.toml", "."));
+  const std::vector<std::string> expected = {"stall_forces", "adhesions", "solve", "strain",
+                                             "field:c",      "cpm_sweep", "reseed"};
+  EXPECT_EQ(sim.phase_names(), expected);
+  ASSERT_NE(sim.adhesions(), nullptr);
+  ASSERT_NE(sim.substrate(), nullptr);
+  sim.run(2);  // the wired phases run together
+  EXPECT_EQ(sim.mcs(), 2);
+}
+
 }  // namespace
 }  // namespace cellmatrix

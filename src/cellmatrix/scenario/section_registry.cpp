@@ -8,9 +8,11 @@
 #include "cellmatrix/cpm/terms/register_yield.hpp"
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/adhesions_section.hpp"
+#include "cellmatrix/scenario/cpm_sections.hpp"
 #include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/scenario_specs.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
+#include "cellmatrix/scenario/traction_section.hpp"
 #include "cellmatrix/traction/register_traction.hpp"
 
 namespace cellmatrix {
@@ -84,9 +86,18 @@ void check_output_types(const std::vector<const toml::table*>&,
 
 std::vector<SectionEntry> make_registry() {
   std::vector<SectionEntry> entries;
-  entries.push_back(fixed_section("simulation"));
-  entries.push_back(fixed_section("lattice"));
-  entries.push_back(fixed_section("cpm"));
+  entries.push_back(fixed_section("simulation"));  // read by the others' hooks
+
+  SectionEntry lattice = fixed_section("lattice");
+  lattice.build_stage = BuildStage::kState;
+  lattice.build = build_cpm_state;  // with the [[kinds]]
+  entries.push_back(std::move(lattice));
+
+  SectionEntry cpm = fixed_section("cpm");
+  cpm.build_stage = BuildStage::kHamiltonian;
+  cpm.build = add_cpm_constraints;
+  cpm.wire = add_cpm_sweep;
+  entries.push_back(std::move(cpm));
 
   SectionEntry kinds = section("kinds", SectionShape::kArray);
   kinds.specs = one_spec(kind_spec);
@@ -96,11 +107,15 @@ std::vector<SectionEntry> make_registry() {
   SectionEntry energy =
       section("energy", SectionShape::kNamedTables, SectionTyping::kTypeDefaultsName);
   energy.specs = specs_of(energy_term_registry);
+  energy.build_stage = BuildStage::kHamiltonian;
+  energy.build = add_energy_terms;
   entries.push_back(std::move(energy));
 
   SectionEntry init = section("init", SectionShape::kArray, SectionTyping::kTypeRequired);
   init.describe_note = "(applied in order)";
   init.specs = specs_of(initialiser_registry);
+  init.build_stage = BuildStage::kInitialState;
+  init.build = apply_initialisers;
   entries.push_back(std::move(init));
 
   SectionEntry substrate = section("substrate");
@@ -111,6 +126,8 @@ std::vector<SectionEntry> make_registry() {
     check_solver_keys(*tables.front(), objects.front().values);
   };
   substrate.resolve = [](const NamedObject& o) { return resolved_substrate(o.values); };
+  substrate.build = add_substrate;
+  substrate.wire = attach_substrate;
   entries.push_back(std::move(substrate));
 
   SectionEntry adhesions = section("adhesions");
@@ -118,11 +135,14 @@ std::vector<SectionEntry> make_registry() {
   adhesions.specs = one_spec(adhesions_spec);
   adhesions.needs = {"substrate", "traction"};
   adhesions.needs_reason = "[adhesions] needs a [substrate] and a [traction] (the stall forces)";
+  adhesions.build = add_adhesions;
+  adhesions.wire = attach_adhesions;
   entries.push_back(std::move(adhesions));
 
   SectionEntry fields = section("fields", SectionShape::kNamedTables);
   fields.describe_note = "(one table per chemical field, ch. 6)";
   fields.specs = one_spec(field_spec);
+  fields.build = add_fields;
   entries.push_back(std::move(fields));
 
   SectionEntry traction = section("traction", SectionShape::kSingle, SectionTyping::kTypeRequired);
@@ -130,11 +150,14 @@ std::vector<SectionEntry> make_registry() {
   traction.specs = specs_of(traction_registry);
   traction.needs = {"substrate"};
   traction.needs_reason = "[traction] needs a [substrate] to pull on";
+  traction.wire = add_traction_phases;
   entries.push_back(std::move(traction));
 
   SectionEntry yield = section("yield", SectionShape::kSingle, SectionTyping::kTypeRequired);
   yield.describe_note = "(the yield energy Y of eq. 4.1)";
   yield.specs = specs_of(yield_registry);
+  yield.build_stage = BuildStage::kHamiltonian;
+  yield.build = set_yield_energy;
   entries.push_back(std::move(yield));
 
   entries.push_back(fixed_section("output"));

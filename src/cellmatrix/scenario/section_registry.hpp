@@ -2,8 +2,8 @@
 // which specs a table follows, what a section needs, how it appears in the run folder's
 // scenario.toml and in `cellmatrix describe`. A new section is its spec (beside its builder)
 // plus one entry in section_registry(); the loader, resolved() and describe read only this
-// list. build_simulation (scenario_build.cpp) wires the sections into a Simulation in the
-// order the coupling needs (substrate → adhesions → fields → terms → init → phases).
+// list, and build_simulation runs the entries' build and wire hooks (simulation_parts.hpp says
+// in which order).
 #pragma once
 
 #include <toml++/toml.h>
@@ -14,6 +14,7 @@
 
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/simulation_parts.hpp"
 
 namespace cellmatrix {
 
@@ -50,6 +51,12 @@ struct SectionEntry {
   // The table of one object in the resolved scenario; empty = its values (with `type` for a
   // typed section).
   std::function<toml::table(const NamedObject&)> resolve;
+  // The section's part of the Simulation, run only when the scenario has the section: `build`
+  // at `build_stage` before the Simulation exists, `wire` after (simulation_parts.hpp).
+  // Either may throw InputError for what only building shows (an unknown kind name).
+  BuildStage build_stage = BuildStage::kResources;
+  std::function<void(const Scenario&, SimulationParts&)> build;
+  std::function<void(const Scenario&, SimulationParts&, Simulation&)> wire;
 };
 
 // Every section, in the order of the resolved scenario.toml.

@@ -146,4 +146,22 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   return substrate;
 }
 
+void add_substrate(const Scenario& s, SimulationParts& parts) {
+  const bool periodic_x = s.lattice().text("boundary_x") == "periodic";
+  if (periodic_x || s.lattice().text("boundary_y") == "periodic") {
+    throw s.lattice().error(periodic_x ? "boundary_x" : "boundary_y",
+                            "a substrate needs walls: the FEM mesh is not periodic");
+  }
+  parts.substrate =
+      build_substrate(*s.substrate(), parts.state->lattice(), s.directory, *parts.fields);
+}
+
+void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& simulation) {
+  Substrate& substrate = simulation.set_substrate(std::move(parts.substrate));
+  if (!s.traction()) {
+    substrate.solve();
+    substrate.update_fields();
+  }
+}
+
 }  // namespace cellmatrix

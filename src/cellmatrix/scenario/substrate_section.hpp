@@ -24,6 +24,8 @@
 
 #include "cellmatrix/core/param_spec.hpp"
 #include "cellmatrix/core/param_values.hpp"
+#include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/simulation_parts.hpp"
 #include "cellmatrix/substrate/substrate.hpp"
 
 namespace cellmatrix {
@@ -44,5 +46,11 @@ std::vector<double> boundary_load_from(const ParamValues& values, const Structur
 // Builds the substrate for the lattice (fields are added to `fields`).
 std::unique_ptr<Substrate> build_substrate(const ParamValues& values, const Lattice& lattice,
                                            const std::string& scenario_dir, FieldRegistry& fields);
+
+// [substrate]'s hooks (section_registry.hpp): the substrate and its fields, before the terms
+// that read them; handed to the Simulation, and solved once when no traction ever changes its
+// load (a stretch, or none).
+void add_substrate(const Scenario& s, SimulationParts& parts);
+void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& simulation);
 
 }  // namespace cellmatrix

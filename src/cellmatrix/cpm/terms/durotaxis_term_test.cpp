@@ -19,8 +19,9 @@
 namespace cellmatrix {
 namespace {
 
+using testing::copy_attempt;
+using testing::empty_strip;
 using testing::make_random_state;
-using testing::TestLatticeOptions;
 
 constexpr double kE0 = 12e3;  // Pa
 const double kHalf = std::sqrt(0.5);
@@ -41,7 +42,7 @@ struct Bench {
   CellId b = 0;
 
   explicit Bench(Boundary boundary_x = Boundary::kWall)
-      : state(make_random_state(options(boundary_x), 1)) {
+      : state(make_random_state(empty_strip(boundary_x), 1)) {
     const LatticeGeometry geometry(state.lattice());
     strain = &fields->add<Principal>("strain", geometry);
     modulus = &fields->add<double>("modulus", geometry, kE0);
@@ -50,20 +51,11 @@ struct Bench {
     state.copy_site(site(4, 4), a);
     state.copy_site(site(5, 4), b);
   }
-  static TestLatticeOptions options(Boundary boundary_x) {
-    TestLatticeOptions o;
-    o.width = 12;
-    o.height = 10;
-    o.cells = 0;
-    o.boundary_x = boundary_x;
-    return o;
-  }
   SiteIndex site(int x, int y) const { return state.lattice().index(x, y); }
 
   // σ(source) = from is copied into target (tx, ty); source = target + (dx, dy).
   CopyAttempt copy(int tx, int ty, int dx, int dy, CellId from, CellId into) const {
-    const SiteIndex target = site(tx, ty);
-    return {target + state.lattice().padded_offset({dx, dy}), target, from, into, dx, dy};
+    return copy_attempt(state.lattice(), tx, ty, dx, dy, from, into);
   }
 
   // The bias an [energy.durotaxis] table builds (durotaxis makes no energy term).

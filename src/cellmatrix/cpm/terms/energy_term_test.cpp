@@ -119,7 +119,13 @@ Hamiltonian build(const std::string& type, const std::string& body, const CpmSta
   return build(type, body, state, no_fields);
 }
 
-void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
+// The random walk of single copies both checks take: up to 600 copy attempts between unlike
+// sites, each made on the lattice and kept about half of the time so that the configuration
+// wanders. `evaluate(attempt, i)` sees the lattice before the copy and must not change it;
+// `after_copy(attempt, i)` sees it after. Stops at the first fatal failure. Returns the number
+// of attempts visited.
+template <class Evaluate, class AfterCopy>
+int walk_copies(CpmState& state, std::uint64_t seed, Evaluate evaluate, AfterCopy after_copy) {
   RandomStream random(seed, 99, 0);
   const Lattice& lattice = state.lattice();
   const auto copy_offsets = Neighbourhood::of_order(2).offsets();
@@ -136,56 +142,61 @@ void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
 
     const auto before_lattice = lattice.snapshot();
     const auto before_version = state.version();
-    const double before = term.total_energy(state);
-    const double delta = term.delta_energy(attempt, state);
-    ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
-    ASSERT_EQ(state.version(), before_version);
-
-    state.copy_site(target, source_cell);
-    const double after = term.total_energy(state);
-    const double scale = 1.0 + std::abs(before) + std::abs(after);
-    ASSERT_NEAR(delta, after - before, 1e-10 * scale)
-        << term.name() << " attempt " << i << " target (" << lattice.x_of(target) << ","
-        << lattice.y_of(target) << ")";
+    evaluate(attempt, i);
+    if (::testing::Test::HasFatalFailure()) break;
+    const bool unchanged =
+        lattice.snapshot() == before_lattice && state.version() == before_version;
+    EXPECT_TRUE(unchanged) << "evaluation changed the lattice (attempt " << i << ")";
+    if (!unchanged) break;
     ++checked;
-    // Keep roughly half of the copies so the configuration wanders.
+    state.copy_site(target, source_cell);
+    after_copy(attempt, i);
+    if (::testing::Test::HasFatalFailure()) break;
     if (random.below(2) == 0) state.copy_site(target, target_cell);
   }
+  return checked;
+}
+
+// "(x,y)" of a site, for failure messages.
+std::string site_text(const Lattice& lattice, SiteIndex site) {
+  return "(" + std::to_string(lattice.x_of(site)) + "," + std::to_string(lattice.y_of(site)) + ")";
+}
+
+void check_term(const EnergyTerm& term, CpmState state, std::uint64_t seed) {
+  double before = 0.0;
+  double delta = 0.0;
+  const int checked = walk_copies(
+      state, seed,
+      [&](const CopyAttempt& attempt, int) {
+        before = term.total_energy(state);
+        delta = term.delta_energy(attempt, state);
+      },
+      [&](const CopyAttempt& attempt, int i) {
+        const double after = term.total_energy(state);
+        const double scale = 1.0 + std::abs(before) + std::abs(after);
+        ASSERT_NEAR(delta, after - before, 1e-10 * scale)
+            << term.name() << " attempt " << i << " target "
+            << site_text(state.lattice(), attempt.target);
+      });
   EXPECT_GT(checked, 100);
 }
 
 // For copy biases: evaluation changes nothing, the bias is finite, repeatable and not always
 // 0, on the same random walk of copies as check_term.
 void check_bias(const CopyBias& bias, CpmState state, std::uint64_t seed) {
-  RandomStream random(seed, 99, 0);
-  const Lattice& lattice = state.lattice();
-  const auto copy_offsets = Neighbourhood::of_order(2).offsets();
-  int checked = 0;
   int nonzero = 0;
-  for (int i = 0; i < 4000 && checked < 600; ++i) {
-    const SiteIndex target =
-        lattice.index_of_nth(random.below(static_cast<std::uint32_t>(lattice.site_count())));
-    const Offset d = copy_offsets[random.below(static_cast<std::uint32_t>(copy_offsets.size()))];
-    const SiteIndex source = target + lattice.padded_offset(d);
-    const CellId source_cell = lattice.at(source);
-    const CellId target_cell = lattice.at(target);
-    if (source_cell == kOutsideLattice || source_cell == target_cell) continue;
-    const CopyAttempt attempt{source, target, source_cell, target_cell, d.dx, d.dy};
-
-    const auto before_lattice = lattice.snapshot();
-    const auto before_version = state.version();
-    const double delta = bias.bias(attempt, state);
-    ASSERT_EQ(lattice.snapshot(), before_lattice) << "evaluation changed the lattice";
-    ASSERT_EQ(state.version(), before_version);
-    ASSERT_TRUE(std::isfinite(delta))
-        << bias.name() << " attempt " << i << " target (" << lattice.x_of(target) << ","
-        << lattice.y_of(target) << ") source offset (" << d.dx << "," << d.dy << ")";
-    ASSERT_EQ(bias.bias(attempt, state), delta) << "evaluation is not repeatable";
-    nonzero += delta != 0.0 ? 1 : 0;
-    ++checked;
-    state.copy_site(target, source_cell);
-    if (random.below(2) == 0) state.copy_site(target, target_cell);
-  }
+  const int checked = walk_copies(
+      state, seed,
+      [&](const CopyAttempt& attempt, int i) {
+        const double delta = bias.bias(attempt, state);
+        ASSERT_TRUE(std::isfinite(delta))
+            << bias.name() << " attempt " << i << " target "
+            << site_text(state.lattice(), attempt.target) << " source offset (" << attempt.dx << ","
+            << attempt.dy << ")";
+        ASSERT_EQ(bias.bias(attempt, state), delta) << "evaluation is not repeatable";
+        nonzero += delta != 0.0 ? 1 : 0;
+      },
+      [](const CopyAttempt&, int) {});
   EXPECT_GT(checked, 100);
   EXPECT_GT(nonzero, checked / 4);
 }

@@ -24,6 +24,8 @@ namespace cellmatrix {
 namespace {
 
 using testing::ConstantCostTerm;
+using testing::copy_attempt;
+using testing::empty_strip;
 using testing::make_random_state;
 using testing::TestLatticeOptions;
 
@@ -67,26 +69,17 @@ struct Bench {
   CellId b = 0;
 
   explicit Bench(Boundary boundary_x = Boundary::kWall)
-      : state(make_random_state(options(boundary_x), 1)), fields(state.lattice(), 0.0, 0.0) {
+      : state(make_random_state(empty_strip(boundary_x), 1)), fields(state.lattice(), 0.0, 0.0) {
     a = state.add_cell(1);
     b = state.add_cell(2);
     state.copy_site(site(4, 4), a);
     state.copy_site(site(5, 4), a);
     state.copy_site(site(6, 4), b);
   }
-  static TestLatticeOptions options(Boundary boundary_x) {
-    TestLatticeOptions o;
-    o.width = 12;
-    o.height = 10;
-    o.cells = 0;
-    o.boundary_x = boundary_x;
-    return o;
-  }
   SiteIndex site(int x, int y) const { return state.lattice().index(x, y); }
   // σ(source) = from is copied into target (tx, ty); source = target + (dx, dy).
   CopyAttempt copy(int tx, int ty, int dx, int dy, CellId from, CellId into) const {
-    const SiteIndex target = site(tx, ty);
-    return {target + state.lattice().padded_offset({dx, dy}), target, from, into, dx, dy};
+    return copy_attempt(state.lattice(), tx, ty, dx, dy, from, into);
   }
   std::unique_ptr<YieldEnergy> yield(const std::string& body) const {
     return make_yield(body, state, *fields.registry);
