@@ -203,6 +203,11 @@ def _by_mcs(folder: Path, ext: str) -> dict[int, Path]:
     return dict(sorted(found.items()))
 
 
+def _read_table(path: Path):
+    import pandas as pd
+    return pd.read_csv(path, float_precision="round_trip") if path.exists() else None
+
+
 class Run:
     """A finished run folder of `cellmatrix run` (or of a sweep)."""
 
@@ -222,18 +227,19 @@ class Run:
         with open(self.path / "summary.json") as f:
             return json.load(f)
 
-    def _table(self, name: str):
-        import pandas as pd
-        path = self.path / name
-        return pd.read_csv(path) if path.exists() else None
+    def table(self, name: str):
+        """A CSV table of the run folder (cells.csv, metrics.csv, signal.csv, ...) as a
+        DataFrame, None if the run has none. Numbers are parsed to the double the C++ wrote
+        (round-trip), empty cells are NaN."""
+        return _read_table(self.path / name)
 
     @property
     def cells(self):
-        return self._table("cells.csv")
+        return self.table("cells.csv")
 
     @property
     def metrics(self):
-        return self._table("metrics.csv")
+        return self.table("metrics.csv")
 
     @property
     def frames(self) -> dict[int, Path]:
@@ -277,14 +283,22 @@ class Sweep:
 
     @property
     def runs(self):
-        import pandas as pd
-        return pd.read_csv(self.path / "runs.csv")
+        return _read_table(self.path / "runs.csv")
 
     @property
     def summary(self):
-        import pandas as pd
-        path = self.path / "summary.csv"
-        return pd.read_csv(path) if path.exists() else None
+        return _read_table(self.path / "summary.csv")
+
+    def plan(self) -> list[dict]:
+        """runs.csv as written: one dict per run with every value as the file's text (the
+        varied values exactly as given to `--vary`, "" for an empty cell) and the run's
+        folder under "dir"."""
+        import csv
+        with open(self.path / "runs.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        for row in rows:
+            row["dir"] = self.path / "runs" / f"run_{int(row['run']):06d}"
+        return rows
 
     def run(self, number: int) -> Run:
         return Run(self.path / "runs" / f"run_{int(number):06d}")

@@ -64,6 +64,16 @@ def test_same_seed_same_numbers_as_the_cli(tmp_path):
     assert len(sweep.summary) == 2 and sweep.run(1).cells["mcs"].max() == 4
     assert run.cells["mcs"].max() == 20
     assert run.scenario["simulation"]["seed"] == 9
+    # The plan keeps the varied values as typed ("2", not 2.0) and names each run's folder.
+    plan = sweep.plan()
+    assert [r["cpm.temperature"] for r in plan] == ["2", "4"]
+    assert plan[1]["dir"] == tmp_path / "sweep" / "runs" / "run_000001"
+    # Tables parse each number to the double the C++ wrote (its shortest round-trip text).
+    text = (tmp_path / "cli" / "cells.csv").read_text().splitlines()
+    header = text[0].split(",")
+    column = header.index("eccentricity")
+    written = [float(line.split(",")[column]) for line in text[1:]]
+    assert run.cells["eccentricity"].tolist() == written
 
 
 def test_fields_measures_and_energies_of_a_substrate_scenario():

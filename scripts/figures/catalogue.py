@@ -15,17 +15,18 @@ import numpy as np
 
 from catalogue_ch3 import FIGURES_CH3
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
-                    cell_rows, column, group, last_frame, last_metric, last_sample, number,
-                    plot_errorbars, plot_frames, read_csv, run_single, run_sweep, sample_at,
+                    cells_table, column, group, last_frame, last_metric, last_sample,
+                    metrics_table, number, open_run, plot_errorbars, plot_frames, run_single,
+                    run_sweep, sample_at,
                     scenario_spacing, stat, stretch_axis_deg, track_analysis, welch_greater,
                     write_table)
 
 
 def final_mean(run_dir, name: str) -> float:
-    return float(np.nanmean(column(last_sample(cell_rows(run_dir)), name)))
+    return float(np.nanmean(column(last_sample(cells_table(run_dir)), name)))
 
 
-def caption_eccentricity(sample: list[dict]) -> float:
+def caption_eccentricity(sample) -> float:
     """Mean over the cells of the figure captions' ξ = sqrt(1 − b²/a²) = sqrt(1 − e₁/e₂)
     (figs. 2.3D, 4.3B, 4.4; model-spec §0), from cells.csv's Methods eccentricity
     e = sqrt(1 − (e₁/e₂)²): e₁/e₂ = sqrt(1 − e²)."""
@@ -34,7 +35,7 @@ def caption_eccentricity(sample: list[dict]) -> float:
 
 
 def final_caption_eccentricity(run_dir) -> float:
-    return caption_eccentricity(last_sample(cell_rows(run_dir)))
+    return caption_eccentricity(last_sample(cells_table(run_dir)))
 
 
 def final_area_um2(run_dir) -> float:
@@ -135,7 +136,7 @@ def fig_2_3(ctx: Context) -> Verdict:
     # snapshots). The quick runs go on to 1000 MCS for the MSD column. Measured at the end of
     # the run first (see docs/validation-notes.md).
     shape_mcs = 500
-    tables = {r["run"]: cell_rows(r["dir"]) for r in rows}  # read once
+    tables = {r["run"]: cells_table(r["dir"]) for r in rows}  # read once
     shapes = {run: sample_at(table, shape_mcs) for run, table in tables.items()}
     # Fig. 2.3A's snapshots are at 100 MCS: the peaks there are reported beside (not judged).
     early = {run: sample_at(table, 100) for run, table in tables.items()}
@@ -227,10 +228,10 @@ def fig_2_8(ctx: Context) -> Verdict:
                    f", {ratios(d_avg)}; pass: D(12) > D(0.5) > D(32), each by z > 2")
 
 
-def pair_separation(cells: list[dict], mcs: int) -> float:
+def pair_separation(cells, mcs: int) -> float:
     """Distance (sites) between the two cells' centroids at the sample of cells.csv (`cells`)
     taken at `mcs`."""
-    sample = [r for r in cells if int(r["mcs"]) == mcs]
+    sample = cells[cells["mcs"] == mcs]
     if len(sample) != 2:
         return math.nan
     x, y = column(sample, "centroid_x_px"), column(sample, "centroid_y_px")
@@ -243,10 +244,10 @@ def contact_events(ctx: Context, run_dir) -> float:
     return number(track_analysis(ctx, run_dir)["metrics_contacts"]["events"])
 
 
-def obtuse_fraction(metrics_rows, from_mcs: int = 20) -> float:
+def obtuse_fraction(metrics, from_mcs: int = 20) -> float:
     """Fig. 2.4F: the fraction of the MCS from `from_mcs` on at which the two cells' axes make
     an obtuse angle (touching or not)."""
-    rows = [r for r in metrics_rows if int(r["mcs"]) >= from_mcs]
+    rows = metrics[metrics["mcs"] >= from_mcs]
     return float(np.nanmean(column(rows, "pair_head_to_tail_obtuse")))
 
 
@@ -274,7 +275,7 @@ def fig_2_4(ctx: Context) -> Verdict:
     d_pair = group(pairs_long, key,
                    lambda r: 0.5 * (msd_dispersion(ctx, r["dir"], 1) +
                                     msd_dispersion(ctx, r["dir"], 2)))
-    pair_metrics = {r["run"]: read_csv(r["dir"] / "metrics.csv") for r in pairs}  # read once
+    pair_metrics = {r["run"]: metrics_table(r["dir"]) for r in pairs}  # read once
     contacts = group(pairs, key, lambda r: contact_events(ctx, r["dir"]))
     obtuse = group(pairs, key, lambda r: obtuse_fraction(pair_metrics[r["run"]]))
     missing = Stat(math.nan, math.nan, 0)
@@ -308,7 +309,7 @@ def fig_2_4(ctx: Context) -> Verdict:
     passed = slower and more_contacts and aligned
     # Whether the pairs stay together decides B–D: their centroid separation (sites) over time.
     at_mid = [r for r in pairs_long if r[key] == mid]
-    long_tables = {r["run"]: cell_rows(r["dir"]) for r in at_mid}  # read once
+    long_tables = {r["run"]: cells_table(r["dir"]) for r in at_mid}  # read once
     separation = {t: stat([pair_separation(long_tables[r["run"]], t) for r in at_mid])
                   for t in (500, 1000, 2000, 5000)}
     # The authors' original ch. 2 code on the same set-up (one rank of its public MPI port,
@@ -497,9 +498,10 @@ def fig_5_3(ctx: Context) -> Verdict:
     x180 = []
     for f in furin:
         run = run_single(ctx, f"F_{f}", "scenarios/ch5/nodal.toml", [f"nodal.furin={f}"])
-        rows = read_csv(run / "signal.csv")
-        at = [r for r in rows if abs(float(r["time_min"]) - 180.0) < 1e-9][0]
-        x180.append(float(at["x_signal_um"]) if at["x_signal_um"] != "" else 0.0)
+        signal = open_run(run).table("signal.csv")
+        at = signal[(signal["time_min"] - 180.0).abs() < 1e-9].iloc[0]
+        # An empty x_signal (NaN): no position reaches the threshold, a range of 0.
+        x180.append(0.0 if math.isnan(at["x_signal_um"]) else float(at["x_signal_um"]))
     write_table(ctx.out / "figure.csv", ["furin_mol_per_l", "x_signal_180min_um"],
                 list(zip(furin, x180)))
     plot_errorbars(ctx.out / "plot.png",
@@ -537,7 +539,7 @@ def branching_sweep(ctx: Context, key: str, values: list[str],
 
 def fig_6_2(ctx: Context) -> Verdict:
     rows = branching_sweep(ctx, "", [])
-    series = [read_csv(r["dir"] / "metrics.csv") for r in rows]
+    series = [metrics_table(r["dir"]) for r in rows]
     mcs = column(series[0], "mcs")
     c = np.array([column(s, "compactness") for s in series])
     stats = [stat(c[:, i]) for i in range(c.shape[1])]

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
-                    column, last_frame, last_metric, plot_frames, pyplot, read_csv, run_sweep,
+                    column, last_frame, last_metric, metrics_table, plot_frames, pyplot, run_sweep,
                     save_figure, stat, stretch_axis_deg, welch_greater, write_table)
 
 MU_CONTRACTILE = "0.0025"  # μ of table 3.1 (nN/µm); 0 switches active traction off
@@ -39,10 +39,11 @@ def axis_alignment(angle_deg: float, axis_deg: float) -> float:
     return math.cos(math.radians(2.0 * (angle_deg - axis_deg)))
 
 
-def metric_rows(run_dir) -> list[dict]:
+def metric_rows(run_dir):
     """metrics.csv rows after MCS 0 (the initial one-site or disc cells have no meaningful
     orientation: S = 1 and pair angles are trivial there)."""
-    return [r for r in read_csv(Path(run_dir) / "metrics.csv") if int(r["mcs"]) > 0]
+    metrics = metrics_table(run_dir)
+    return metrics[metrics["mcs"] > 0]
 
 
 def pair_series(run_dir) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -68,7 +69,8 @@ def string_measures(row: dict, axis_deg: float) -> dict[str, float]:
 
 def run_series(run_dir, axis_deg: float):
     """string_measures at every metrics.csv sample after MCS 0: {mcs: measures}."""
-    return {int(r["mcs"]): string_measures(r, axis_deg) for r in metric_rows(run_dir)}
+    return {int(r["mcs"]): string_measures(r, axis_deg)
+            for r in metric_rows(run_dir).to_dict("records")}
 
 
 # ---- figure 3.2: pairs ----------------------------------------------------------------------

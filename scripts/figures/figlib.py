@@ -5,6 +5,10 @@ deterministic Nodal model), reduces every run folder to a few numbers, aggregate
 parameter value (mean, standard deviation, n), writes the figure's CSV and plot, and checks
 the expectation of docs/validation.md. Nothing here knows a result in advance: every number
 in a verdict comes from the run folders of this invocation.
+
+Run and sweep folders are read through the project's Python API (cm.open_run, cm.open_sweep:
+python/cellmatrix), the package of the build that holds the binary (BUILD/python), so that a
+figure and a user's notebook read a run the same way; tables come as pandas DataFrames.
 """
 
 from __future__ import annotations
@@ -79,6 +83,43 @@ class Sweep:
     sets: list[str] = field(default_factory=list)
 
 
+_PACKAGES: dict[str, object] = {}
+
+
+def cellmatrix_package(binary: Path):
+    """The `cellmatrix` Python package built beside `binary` (BUILD/python), imported once."""
+    folder = Path(binary).resolve().parent / "python"
+    if str(folder) not in _PACKAGES:
+        if not (folder / "cellmatrix" / "__init__.py").is_file():
+            raise RuntimeError(f"{folder}: no cellmatrix Python package beside {binary} "
+                               "(build the folder with `cmake --build BUILD`, which makes it)")
+        sys.path.insert(0, str(folder))
+        import cellmatrix
+        if Path(cellmatrix.__file__).resolve().parent != (folder / "cellmatrix").resolve():
+            raise RuntimeError(f"imported cellmatrix from {cellmatrix.__file__}, not {folder}")
+        _PACKAGES[str(folder)] = cellmatrix
+    return _PACKAGES[str(folder)]
+
+
+# The package of the binary the figures run (set by reproduce.py through use_build()).
+_CM = None
+
+
+def use_build(binary: Path) -> None:
+    global _CM
+    _CM = cellmatrix_package(binary)
+
+
+def cm():
+    if _CM is None:
+        raise RuntimeError("figlib.use_build(binary) was not called")
+    return _CM
+
+
+def open_run(run_dir: Path):
+    return cm().open_run(run_dir)
+
+
 def count_done(runs: list[dict]) -> int:
     return sum(r["status"] == "done" for r in runs)
 
@@ -86,8 +127,8 @@ def count_done(runs: list[dict]) -> int:
 def done_runs(sweep_dir: Path) -> int:
     """Finished runs of a sweep folder that the same command would reuse (0 without one;
     a folder of another plan is refused by the sweep itself)."""
-    table = sweep_dir / "runs.csv"
-    return count_done(read_csv(table)) if table.exists() else 0
+    return count_done(cm().open_sweep(sweep_dir).plan()) if (sweep_dir / "runs.csv").exists() \
+        else 0
 
 
 def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
@@ -102,12 +143,11 @@ def run_sweep(ctx: Context, name: str, sweep: Sweep) -> list[dict]:
         cmd += ["--set", s]
     done_before = done_runs(out)
     subprocess.run(cmd, check=True)
-    rows = read_csv(out / "runs.csv")
+    rows = cm().open_sweep(out).plan()
     ctx.reused_runs += done_before
     ctx.new_runs += count_done(rows) - done_before
     ctx.run_seconds += sum(float(r["wall_time_s"] or 0.0) for r in rows)
     for row in rows:
-        row["dir"] = out / "runs" / f"run_{int(row['run']):06d}"
         if row["status"] != "done":
             raise RuntimeError(f"{out}: run {row['run']} is {row['status']}")
     return rows
@@ -148,36 +188,35 @@ def number(value) -> float:
     return math.nan if value is None else float(value)
 
 
-def read_csv(path: Path) -> list[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+def column(table, name: str) -> np.ndarray:
+    """A column of a run's table as floats (NaN where the CSV cell is empty)."""
+    return table[name].to_numpy(dtype=float)
 
 
-def column(rows: list[dict], name: str) -> np.ndarray:
-    return np.array([float(r[name]) if r[name] != "" else math.nan for r in rows])
+def cells_table(run_dir: Path):
+    """The run's cells.csv (DataFrame)."""
+    return open_run(run_dir).cells
 
 
-def cell_rows(run_dir: Path) -> list[dict]:
-    return read_csv(Path(run_dir) / "cells.csv")
+def metrics_table(run_dir: Path):
+    """The run's metrics.csv (DataFrame)."""
+    return open_run(run_dir).metrics
 
 
-def last_sample(rows: list[dict]) -> list[dict]:
-    last = max(int(r["mcs"]) for r in rows)
-    return [r for r in rows if int(r["mcs"]) == last]
+def last_sample(table):
+    """The rows of the table's last sample (its largest MCS)."""
+    return table[table["mcs"] == table["mcs"].max()]
 
 
-def sample_at(rows: list[dict], mcs: int) -> list[dict]:
+def sample_at(table, mcs: int):
     """The rows of the last sample taken at or before `mcs`."""
-    when = max(int(r["mcs"]) for r in rows if int(r["mcs"]) <= mcs)
-    return [r for r in rows if int(r["mcs"]) == when]
+    when = table["mcs"][table["mcs"] <= mcs].max()
+    return table[table["mcs"] == when]
 
 
 def scenario_spacing(run_dir: Path) -> float:
     """Lattice spacing (µm) from the run folder's resolved scenario.toml."""
-    import tomllib  # Python 3.11 (Debian 12)
-
-    with open(Path(run_dir) / "scenario.toml", "rb") as f:
-        return float(tomllib.load(f)["lattice"]["spacing"])
+    return float(open_run(run_dir).scenario["lattice"]["spacing"])
 
 
 @dataclass
@@ -236,7 +275,7 @@ def axial_difference_deg(a: float, b: float) -> float:
 
 def last_metric(run_dir, name: str) -> float:
     """The value of `name` in the last row of the run's metrics.csv."""
-    return float(read_csv(Path(run_dir) / "metrics.csv")[-1][name])
+    return float(metrics_table(run_dir)[name].iloc[-1])
 
 
 def welch_greater(a: Stat, b: Stat, z: float = 2.0) -> bool:
@@ -294,8 +333,8 @@ def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]]
 
 def last_frame(run_dir: Path) -> Path | None:
     """The run's last PNG frame (frames/mcs_NNNNNN.png), None without frames."""
-    frames = sorted((Path(run_dir) / "frames").glob("mcs_*.png"))
-    return frames[-1] if frames else None
+    frames = open_run(run_dir).frames  # by MCS, ascending
+    return frames[max(frames)] if frames else None
 
 
 def plot_frames(path: Path, frames: list[tuple[str, Path]], title: str) -> None:

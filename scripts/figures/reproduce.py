@@ -26,7 +26,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from catalogue import FIGURES  # noqa: E402
-from figlib import REPO, Context, figure_slug, finish  # noqa: E402
+from figlib import REPO, Context, figure_slug, finish, use_build  # noqa: E402
 
 
 def saved_result(out: Path, key: str, size: str) -> dict | None:
@@ -149,6 +149,10 @@ def main() -> int:
     binary = (REPO / args.build / "cellmatrix").resolve()
     if not binary.exists():
         parser.error(f"{binary} not found: build first (make build)")
+    try:
+        use_build(binary)  # run folders are read through this build's Python package
+    except RuntimeError as e:
+        parser.error(str(e))
     results = []
     for fig in chosen:
         out = (REPO / args.out / f"{figure_slug(fig.key)}_{args.size}").resolve()
