@@ -22,6 +22,7 @@ build: configure
 run: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	./$(BUILD)/cellmatrix run --out runs/default
+	./$(BUILD)/cellmatrix movie runs/default
 
 # The CLI to PREFIX/bin and the Python package to PREFIX/lib/python3.X/dist-packages
 # (PREFIX=/usr/local by default: `cellmatrix` on PATH, `import cellmatrix` in Debian's python3).

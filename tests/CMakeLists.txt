@@ -24,3 +24,6 @@ target_compile_definitions(sweep_test PRIVATE CELLMATRIX_HAVE_MPI=${CELLMATRIX_H
 cellmatrix_add_test(analyze_cli_test LABEL fast SOURCES analyze_cli_test.cpp
                     LIBS nlohmann_json::nlohmann_json)
 add_dependencies(analyze_cli_test cellmatrix_cli)
+# cellmatrix movie end to end (the real ffmpeg and ffprobe).
+cellmatrix_add_test(movie_cli_test LABEL fast SOURCES movie_cli_test.cpp)
+add_dependencies(movie_cli_test cellmatrix_cli)

@@ -817,22 +817,38 @@ TEST(CliDescribe, ListsAdhesionsFieldsAndMeasuresInAlignedColumns) {
     for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0u) != 0x80u;
     return n;
   };
+  // Within each table (a heading, then its parameter lines) the unit, bounds and default
+  // columns start at the same character on every line, whatever the lengths of the keys,
+  // types and units (µm counts one character).
+  std::size_t tables_checked = 0;
   std::size_t lines_checked = 0;
+  std::vector<std::size_t> table_columns;
   for (const std::string& line : lines_of(r.out)) {
-    const std::size_t unit = line.find(" unit: ");
-    const std::size_t bounds = line.find(" bounds: ");
-    // Lines whose key, type and unit fit their columns (4 + 20 + 1 + 24 characters before
-    // "unit", a unit of at most 10).
-    if (unit == std::string::npos || bounds == std::string::npos ||
-        characters(line.substr(0, unit)) != 49) {
+    if (!line.starts_with(" ")) {
+      table_columns.clear();
       continue;
     }
-    const std::string unit_text = line.substr(unit + 7, bounds - unit - 7);
-    if (characters(unit_text.substr(0, unit_text.find_last_not_of(' ') + 1)) > 10) continue;
-    EXPECT_EQ(characters(line.substr(0, bounds)), 66u) << line;
+    const std::size_t unit = line.find("  unit: ");
+    const std::size_t bounds = line.find("  bounds: ");
+    const std::size_t fallback = line.find("  default: ");
+    if (unit == std::string::npos || bounds == std::string::npos || fallback == std::string::npos) {
+      continue;
+    }
+    const std::vector<std::size_t> columns = {characters(line.substr(0, unit)),
+                                              characters(line.substr(0, bounds)),
+                                              characters(line.substr(0, fallback))};
+    if (table_columns.empty()) {
+      table_columns = columns;
+      ++tables_checked;
+    }
+    EXPECT_EQ(columns, table_columns) << line;
     ++lines_checked;
   }
-  EXPECT_GT(lines_checked, 50u);
+  EXPECT_GT(tables_checked, 30u);
+  EXPECT_GT(lines_checked, 150u);
+  EXPECT_NE(r.out.find("      one of: uniform | gradient | file\n"), std::string::npos);
+  EXPECT_NE(r.out.find("solvers (substrate.solver)\n"), std::string::npos);
+  EXPECT_NE(r.out.find("    multigrid   reads: tolerance, max_iterations\n"), std::string::npos);
   const Result one = run_cli({"describe", "fields"}, dir);
   EXPECT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find("[fields.NAME]"), std::string::npos);

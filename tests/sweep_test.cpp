@@ -443,7 +443,21 @@ TEST(CheckpointResume, KilledRunResumesToIdenticalFiles) {
   // also end with these files.
   const std::size_t at = r.err.find(" at MCS ");
   ASSERT_NE(at, std::string::npos) << r.err;
-  EXPECT_GT(std::stoll(r.err.substr(at + 8)), 0) << r.err;
+  const long long resumed_at = std::stoll(r.err.substr(at + 8));
+  EXPECT_GT(resumed_at, 0) << r.err;
+  // The progress counts the run's own MCS from where it resumed to 200: about ten lines
+  // (every 10 % of what is left, and the last), never beyond 200, no negative ETA.
+  int progress_lines = 0;
+  for (const std::string& line : lines_of(r.err)) {
+    if (!line.starts_with("mcs ")) continue;
+    ++progress_lines;
+    EXPECT_GT(std::stoll(line.substr(4)), resumed_at) << line;
+    EXPECT_NE(line.find("/200 "), std::string::npos) << line;
+  }
+  EXPECT_GE(progress_lines, 2) << r.err;
+  EXPECT_LE(progress_lines, 12) << r.err;
+  EXPECT_NE(r.err.find("mcs 200/200"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("ETA -"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "r/checkpoint.bin"));
   expect_same_folders(dir / "reference", dir / "r");
 }

@@ -15,6 +15,8 @@ if(CELLMATRIX_HAVE_MPI)
 endif()
 # `analyze RUN_DIR`: measures of the saved lattices (analysis.csv/json).
 target_sources(cellmatrix_cli PRIVATE analyze_command.cpp)
+# `movie DIR`: the frames through ffmpeg (found on PATH when run).
+target_sources(cellmatrix_cli PRIVATE movie_command.cpp)
 # `make install` (cmake --install): the CLI on PATH (PREFIX/bin).
 install(TARGETS cellmatrix_cli RUNTIME DESTINATION bin)
 # The shipped scenarios and the Python examples, for users of an installed cellmatrix.
@@ -34,3 +36,5 @@ if(CELLMATRIX_HELP2MAN)
 endif()
 install(FILES ${CMAKE_SOURCE_DIR}/share/cellmatrix-completion.bash
         DESTINATION share/bash-completion/completions RENAME cellmatrix)
+# The progress report on a simulated clock.
+cellmatrix_add_test(progress_test LABEL fast SOURCES progress_test.cpp progress.cpp)

@@ -34,6 +34,17 @@ struct AnalyzeOptions {
 };
 int analyze_command(const AnalyzeOptions& options);
 
+// `movie DIR` (movie_command.cpp): the run's frames as an MP4 or GIF through ffmpeg; a sweep
+// folder gives one movie per run, or with `tile` the chosen runs side by side.
+struct MovieOptions {
+  std::string dir;     // a run folder or a sweep folder
+  std::string out;     // the movie; empty: DIR/movie.mp4 (movie.gif for --format gif)
+  std::string format;  // "mp4" | "gif"; empty: from the --out extension, else mp4
+  double fps = 10.0;
+  std::vector<int> tile;  // sweep: the runs to tile into one movie
+};
+int movie_command(const MovieOptions& options);
+
 // Nodal scenarios (a [nodal] table, thesis ch. 5; nodal_command.cpp). --seed and --mcs are
 // refused (exit 2): the model is deterministic and runs for nodal.t_end_min.
 bool is_nodal_scenario(const std::string& file);  // false for "" (the built-in default)

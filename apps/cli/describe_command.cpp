@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -7,6 +8,7 @@
 #include "cellmatrix/morphometry/measures.hpp"
 #include "cellmatrix/scenario/nodal_section.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
+#include "cellmatrix/substrate/solver_registry.hpp"
 #include "commands.hpp"
 
 namespace cellmatrix::cli {
@@ -24,26 +26,66 @@ std::string bounds_text(const ParamSpec& p) {
 
 // `text` padded with spaces to `width` characters (UTF-8 code points, so that "µm" counts 2
 // like "um": printf's %-10s counts bytes and misaligns the columns after it).
-std::string padded(const std::string& text, std::size_t width) {
-  std::size_t characters = 0;
-  for (const char c : text) characters += (static_cast<unsigned char>(c) & 0xC0u) != 0x80u;
-  return characters >= width ? text : text + std::string(width - characters, ' ');
+std::size_t characters(const std::string& text) {
+  std::size_t count = 0;
+  for (const char c : text) count += (static_cast<unsigned char>(c) & 0xC0u) != 0x80u;
+  return count;
 }
 
+std::string padded(const std::string& text, std::size_t width) {
+  const std::size_t count = characters(text);
+  return count >= width ? text : text + std::string(width - count, ' ');
+}
+
+// The columns of one parameter line: key, type, unit, bounds, default.
+struct ParamColumns {
+  std::string key, type, unit, bounds, fallback;
+};
+
+ParamColumns columns_of(const ParamSpec& p) {
+  return {p.key, param_type_name(p.type), p.unit.empty() ? "-" : p.unit, bounds_text(p),
+          p.default_toml.empty() ? "(required)" : p.default_toml};
+}
+
+// One table's parameters in aligned columns (widths from the table's own entries), each with
+// its documentation, and a choice's values on a line of their own.
 void print_object(const std::string& heading, const ObjectSpec& spec) {
   std::printf("%s\n  %s\n", heading.c_str(), spec.doc.c_str());
+  std::size_t key = 0, type = 0, unit = 0, bounds = 0;
   for (const ParamSpec& p : spec.params) {
-    std::string kind = param_type_name(p.type);
+    const ParamColumns c = columns_of(p);
+    key = std::max(key, characters(c.key));
+    type = std::max(type, characters(c.type));
+    unit = std::max(unit, characters(c.unit));
+    bounds = std::max(bounds, characters(c.bounds));
+  }
+  for (const ParamSpec& p : spec.params) {
+    const ParamColumns c = columns_of(p);
+    std::printf("    %s  %s  unit: %s  bounds: %s  default: %s\n", padded(c.key, key).c_str(),
+                padded(c.type, type).c_str(), padded(c.unit, unit).c_str(),
+                padded(c.bounds.empty() ? "-" : c.bounds, std::max<std::size_t>(bounds, 1)).c_str(),
+                c.fallback.c_str());
     if (p.type == ParamType::kChoice) {
-      kind += " {";
-      for (std::size_t i = 0; i < p.choices.size(); ++i) kind += (i ? "|" : "") + p.choices[i];
-      kind += "}";
+      std::string values;
+      for (std::size_t i = 0; i < p.choices.size(); ++i) {
+        values += (i ? " | " : "") + p.choices[i];
+      }
+      std::printf("      one of: %s\n", values.c_str());
     }
-    std::printf("    %s %s unit: %s bounds: %s default: %s\n", padded(p.key, 20).c_str(),
-                padded(kind, 24).c_str(), padded(p.unit.empty() ? "-" : p.unit, 10).c_str(),
-                padded(bounds_text(p), 14).c_str(),
-                p.default_toml.empty() ? "(required)" : p.default_toml.c_str());
     std::printf("      %s\n", p.doc.c_str());
+  }
+  std::printf("\n");
+}
+
+void print_solvers() {
+  std::printf("solvers (substrate.solver)\n");
+  std::size_t width = 0;
+  for (const SolverEntry& s : solver_registry()) width = std::max(width, s.name.size());
+  for (const SolverEntry& s : solver_registry()) {
+    std::string keys;
+    for (const std::string& k : s.keys) keys += (keys.empty() ? "" : ", ") + k;
+    std::printf("    %s  reads: %s\n      %s\n", padded(s.name, width).c_str(),
+                keys.empty() ? "-" : keys.c_str(), s.doc.c_str());
   }
   std::printf("\n");
 }
@@ -76,7 +118,7 @@ const char kNodalHeading[] = "[nodal] (a Nodal/FurinA scenario, ch. 5: no other 
 
 // Every word `describe TYPE` knows, for the did-you-mean of an unknown one.
 std::vector<std::string> known_types() {
-  std::vector<std::string> names = {"nodal", "measures"};
+  std::vector<std::string> names = {"nodal", "measures", "solvers"};
   for (const SectionEntry& section : section_registry()) {
     names.push_back(section.name);
     if (section.typing == SectionTyping::kUntyped) continue;
@@ -117,6 +159,10 @@ int describe_command(const std::string& type) {
   }
   if (type.empty() || type == "measures") {
     print_measures();
+    found = true;
+  }
+  if (type.empty() || type == "solvers") {
+    print_solvers();
     found = true;
   }
   if (!found) {

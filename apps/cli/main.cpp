@@ -1,10 +1,31 @@
-// cellmatrix — command-line interface: run | sweep | validate | describe.
+// cellmatrix — command-line interface: run | sweep | analyze | movie | validate | describe.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "cellmatrix/core/build_info.hpp"
+#include "cellmatrix/core/validate.hpp"
 #include "commands.hpp"
 #include "sweep_command.hpp"
+
+namespace {
+
+// `cellmatrix rnu`: CLI11 would say only "A subcommand is required"; name the closest command.
+bool is_unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  for (const std::string& name : names) {
+    if (name == word) return false;
+  }
+  std::fprintf(stderr, "error: unknown command '%s'%s\n", word.c_str(),
+               cellmatrix::did_you_mean(word, names, " (see --help)").c_str());
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"cellmatrix: cell–ECM mechanics with the Cellular Potts Model"};
@@ -21,13 +42,13 @@ int main(int argc, char** argv) {
   auto* seed_option =
       run_app->add_option("--seed", seed, "random seed (overrides simulation.seed)");
   auto* mcs_option = run_app->add_option("--mcs", mcs, "MCS to run (overrides simulation.mcs)")
-                         ->check(CLI::NonNegativeNumber);
+                         ->check(cellmatrix::cli::whole_number());
   run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");
   run_app->add_flag("--quiet", run.quiet, "no progress output");
   run_app
       ->add_option("--checkpoint-every", run.checkpoint_every,
                    "write RUN_DIR/checkpoint.bin every K MCS (complete state; see --resume)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cellmatrix::cli::whole_number());
   run_app->add_option("--resume", run.resume,
                       "continue the run folder RUN_DIR from its checkpoint.bin (no other options)");
 
@@ -60,6 +81,23 @@ int main(int argc, char** argv) {
                         "only the track and metrics.csv measures (D, D from the origin, speed, "
                         "contacts made, H_cum) into analysis.json: no lattice frames needed");
 
+  cellmatrix::cli::MovieOptions movie;
+  CLI::App* movie_app = app.add_subcommand(
+      "movie", "a movie (MP4 or GIF, through ffmpeg) of a run's frames, or of a sweep's runs");
+  movie_app->add_option("dir", movie.dir, "run folder or sweep folder")->required();
+  movie_app->add_option("--out", movie.out,
+                        "movie file (default: DIR/movie.mp4; .gif makes a GIF)");
+  movie_app->add_option("--format", movie.format, "mp4 or gif (default: from --out, else mp4)");
+  movie_app->add_option("--fps", movie.fps, "frames per second (default 10)");
+  movie_app
+      ->add_option("--tile", movie.tile,
+                   "sweep: these runs side by side in one movie (default: a movie per run)")
+      ->delimiter(',');
+  movie_app->footer(
+      "Examples:\n  cellmatrix movie runs/default\n  cellmatrix movie runs/default --out "
+      "default.gif --fps 5\n  cellmatrix movie runs/sweep --tile 0,1,2,3");
+
+  if (is_unknown_command(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -79,6 +117,7 @@ int main(int argc, char** argv) {
   if (run_app->parsed()) return cellmatrix::cli::run_command(run);
   if (sweep_app->parsed()) return cellmatrix::cli::sweep_command(sweep);
   if (analyze_app->parsed()) return cellmatrix::cli::analyze_command(analyze);
+  if (movie_app->parsed()) return cellmatrix::cli::movie_command(movie);
   if (validate_app->parsed()) {
     return cellmatrix::cli::validate_command(validate_scenario, validate_overrides);
   }

@@ -145,7 +145,9 @@ nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
   if (!options.quiet) print_header(simulation, scenario);
   const double setup_seconds = seconds_since(options.setup_start);
   const std::int64_t remaining = std::max<std::int64_t>(scenario.mcs() - simulation.mcs(), 0);
-  Progress progress(remaining, options.quiet);
+  // Counted in the run's own MCS (on_step passes the simulation's MCS): a resumed run shows
+  // "mcs 11600/20000", its rate and ETA over what is left.
+  Progress progress(simulation.mcs(), scenario.mcs(), options.quiet);
   const auto run_start = std::chrono::steady_clock::now();
   // Checkpoints are written after the observers of that MCS (on_step), so that a resumed run
   // neither repeats nor skips an observation.

@@ -50,13 +50,13 @@ CLI::App* add_sweep_subcommand(CLI::App& app, SweepOptions& options) {
   sweep->add_option("--set", options.overrides, "override a scenario key in every run: KEY=VALUE")
       ->type_name("KEY=VALUE");
   sweep->add_option("--mcs", options.mcs, "MCS per run (overrides simulation.mcs)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number());
   sweep->add_flag("--quiet", options.quiet, "no progress output");
   sweep
       ->add_option("--checkpoint-every", options.checkpoint_every,
                    "each run writes its checkpoint.bin every K MCS; a killed sweep resumes its "
                    "unfinished runs from them")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number());
   return sweep;
 }
 

@@ -15,6 +15,19 @@
 
 namespace cellmatrix::cli {
 
+// A count option (--mcs, --checkpoint-every): digits only, so that "--mcs -5" or "--mcs 1.5"
+// is one line ("--mcs: must be a whole number >= 0, not '-5'") instead of CLI11's range text.
+inline CLI::Validator whole_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::size_t start = !text.empty() && text[0] == '+' ? 1 : 0;
+        const bool digits =
+            text.size() > start && text.find_first_not_of("0123456789", start) == std::string::npos;
+        return digits ? std::string() : "must be a whole number >= 0, not '" + text + "'";
+      },
+      "COUNT", "whole number");
+}
+
 struct SweepOptions {
   std::string scenario;
   std::vector<std::string> vary;  // "KEY=v1,v2,..." texts, in order
