@@ -23,6 +23,7 @@ run: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	./$(BUILD)/cellmatrix run --out runs/default
 	./$(BUILD)/cellmatrix movie runs/default
+	./$(BUILD)/cellmatrix report runs/default
 
 # The CLI to PREFIX/bin and the Python package to PREFIX/lib/python3.X/dist-packages
 # (PREFIX=/usr/local by default: `cellmatrix` on PATH, `import cellmatrix` in Debian's python3).

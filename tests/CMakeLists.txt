@@ -27,3 +27,6 @@ add_dependencies(analyze_cli_test cellmatrix_cli)
 # cellmatrix movie end to end (the real ffmpeg and ffprobe).
 cellmatrix_add_test(movie_cli_test LABEL fast SOURCES movie_cli_test.cpp)
 add_dependencies(movie_cli_test cellmatrix_cli)
+# cellmatrix report end to end, rendered in headless Chromium (screenshot read with libpng).
+cellmatrix_add_test(report_cli_test LABEL fast SOURCES report_cli_test.cpp LIBS PNG::PNG)
+add_dependencies(report_cli_test cellmatrix_cli)

@@ -17,6 +17,8 @@ endif()
 target_sources(cellmatrix_cli PRIVATE analyze_command.cpp)
 # `movie DIR`: the frames through ffmpeg (found on PATH when run).
 target_sources(cellmatrix_cli PRIVATE movie_command.cpp)
+# `report DIR`: a self-contained HTML page of a run or a sweep (plots: io/svg_plot).
+target_sources(cellmatrix_cli PRIVATE report_command.cpp)
 # `make install` (cmake --install): the CLI on PATH (PREFIX/bin).
 install(TARGETS cellmatrix_cli RUNTIME DESTINATION bin)
 # The shipped scenarios and the Python examples, for users of an installed cellmatrix.

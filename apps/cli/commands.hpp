@@ -45,6 +45,15 @@ struct MovieOptions {
 };
 int movie_command(const MovieOptions& options);
 
+// `report DIR` (report_command.cpp): DIR/report.html, one self-contained page of a run (frames,
+// movie, time series, parameters, timings, provenance) or of a sweep (every summary measure
+// against the varied key, mean ± SD and n).
+struct ReportOptions {
+  std::string dir;
+  std::string out;  // empty: DIR/report.html
+};
+int report_command(const ReportOptions& options);
+
 // Nodal scenarios (a [nodal] table, thesis ch. 5; nodal_command.cpp). --seed and --mcs are
 // refused (exit 2): the model is deterministic and runs for nodal.t_end_min.
 bool is_nodal_scenario(const std::string& file);  // false for "" (the built-in default)

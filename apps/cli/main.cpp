@@ -1,4 +1,5 @@
-// cellmatrix — command-line interface: run | sweep | analyze | movie | validate | describe.
+// cellmatrix — command-line interface: run | sweep | analyze | movie | report | validate |
+// describe.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -97,6 +98,13 @@ int main(int argc, char** argv) {
       "Examples:\n  cellmatrix movie runs/default\n  cellmatrix movie runs/default --out "
       "default.gif --fps 5\n  cellmatrix movie runs/sweep --tile 0,1,2,3");
 
+  cellmatrix::cli::ReportOptions report;
+  CLI::App* report_app = app.add_subcommand(
+      "report", "one self-contained HTML page of a run folder or a sweep folder");
+  report_app->add_option("dir", report.dir, "run folder or sweep folder")->required();
+  report_app->add_option("--out", report.out, "the page (default: DIR/report.html)");
+  report_app->footer("Examples:\n  cellmatrix report runs/default\n  cellmatrix report runs/sweep");
+
   if (is_unknown_command(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
@@ -118,6 +126,7 @@ int main(int argc, char** argv) {
   if (sweep_app->parsed()) return cellmatrix::cli::sweep_command(sweep);
   if (analyze_app->parsed()) return cellmatrix::cli::analyze_command(analyze);
   if (movie_app->parsed()) return cellmatrix::cli::movie_command(movie);
+  if (report_app->parsed()) return cellmatrix::cli::report_command(report);
   if (validate_app->parsed()) {
     return cellmatrix::cli::validate_command(validate_scenario, validate_overrides);
   }
