@@ -434,7 +434,9 @@ py::dict read_vti_arrays(const std::string& path) {
   const VtiImage image = read_vti(path);
   py::dict out;
   for (const VtiArray& a : image.arrays) {
-    std::vector<py::ssize_t> shape{image.height, image.width};
+    // Point data (the substrate's nodal displacement) is one larger along both axes.
+    const int nodal = a.point_data ? 1 : 0;
+    std::vector<py::ssize_t> shape{image.height + nodal, image.width + nodal};
     if (a.components > 1) shape.push_back(a.components);
     std::visit(
         [&](const auto& values) {

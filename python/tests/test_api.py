@@ -184,6 +184,26 @@ def test_open_run_reads_the_vti_frames(tmp_path):
     sim = cm.Simulation.from_file(tmp_path / "r" / "scenario.toml")
     sim.run(4)
     assert np.array_equal(ids, sim.lattice)  # the saved frame is the simulation's state
+    # The frames are a ParaView series, zlib-compressed by default.
+    assert "vtkZLibDataCompressor" in (tmp_path / "r" / "lattice" / "mcs_000004.vti").read_text()
+    pvd = (tmp_path / "r" / "lattice.pvd").read_text()
+    assert [f'timestep="{m}"' in pvd for m in (0, 2, 4)] == [True] * 3
+
+
+def test_the_substrate_vti_has_the_nodal_displacement_as_3d_point_data(tmp_path):
+    args = [BINARY, "run", str(NETWORK), "--quiet", "--mcs", "2", "--out", str(tmp_path / "n"),
+            "--set", "output.substrate_vti_every=2", "--set", "output.frame_every=0"]
+    for key, value in SMALL_NETWORK.items():
+        args += ["--set", f"{key}={value}"]
+    subprocess.run(args, check=True)
+    arrays = cm.open_run(tmp_path / "n").substrate(2)
+    u = arrays["displacement_um"]
+    assert u.shape == (41, 41, 3) and np.all(u[:, :, 2] == 0)
+    sim = cm.Simulation.from_file(tmp_path / "n" / "scenario.toml")
+    sim.run(2)
+    # The saved nodal displacement is the simulation's (m → µm), node for node.
+    assert np.array_equal(u[:, :, :2], sim.displacement * 1e6)
+    assert arrays["strain_xx_yy_xy"].shape == (40, 40, 3)
 
 
 def test_a_parameter_set_between_mcs_acts_as_if_it_had_been_there(tmp_path):

@@ -10,8 +10,11 @@
 namespace cellmatrix {
 
 FieldVtiObserver::FieldVtiObserver(std::filesystem::path directory, double spacing_um,
-                                   std::vector<NamedField> fields)
-    : directory_(std::move(directory)), spacing_um_(spacing_um), fields_(std::move(fields)) {
+                                   std::vector<NamedField> fields, VtiEncoding encoding)
+    : directory_(std::move(directory)),
+      spacing_um_(spacing_um),
+      fields_(std::move(fields)),
+      encoding_(encoding) {
   for (std::size_t i = 0; i < fields_.size(); ++i) {
     const NamedField& f = fields_[i];
     if (f.field == nullptr || f.name.empty() || f.name == "cell_id") {
@@ -36,8 +39,8 @@ void FieldVtiObserver::observe(const Observation& observation) {
     values.push_back(f.field->snapshot());
     arrays.push_back(VtiField{f.name, std::span<const double>(values.back())});
   }
-  write_vti_atomically(directory_ / mcs_file_name(observation.mcs, "vti"), lattice.width(),
-                       lattice.height(), spacing_um_, arrays, VtiEncoding::kBase64);
+  write_vti_frame(directory_, observation.mcs, lattice.width(), lattice.height(), spacing_um_,
+                  arrays, encoding_);
 }
 
 }  // namespace cellmatrix

@@ -24,7 +24,7 @@ class FieldVtiObserver final : public Observer {
   // Throws std::invalid_argument for a null field or a name that is empty, repeated or
   // "cell_id".
   FieldVtiObserver(std::filesystem::path directory, double spacing_um,
-                   std::vector<NamedField> fields);
+                   std::vector<NamedField> fields, VtiEncoding encoding = VtiEncoding::kZlib);
   std::string_view name() const override { return "field_vti"; }
   void observe(const Observation& observation) override;
   void finish() override {}
@@ -33,6 +33,7 @@ class FieldVtiObserver final : public Observer {
   std::filesystem::path directory_;
   double spacing_um_;
   std::vector<NamedField> fields_;
+  VtiEncoding encoding_;
 };
 
 }  // namespace cellmatrix

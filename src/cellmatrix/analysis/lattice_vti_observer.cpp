@@ -9,8 +9,11 @@
 namespace cellmatrix {
 
 LatticeVtiObserver::LatticeVtiObserver(std::filesystem::path directory, double spacing_um,
-                                       const SiteField<double>* adhesion_size)
-    : directory_(std::move(directory)), spacing_um_(spacing_um), adhesion_size_(adhesion_size) {
+                                       const SiteField<double>* adhesion_size, VtiEncoding encoding)
+    : directory_(std::move(directory)),
+      spacing_um_(spacing_um),
+      adhesion_size_(adhesion_size),
+      encoding_(encoding) {
   std::filesystem::create_directories(directory_);
 }
 
@@ -27,8 +30,8 @@ void LatticeVtiObserver::observe(const Observation& observation) {
     adhesion = adhesion_size_->snapshot();
     fields.push_back(VtiField{"adhesion_size", std::span<const double>(adhesion)});
   }
-  write_vti_atomically(directory_ / mcs_file_name(observation.mcs, "vti"), lattice.width(),
-                       lattice.height(), spacing_um_, fields, VtiEncoding::kBase64);
+  write_vti_frame(directory_, observation.mcs, lattice.width(), lattice.height(), spacing_um_,
+                  fields, encoding_);
 }
 
 }  // namespace cellmatrix

@@ -14,7 +14,8 @@ class LatticeVtiObserver final : public Observer {
  public:
   // adhesion_size (optional): also written, as "adhesion_size" (focal-adhesion N per site).
   LatticeVtiObserver(std::filesystem::path directory, double spacing_um,
-                     const SiteField<double>* adhesion_size = nullptr);
+                     const SiteField<double>* adhesion_size = nullptr,
+                     VtiEncoding encoding = VtiEncoding::kZlib);
   std::string_view name() const override { return "lattice_vti"; }
   void observe(const Observation& observation) override;
   void finish() override {}
@@ -23,6 +24,7 @@ class LatticeVtiObserver final : public Observer {
   std::filesystem::path directory_;
   double spacing_um_;
   const SiteField<double>* adhesion_size_;
+  VtiEncoding encoding_;
 };
 
 }  // namespace cellmatrix

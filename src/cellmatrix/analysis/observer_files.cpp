@@ -19,4 +19,12 @@ void load_table_state(CsvWriter& writer, CheckpointReader& in) {
   writer.resume_at(bytes, static_cast<std::size_t>(rows));
 }
 
+void write_vti_frame(const std::filesystem::path& directory, std::int64_t mcs, int width,
+                     int height, double spacing_um, const std::vector<VtiField>& fields,
+                     VtiEncoding encoding) {
+  write_vti_atomically(directory / mcs_file_name(mcs, "vti"), width, height, spacing_um, fields,
+                       encoding);
+  write_pvd_series(directory);
+}
+
 }  // namespace cellmatrix

@@ -212,8 +212,21 @@ TEST_F(FieldFixture, VtiHasEveryFieldAndTheCellIds) {
   SiteField<double>& second = fields.add<double>("attractant", LatticeGeometry(state.lattice()));
   for (int y = 0; y < kHeight; ++y)
     for (int x = 0; x < kWidth; ++x) second.at(x, y) = 1.0 / (1 + x * y);
-  FieldVtiObserver observer(dir / "fields", 2.0, {{"inhibitor", &field}, {"attractant", &second}});
+  // Uncompressed binary, so that the test reads the bytes itself (the zlib default is read
+  // back by the VTI reader's tests).
+  FieldVtiObserver observer(dir / "fields", 2.0, {{"inhibitor", &field}, {"attractant", &second}},
+                            VtiEncoding::kBase64);
+  observer.observe({state, Hamiltonian{}, 60});
   observer.observe({state, Hamiltonian{}, 120});
+  // Beside the folder, the ParaView series of its files in MCS order.
+  const std::string pvd = read_text(dir / "fields.pvd");
+  const std::size_t first =
+      pvd.find("<DataSet timestep=\"60\" part=\"0\" file=\"fields/mcs_000060.vti\"/>");
+  const std::size_t second_set =
+      pvd.find("<DataSet timestep=\"120\" part=\"0\" file=\"fields/mcs_000120.vti\"/>");
+  EXPECT_NE(first, std::string::npos) << pvd;
+  EXPECT_NE(second_set, std::string::npos) << pvd;
+  EXPECT_LT(first, second_set);
   const fs::path file = dir / "fields" / "mcs_000120.vti";
   ASSERT_TRUE(fs::is_regular_file(file));
   const std::string doc = read_text(file);

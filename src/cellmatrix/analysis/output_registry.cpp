@@ -18,6 +18,14 @@ ParamSpec flag(std::string key, std::string def, std::string doc) {
                     std::move(def), std::move(doc));
 }
 
+// How the VTI outputs encode their arrays (io/vti_writer.hpp).
+ParamSpec vti_encoding_spec() {
+  return make_param("vti_encoding", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"zlib\"",
+                    "VTI arrays: zlib (compressed binary, ParaView's own), base64 (uncompressed "
+                    "binary) or ascii (readable)",
+                    {"zlib", "base64", "ascii"});
+}
+
 void no_check(const ParamValues&, const OutputSources&) {}
 
 // The part an output reads must exist: an error at the table's `type` key otherwise.
@@ -187,33 +195,35 @@ OutputFactory frames_output() {
 OutputFactory lattice_vti_output() {
   return {{"lattice_vti",
            "lattice/mcs_NNNNNN.vti: cell id and kind per site (and FA sizes)",
-           {every_spec("VTK lattice interval")}},
+           {every_spec("VTK lattice interval"), vti_encoding_spec()}},
           no_check,
-          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+          [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
             const SiteField<double>* adhesion_size =
                 s.adhesions != nullptr ? &s.fields->read<double>("adhesion_size") : nullptr;
             return std::make_unique<LatticeVtiObserver>(out / "lattice", s.spacing_um,
-                                                        adhesion_size);
+                                                        adhesion_size,
+                                                        vti_encoding_from(v.text("vti_encoding")));
           }};
 }
 
 OutputFactory substrate_vti_output() {
   return {{"substrate_vti",
            "substrate/mcs_NNNNNN.vti: strain, stress, principal strain, E, displacement",
-           {every_spec("VTK substrate fields interval")}},
+           {every_spec("VTK substrate fields interval"), vti_encoding_spec()}},
           [](const ParamValues& v, const OutputSources& s) {
             require(s.substrate != nullptr, v, "substrate_vti", "[substrate]");
           },
-          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
-            return std::make_unique<SubstrateVtiObserver>(out / "substrate", s.spacing_um,
-                                                          *s.fields, s.substrate->displacement());
+          [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
+            return std::make_unique<SubstrateVtiObserver>(
+                out / "substrate", s.spacing_um, *s.fields, s.substrate->displacement(),
+                vti_encoding_from(v.text("vti_encoding")));
           }};
 }
 
 OutputFactory field_vti_output() {
   return {{"field_vti",
            "fields/mcs_NNNNNN.vti: every [fields.NAME] and cell_id per site",
-           {every_spec("VTK chemical fields interval")}},
+           {every_spec("VTK chemical fields interval"), vti_encoding_spec()}},
           [](const ParamValues& v, const OutputSources& s) {
             require(!s.chemical_fields.empty(), v, "field_vti", "a [fields.NAME] table");
             const auto& names = s.chemical_fields;
@@ -223,13 +233,14 @@ OutputFactory field_vti_output() {
                                         "id array of fields/*.vti");
             }
           },
-          [](const ParamValues&, const OutputSources& s, const std::filesystem::path& out) {
+          [](const ParamValues& v, const OutputSources& s, const std::filesystem::path& out) {
             std::vector<NamedField> fields;
             for (const std::string& name : s.chemical_fields) {
               fields.push_back({name, &s.fields->read<double>(name)});
             }
             return std::make_unique<FieldVtiObserver>(out / "fields", s.spacing_um,
-                                                      std::move(fields));
+                                                      std::move(fields),
+                                                      vti_encoding_from(v.text("vti_encoding")));
           }};
 }
 

@@ -17,7 +17,8 @@ namespace cellmatrix {
 class SubstrateVtiObserver final : public Observer {
  public:
   SubstrateVtiObserver(std::filesystem::path directory, double spacing_um,
-                       const FieldRegistry& fields, const std::vector<double>& displacement);
+                       const FieldRegistry& fields, const std::vector<double>& displacement,
+                       VtiEncoding encoding = VtiEncoding::kZlib);
   std::string_view name() const override { return "substrate_vti"; }
   void observe(const Observation& observation) override;
   void finish() override {}
@@ -32,6 +33,7 @@ class SubstrateVtiObserver final : public Observer {
   const SiteField<double>& hydrostatic_;
   const SiteField<double>& modulus_;
   const std::vector<double>& displacement_;
+  VtiEncoding encoding_;
 };
 
 }  // namespace cellmatrix

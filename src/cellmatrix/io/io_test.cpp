@@ -849,7 +849,8 @@ TEST_F(IoTest, VtiFileHasExtentsAndValues) {
   write_vti_atomically(path, 3, 2, 2.5,
                        {{"cell_id", std::span<const std::uint32_t>(ids)},
                         {"pressure", std::span<const double>(pressure)},
-                        {"displacement", std::span<const double>(displacement), 2}});
+                        {"displacement", std::span<const double>(displacement), 2}},
+                       VtiEncoding::kAscii);
   EXPECT_EQ(files_in_dir(), std::vector<std::string>{"lattice.vti"});
   const std::string doc = read_text(path);
   EXPECT_NE(doc.find("<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" "
@@ -886,7 +887,8 @@ TEST_F(IoTest, VtiFileHasExtentsAndValues) {
 
 TEST(VtiTest, NonFiniteValuesGoBase64) {
   const std::vector<double> values = {1.5, std::nan(""), -std::numeric_limits<double>::infinity()};
-  const std::string doc = vti_document(3, 1, 1.0, {{"f", std::span<const double>(values)}});
+  const std::string doc =
+      vti_document(3, 1, 1.0, {{"f", std::span<const double>(values)}}, VtiEncoding::kAscii);
   EXPECT_NE(doc.find("Name=\"f\" NumberOfComponents=\"1\" format=\"binary\""), std::string::npos);
   const std::vector<std::uint8_t> bytes = base64_bytes(data_array_body(doc, "f"));
   ASSERT_EQ(bytes.size(), 8u + 3u * 8u);

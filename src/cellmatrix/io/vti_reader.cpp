@@ -1,6 +1,7 @@
 #include "cellmatrix/io/vti_reader.hpp"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <bit>
@@ -72,6 +73,14 @@ class VtiParser {
     require_attribute(file, "version", "1.0");
     require_attribute(file, "byte_order", "LittleEndian");
     require_attribute(file, "header_type", "UInt64");
+    if (const pugi::xml_attribute c = file.attribute("compressor")) {
+      if (std::string_view(c.value()) != "vtkZLibDataCompressor") {
+        fail(file, fmt::format("<VTKFile> compressor=\"{}\" is not supported "
+                               "(vtkZLibDataCompressor or none)",
+                               c.value()));
+      }
+      compressed_ = true;
+    }
     const pugi::xml_node image_node = only_child(file, "ImageData", "<VTKFile>");
     VtiImage image;
     read_extent(image_node, image);
@@ -81,14 +90,25 @@ class VtiParser {
     if (words(attribute(piece, "Extent")) != words(attribute(image_node, "WholeExtent"))) {
       fail(piece, "the Piece's Extent differs from the WholeExtent (one piece expected)");
     }
-    const pugi::xml_node cell_data = only_child(piece, "CellData", "<Piece>");
     const std::size_t sites =
         static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-    for (const pugi::xml_node array : cell_data.children()) {
-      if (array.type() != pugi::node_element || std::string_view(array.name()) != "DataArray") {
-        fail(array, "expected <DataArray> or </CellData>");
+    const std::size_t nodes =
+        static_cast<std::size_t>(image.width + 1) * static_cast<std::size_t>(image.height + 1);
+    if (!piece.child("CellData")) fail(piece, "expected <CellData> in <Piece>");
+    for (const pugi::xml_node data : piece.children()) {
+      if (data.type() == pugi::node_comment) continue;
+      const std::string_view kind = data.name();
+      if (data.type() != pugi::node_element || (kind != "CellData" && kind != "PointData")) {
+        fail(data, "expected <CellData> or <PointData> in <Piece>");
       }
-      image.arrays.push_back(read_array(array, sites, image));
+      const bool points = kind == "PointData";
+      for (const pugi::xml_node array : data.children()) {
+        if (array.type() != pugi::node_element || std::string_view(array.name()) != "DataArray") {
+          fail(array, fmt::format("expected <DataArray> or </{}>", kind));
+        }
+        image.arrays.push_back(read_array(array, points ? nodes : sites, image));
+        image.arrays.back().point_data = points;
+      }
     }
     return image;
   }
@@ -221,6 +241,7 @@ class VtiParser {
                         std::string_view content, std::string_view format,
                         std::size_t count) const {
     std::vector<T> out = format == "ascii" ? ascii_values<T>(node, name, content)
+                         : compressed_     ? from_bytes<T>(zlib_bytes(node, name, content))
                                            : binary_values<T>(node, name, content);
     if (out.size() != count) {
       fail(node, fmt::format("DataArray '{}' has {} values, expected {}", name, out.size(), count));
@@ -272,9 +293,68 @@ class VtiParser {
     return out;
   }
 
+  template <typename T>
+  static std::vector<T> from_bytes(const std::vector<std::uint8_t>& bytes) {
+    std::vector<T> out(bytes.size() / sizeof(T));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if constexpr (std::is_same_v<T, double>) {
+        out[i] = std::bit_cast<double>(little_endian_at<std::uint64_t>(bytes, i * sizeof(T)));
+      } else {
+        out[i] = little_endian_at<std::uint32_t>(bytes, i * sizeof(T));
+      }
+    }
+    return out;
+  }
+
+  // VTK's zlib layout (vti_writer.hpp): a base64 header [blocks, block size, last partial
+  // block size, compressed sizes...], then the base64 of the blocks; the inflated bytes.
+  std::vector<std::uint8_t> zlib_bytes(const pugi::xml_node& node, const std::string& name,
+                                       std::string_view content) const {
+    const std::vector<std::string_view> parts = words(content);
+    if (parts.size() != 1) fail(node, "DataArray '" + name + "': expected one base64 block");
+    const std::string_view text = parts[0];
+    const auto decode = [&](std::string_view piece) {
+      std::optional<std::vector<std::uint8_t>> bytes = decode_base64(piece);
+      if (!bytes) fail(node, "DataArray '" + name + "': malformed base64");
+      return *bytes;
+    };
+    const auto header_chars = [](std::size_t words64) { return 4 * ((8 * words64 + 2) / 3); };
+    if (text.size() < header_chars(3)) fail(node, "DataArray '" + name + "': no zlib header");
+    const std::uint64_t blocks = little_endian_at<std::uint64_t>(decode(text.substr(0, 32)), 0);
+    if (blocks > text.size() || header_chars(3 + blocks) > text.size()) {
+      fail(node, "DataArray '" + name + "': truncated zlib header");
+    }
+    const std::vector<std::uint8_t> header = decode(text.substr(0, header_chars(3 + blocks)));
+    const auto entry = [&](std::size_t k) {
+      return little_endian_at<std::uint64_t>(header, 8 * k);
+    };
+    const std::vector<std::uint8_t> data = decode(text.substr(header_chars(3 + blocks)));
+    std::vector<std::uint8_t> out;
+    std::size_t at = 0;
+    for (std::uint64_t b = 0; b < blocks; ++b) {
+      const std::uint64_t size = b + 1 == blocks && entry(2) != 0 ? entry(2) : entry(1);
+      const std::uint64_t packed = entry(3 + b);
+      if (packed > data.size() - at || size > (std::uint64_t{1} << 30)) {
+        fail(node, "DataArray '" + name + "': zlib block sizes exceed the data");
+      }
+      const std::size_t start = out.size();
+      out.resize(start + size);
+      uLongf length = static_cast<uLongf>(size);
+      if (uncompress(out.data() + start, &length, data.data() + at, static_cast<uLong>(packed)) !=
+              Z_OK ||
+          length != size) {
+        fail(node, "DataArray '" + name + "': corrupt zlib block " + std::to_string(b));
+      }
+      at += packed;
+    }
+    if (at != data.size()) fail(node, "DataArray '" + name + "': data beyond the zlib blocks");
+    return out;
+  }
+
   std::string_view text_;
   const std::string& source_;
   pugi::xml_document document_;
+  bool compressed_ = false;
 };
 
 }  // namespace

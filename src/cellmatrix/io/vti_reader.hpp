@@ -3,11 +3,12 @@
 //
 // Only what the writer produces is accepted: VTK XML ImageData, version 1.0, little-endian,
 // one Piece covering WholeExtent "0 width 0 height 0 0", equal spacing along x and y, and
-// CellData of DataArrays with type UInt32 or Float64, any NumberOfComponents, format "ascii"
-// (whitespace-separated numbers) or "binary" (base64 of a UInt64 byte count, then the values,
-// little-endian). Anything else (another VTK layout, a truncated file, a wrong number of values,
-// bad base64) is a VtiReadError whose message starts with the file name and the line.
-// The XML itself is parsed by pugixml (Debian libpugixml-dev).
+// CellData (and optionally PointData) of DataArrays with type UInt32 or Float64, any
+// NumberOfComponents, format "ascii" (whitespace-separated numbers) or "binary" (base64 of a
+// UInt64 byte count, then the values, little-endian; or, in a file with
+// compressor="vtkZLibDataCompressor", VTK's zlib blocks). Anything else (another VTK layout, a
+// truncated file, a wrong number of values, bad base64) is a VtiReadError whose message starts with
+// the file name and the line. The XML itself is parsed by pugixml (Debian libpugixml-dev).
 #pragma once
 
 #include <cstdint>
@@ -31,6 +32,8 @@ struct VtiArray {
   // width * height * components values in lattice order (x + y·width, tuple components
   // adjacent), as VtiField holds them.
   std::variant<std::vector<std::uint32_t>, std::vector<double>> values;
+  // Point data: (width + 1) × (height + 1) tuples on the nodes, index i + j·(width + 1).
+  bool point_data = false;
 };
 
 struct VtiImage {

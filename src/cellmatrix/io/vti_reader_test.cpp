@@ -86,10 +86,56 @@ TEST(VtiReader, ReadsBackBase64Exactly) {
   expect_sample(parse_vti(document(VtiEncoding::kBase64), "b.vti"));
 }
 
+TEST(VtiReader, ReadsBackZlibExactly) {
+  const std::string text = document(VtiEncoding::kZlib);
+  EXPECT_NE(text.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+  expect_sample(parse_vti(text, "z.vti"));
+}
+
+// Arrays of several 32 KiB blocks (a full and a partial last one), point data beside cell
+// data, bit for bit; and a compressed file a fraction of the uncompressed one's size.
+TEST(VtiReader, ZlibBlocksAndPointDataRoundTrip) {
+  constexpr int kW = 120, kH = 80;
+  std::vector<double> smooth(static_cast<std::size_t>(kW) * kH * 3);
+  for (std::size_t i = 0; i < smooth.size(); ++i) smooth[i] = std::sin(0.001 * i);
+  std::vector<double> nodal(static_cast<std::size_t>(kW + 1) * (kH + 1) * 3, 0.0);
+  for (std::size_t i = 0; i < nodal.size(); i += 3) nodal[i] = 1e-3 * i;
+  std::vector<std::uint32_t> ids(static_cast<std::size_t>(kW) * kH, 7u);
+  const std::vector<VtiField> fields = {
+      VtiField{"strain", std::span<const double>(smooth), 3},  // 230400 bytes: 8 blocks
+      VtiField{"displacement", std::span<const double>(nodal), 3, true},
+      VtiField{"cell_id", std::span<const std::uint32_t>(ids)}};  // exactly 38400 bytes
+  const std::string zlib = vti_document(kW, kH, 2.5, fields, VtiEncoding::kZlib);
+  const std::string base64 = vti_document(kW, kH, 2.5, fields, VtiEncoding::kBase64);
+  // Smooth doubles compress little, repeated ids (a lattice of cells) a lot.
+  EXPECT_LT(zlib.size(), base64.size()) << zlib.size() << " vs " << base64.size();
+  const std::vector<VtiField> id_only = {fields[2]};
+  EXPECT_LT(20 * vti_document(kW, kH, 2.5, id_only, VtiEncoding::kZlib).size(),
+            vti_document(kW, kH, 2.5, id_only, VtiEncoding::kBase64).size());
+  EXPECT_NE(zlib.find("<PointData>"), std::string::npos);
+  for (const std::string& text : {zlib, base64}) {
+    const VtiImage image = parse_vti(text, "big.vti");
+    ASSERT_EQ(image.arrays.size(), 3u);
+    EXPECT_EQ(std::get<std::vector<double>>(image.find("strain")->values), smooth);
+    EXPECT_EQ(std::get<std::vector<double>>(image.find("displacement")->values), nodal);
+    EXPECT_TRUE(image.find("displacement")->point_data);
+    EXPECT_FALSE(image.find("strain")->point_data);
+    EXPECT_EQ(std::get<std::vector<std::uint32_t>>(image.find("cell_id")->values), ids);
+  }
+  // A corrupted compressed block is an error naming the array, not garbage values.
+  std::string corrupt = zlib;
+  const std::size_t at = corrupt.find("Name=\"strain\"");
+  const std::size_t data = corrupt.find('>', at) + 200;
+  corrupt[data] = corrupt[data] == 'A' ? 'B' : 'A';
+  EXPECT_NE(error_of(corrupt).find("DataArray 'strain'"), std::string::npos);
+}
+
 TEST(VtiReader, NonFiniteValuesSurviveTheirBase64Encoding) {
   const std::vector<double> field{std::numeric_limits<double>::quiet_NaN(), 1.0,
                                   std::numeric_limits<double>::infinity(), -2.0};
-  const std::string text = vti_document(2, 2, 1.0, {VtiField{"f", std::span<const double>(field)}});
+  const std::string text =
+      vti_document(2, 2, 1.0, {VtiField{"f", std::span<const double>(field)}}, VtiEncoding::kAscii);
+  EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
   const VtiImage image = parse_vti(text, "n.vti");
   const auto& values = std::get<std::vector<double>>(image.arrays[0].values);
   EXPECT_TRUE(std::isnan(values[0]));

@@ -86,7 +86,7 @@ const ObjectSpec& output_shorthand_spec() {
                   cadence("metrics_every", "0",
                           "metrics.csv sampling interval: the measures of `metrics` (0 = "
                           "none)")}};
-    for (const char* type : {"frames", "metrics"}) {
+    for (const char* type : {"frames", "metrics", "lattice_vti"}) {
       for (ParamSpec& option : output_options(type)) s.params.push_back(std::move(option));
     }
     return s;
@@ -118,7 +118,11 @@ void check_outputs(Simulation& simulation, const Scenario& s) {
   // The shorthand's outputs that are on, and the options [output] holds (metrics, frame_field)
   // whether or not their output is on: `analyze` reads them too.
   for (const Shorthand& shorthand : kShorthands) {
-    if (shorthand_wanted(shorthand, s, sources) || !output_options(shorthand.type).empty()) {
+    // The frame and metrics options are checked even when their output is off (analyze
+    // reads them); the VTI outputs' encoding only matters, and is checked, when they are on.
+    const std::string type = shorthand.type;
+    const bool options_always = type == "frames" || type == "metrics";
+    if (shorthand_wanted(shorthand, s, sources) || options_always) {
       find_output(shorthand.type)->check(shorthand_values(s, shorthand), sources);
     }
   }
