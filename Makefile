@@ -78,11 +78,11 @@ LAUNCHER ?=
 RESUME ?=
 .PHONY: figure validate
 figure: build
-	/usr/bin/python3 scripts/figures/reproduce.py $(FIG) --size $(SIZE) --build $(BUILD) \
+	/usr/bin/python3 scripts/figures/reproduce.py $(FIG) --size $(SIZE) --build $(BUILD) --jobs $(JOBS) \
 	  --launcher "$(LAUNCHER)"
 
 validate: build
-	/usr/bin/python3 scripts/figures/reproduce.py --all $(if $(RESUME),,--fresh) --size $(SIZE) \
+	/usr/bin/python3 scripts/figures/reproduce.py --all $(if $(RESUME),,--fresh) --size $(SIZE) --jobs $(JOBS) \
 	  --build $(BUILD) --launcher "$(LAUNCHER)" --validation docs/validation.md
 
 # Every shipped scenario for 3 MCS with every output on, digested and compared with

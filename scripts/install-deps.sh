@@ -12,7 +12,7 @@ packages=(
   python3-matplotlib python3-numpy
   python3-dev python3-pybind11 python3-pandas python3-pytest
   jupyter-nbconvert python3-ipykernel help2man
-  ffmpeg chromium
+  ffmpeg chromium python3-vtk9
   libopenmpi-dev openmpi-bin
   libboost-dev
 )

@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts" / "figures"))
 
 from catalogue import msd_dispersion, pair_separation  # noqa: E402
-from figlib import Context, cell_rows, read_csv, stat  # noqa: E402
+from figlib import Context, cells_table, cm, stat, use_build  # noqa: E402
 
 CONDITIONS = {
     "published": [],
@@ -47,10 +47,7 @@ def sweep(binary: Path, scenario: str, out: Path, sets: list[str], args) -> list
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True)
-    rows = read_csv(out / "runs.csv")
-    for r in rows:
-        r["dir"] = out / "runs" / f"run_{int(r['run']):06d}"
-    return rows
+    return cm().open_sweep(out).plan()
 
 
 def main() -> int:
@@ -65,6 +62,7 @@ def main() -> int:
     args = parser.parse_args()
     binary = (REPO / args.build / "cellmatrix").resolve()
     out = (REPO / args.out).resolve()
+    use_build(binary)  # run folders are read through this build's Python package
     # The C++ analysis of each run folder (analysis.json) needs only the binary.
     ctx = Context(binary=binary, out=out, size="quick", jobs=args.jobs)
     singles = sweep(binary, "scenarios/ch2/single_cell.toml", out / "singles", [], args)
@@ -75,7 +73,7 @@ def main() -> int:
             continue
         pairs = sweep(binary, "scenarios/ch2/cell_pair.toml", out / name, sets, args)
         times = [t for t in (500, 1000, 2000) if t <= args.mcs]
-        tables = [cell_rows(r["dir"]) for r in pairs]  # read once
+        tables = [cells_table(r["dir"]) for r in pairs]  # read once
         sep = {t: stat([pair_separation(cells, t) for cells in tables]) for t in times}
         d_pair = stat([0.5 * (msd_dispersion(ctx, r["dir"], 1) + msd_dispersion(ctx, r["dir"], 2))
                        for r in pairs])

@@ -113,6 +113,30 @@ def validation_markdown(results: list[dict], out: Path, fresh: bool) -> str:
     return "\n".join(lines) + "\n"
 
 
+def figure_named(name: str, figures) -> object | None:
+    """The catalogue row of `name`: its key ("3.3–3.5", also written "3.3-3.5"), a figure
+    inside a row's range ("3.4"), or a panel of a figure ("2.4B", "4.2b")."""
+    wanted = name.replace("-", "–").strip()
+    for fig in figures:
+        if fig.key == wanted:
+            return fig
+    number = wanted.rstrip("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz")
+    for fig in figures:
+        first, _, last = fig.key.partition("–")
+        if number == fig.key:
+            return fig
+        if last:
+            try:
+                chapter, low = map(int, first.split("."))
+                chapter_last, high = map(int, last.split("."))
+                n_chapter, n = map(int, number.split("."))
+            except ValueError:
+                continue
+            if n_chapter == chapter == chapter_last and low <= n <= high:
+                return fig
+    return None
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -140,11 +164,13 @@ def main() -> int:
     if args.all or args.ci:
         chosen = [f for f in FIGURES if f.ci or not args.ci]
     else:
-        unknown = [k for k in args.figures if k not in known]
+        found = {name: figure_named(name, FIGURES) for name in args.figures}
+        unknown = [name for name, fig in found.items() if fig is None]
         if unknown or not args.figures:
             parser.error(f"unknown figure(s) {', '.join(unknown) or '(none given)'}; "
-                         f"known: {', '.join(known)}")
-        chosen = [known[k] for k in args.figures]
+                         f"known: {', '.join(known)} (a panel such as 2.4B or a figure inside "
+                         "a row such as 3.4 finds its row)")
+        chosen = list(dict.fromkeys(found.values()))
 
     binary = (REPO / args.build / "cellmatrix").resolve()
     if not binary.exists():
