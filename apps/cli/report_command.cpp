@@ -29,6 +29,7 @@
 #include "cellmatrix/io/base64.hpp"
 #include "cellmatrix/io/csv_reader.hpp"
 #include "cellmatrix/io/svg_plot.hpp"
+#include "cellmatrix/morphometry/measures.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
 #include "commands.hpp"
 
@@ -190,7 +191,16 @@ std::string cell_series_plots(const CsvTable& cells, double spacing_um) {
   return out;
 }
 
-// Every metrics.csv column against MCS.
+// A metrics.csv column's unit and definition from the measure registry ("" if it has none).
+std::pair<std::string, std::string> measure_unit_and_definition(const std::string& name) {
+  for (const morphometry::ScalarMeasure& m : morphometry::scalar_measures()) {
+    if (m.name == name) return {std::string(m.unit), std::string(m.definition)};
+  }
+  return {"", ""};
+}
+
+// Every metrics.csv column against MCS, labelled with its unit and captioned with its
+// definition.
 std::string metrics_plots(const CsvTable& metrics) {
   std::string out;
   const auto mcs_column = metrics.column("mcs");
@@ -203,7 +213,9 @@ std::string metrics_plots(const CsvTable& metrics) {
       s.x.push_back(parse_number(row[*mcs_column]).value_or(NAN));
       s.y.push_back(parse_number(row[c]).value_or(NAN));
     }
-    out += "<figure>" + svg_plot({name, "MCS", name}, {s}) + "</figure>";
+    const auto [unit, definition] = measure_unit_and_definition(name);
+    out += "<figure>" + svg_plot({name, "MCS", unit.empty() ? name : unit}, {s}) + "<figcaption>" +
+           html_escape(definition) + "</figcaption></figure>";
   }
   return out;
 }
