@@ -854,6 +854,25 @@ TEST(CliDescribe, ListsAdhesionsFieldsAndMeasuresInAlignedColumns) {
   EXPECT_NE(one.out.find("[fields.NAME]"), std::string::npos);
 }
 
+// Every command's --help ends with examples; a mistyped command gets the nearest one.
+TEST(CliHelp, EveryCommandShowsExamplesAndTyposAreCaught) {
+  const fs::path dir = test_dir();
+  for (const char* command :
+       {"run", "sweep", "analyze", "movie", "report", "validate", "describe"}) {
+    const Result r = run_cli({command, "--help"}, dir);
+    EXPECT_EQ(r.status, 0) << command << ": " << r.err;
+    EXPECT_NE(r.out.find("Example"), std::string::npos) << command << ":\n" << r.out;
+  }
+  const Result typo = run_cli({"sweeep"}, dir);
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_NE(typo.err.find("unknown command 'sweeep' (did you mean 'sweep'?)"), std::string::npos)
+      << typo.err;
+  const Result negative = run_cli({"run", "--mcs", "-5"}, dir);
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_NE(negative.err.find("--mcs: must be a whole number >= 0, not '-5'"), std::string::npos)
+      << negative.err;
+}
+
 TEST(CliDescribe, UnknownTypeSuggestsTheNearestOne) {
   const fs::path dir = test_dir();
   const Result r = run_cli({"describe", "adhesons"}, dir);

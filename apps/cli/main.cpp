@@ -53,16 +53,26 @@ int main(int argc, char** argv) {
   run_app->add_option("--resume", run.resume,
                       "continue the run folder RUN_DIR from its checkpoint.bin (no other options)");
 
+  run_app->footer(
+      "Examples:\n  cellmatrix run\n  cellmatrix run scenarios/ch2/network.toml --set "
+      "substrate.youngs_modulus=12000 --mcs 2000 --out runs/net12\n  cellmatrix run "
+      "scenarios/ch6/branching.toml --checkpoint-every 500\n  cellmatrix run --resume "
+      "runs/branching");
+
   std::string validate_scenario;
   std::vector<std::string> validate_overrides;
   CLI::App* validate_app = app.add_subcommand("validate", "check a scenario without running it");
   validate_app->add_option("scenario", validate_scenario, "scenario TOML file")->required();
   validate_app->add_option("--set", validate_overrides, "override a scenario key: KEY=VALUE");
+  validate_app->footer("Example:\n  cellmatrix validate my.toml --set cpm.temperature=4");
 
   std::string describe_type;
   CLI::App* describe_app =
       app.add_subcommand("describe", "list registered types and their parameters");
   describe_app->add_option("type", describe_type, "a section or type name (default: all)");
+  describe_app->footer(
+      "Examples:\n  cellmatrix describe\n  cellmatrix describe durotaxis\n  cellmatrix "
+      "describe measures\n  cellmatrix describe solvers");
 
   cellmatrix::cli::SweepOptions sweep;
   CLI::App* sweep_app = cellmatrix::cli::add_sweep_subcommand(app, sweep);
@@ -81,6 +91,9 @@ int main(int argc, char** argv) {
   analyze_app->add_flag("--tracks-only", analyze.tracks_only,
                         "only the track and metrics.csv measures (D, D from the origin, speed, "
                         "contacts made, H_cum) into analysis.json: no lattice frames needed");
+  analyze_app->footer(
+      "Examples:\n  cellmatrix analyze runs/network --measures compactness,branch_count\n  "
+      "cellmatrix analyze runs/single_cell --tracks-only");
 
   cellmatrix::cli::MovieOptions movie;
   CLI::App* movie_app = app.add_subcommand(

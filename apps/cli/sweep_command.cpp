@@ -57,6 +57,11 @@ CLI::App* add_sweep_subcommand(CLI::App& app, SweepOptions& options) {
                    "each run writes its checkpoint.bin every K MCS; a killed sweep resumes its "
                    "unfinished runs from them")
       ->check(whole_number());
+  sweep->footer(
+      "Examples:\n  cellmatrix sweep scenarios/ch2/single_cell.toml --vary "
+      "substrate.youngs_modulus=500,12000,32000 --replicates 10 --out runs/stiffness\n"
+      "  mpirun -np 4 cellmatrix sweep scenarios/ch2/network.toml --vary cpm.temperature=1,2 "
+      "--out runs/T --jobs 2");
   return sweep;
 }
 
