@@ -13,6 +13,7 @@ packages=(
   python3-dev python3-pybind11 python3-pandas python3-pytest
   jupyter-nbconvert python3-ipykernel help2man
   ffmpeg chromium python3-vtk9
+  libfreetype-dev fonts-dejavu-core
   libopenmpi-dev openmpi-bin
   libboost-dev
 )
