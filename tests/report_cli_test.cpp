@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -150,6 +151,79 @@ TEST(Report, ASweepsPagePlotsEachMeasureAgainstTheVariedKeyWithN) {
   EXPECT_EQ(html.find("http:"), std::string::npos);
   EXPECT_NE(rendered_dom(dir / "sweep" / "report.html", dir).find("data-images=\"ok:0\""),
             std::string::npos);
+}
+
+struct Png {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+  bool has(int x, int y, unsigned char r, unsigned char g, unsigned char b) const {
+    const std::size_t at = 3 * (static_cast<std::size_t>(y) * width + x);
+    return rgb[at] == r && rgb[at + 1] == g && rgb[at + 2] == b;
+  }
+};
+
+Png read_png(const fs::path& path) {
+  Png png;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) {
+    ADD_FAILURE() << "cannot read " << path;
+    return png;
+  }
+  image.format = PNG_FORMAT_RGB;
+  png.rgb.resize(PNG_IMAGE_SIZE(image));
+  EXPECT_TRUE(png_image_finish_read(&image, nullptr, png.rgb.data(), 0, nullptr));
+  png.width = static_cast<int>(image.width);
+  png.height = static_cast<int>(image.height);
+  return png;
+}
+
+// Frames carry a legend strip below the lattice: text (near-black anti-aliased pixels), the
+// kind's swatch in its colour (kind 1: 204, 85, 85) and, with a background, the colour bar;
+// `output.legend = false` leaves the bare lattice.
+TEST(FrameLegend, FramesExplainThemselvesBelowTheLattice) {
+  const fs::path dir = test_dir();
+  const fs::path network = fs::path(CELLMATRIX_SOURCE_DIR) / "scenarios/ch2/network.toml";
+  const std::vector<std::string> run = {"run",
+                                        network.string(),
+                                        "--quiet",
+                                        "--mcs",
+                                        "5",
+                                        "--set",
+                                        "lattice.width=60",
+                                        "--set",
+                                        "lattice.height=60",
+                                        "--set",
+                                        "output.frame_every=5",
+                                        "--set",
+                                        "output.frame_background=hydrostatic_stress"};
+  std::vector<std::string> with = run, without = run;
+  with.insert(with.end(), {"--out", (dir / "with").string()});
+  without.insert(without.end(),
+                 {"--out", (dir / "without").string(), "--set", "output.legend=false"});
+  run_ok(with, dir);
+  run_ok(without, dir);
+  const Png bare = read_png(dir / "without" / "frames" / "mcs_000005.png");
+  const Png framed = read_png(dir / "with" / "frames" / "mcs_000005.png");
+  EXPECT_EQ(bare.width, 60 * 3);
+  EXPECT_EQ(bare.height, 60 * 3);
+  ASSERT_EQ(framed.width, bare.width);
+  ASSERT_GT(framed.height, bare.height + 20);  // two or three lines of text
+  // The lattice part is the same picture.
+  EXPECT_TRUE(std::equal(bare.rgb.begin(), bare.rgb.end(), framed.rgb.begin()));
+  int dark = 0, swatch = 0, bar_blue = 0;
+  for (int y = bare.height; y < framed.height; ++y) {
+    for (int x = 0; x < framed.width; ++x) {
+      const std::size_t at = 3 * (static_cast<std::size_t>(y) * framed.width + x);
+      const int r = framed.rgb[at], g = framed.rgb[at + 1], b = framed.rgb[at + 2];
+      dark += (r < 80 && g < 80 && b < 80) ? 1 : 0;
+      swatch += framed.has(x, y, 204, 85, 85) ? 1 : 0;
+      bar_blue += (b > 150 && r < 120) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(dark, 100) << "no legend text";
+  EXPECT_GT(swatch, 10) << "no kind swatch";
+  EXPECT_GT(bar_blue, 10) << "no colour bar";
 }
 
 TEST(Report, AFolderThatIsNeitherIsBadInput) {

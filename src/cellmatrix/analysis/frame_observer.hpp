@@ -3,12 +3,15 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "cellmatrix/analysis/observer.hpp"
 #include "cellmatrix/analysis/observer_files.hpp"
 #include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/io/frame_renderer.hpp"
+#include "cellmatrix/io/text_renderer.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
@@ -45,6 +48,16 @@ struct FieldMap {
   // Concentration at the dark (grey) or yellow (colour) end. 0: the frame's own maximum; a
   // fixed value makes the frames of a movie comparable.
   double scale_max = 0;
+  std::string name = {};  // the field's name, for the legend
+};
+
+// A strip below the frame that explains it (drawn with io/text_renderer): the MCS and the
+// physical time; a swatch and the name of every cell kind; the colour bar of the background
+// or field map with its name, range and unit; the strain lines' colours and the strain of the
+// longest line; the adhesion dots and traction arrows when drawn.
+struct FrameLegend {
+  bool enabled = false;
+  double seconds_per_mcs = 0.0;  // > 0: the time beside the MCS
 };
 
 class FrameObserver final : public Observer {
@@ -52,14 +65,24 @@ class FrameObserver final : public Observer {
   // A field map and a substrate background (overlay.background) are exclusive: one map under
   // the cells (std::invalid_argument otherwise).
   FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
-                StrainOverlay overlay = {}, FieldMap field_map = {});
+                StrainOverlay overlay = {}, FieldMap field_map = {}, FrameLegend legend = {});
+  ~FrameObserver() override;
   std::string_view name() const override { return "frames"; }
   void observe(const Observation& observation) override;
   void finish() override {}
 
  private:
-  void draw_strain(RgbImage& image, const Lattice& lattice) const;
-  std::vector<Rgb> background_colours(const Lattice& lattice) const;
+  // The largest |ε₁| (the longest line's strain), 0 when nothing was drawn.
+  double draw_strain(RgbImage& image, const Lattice& lattice) const;
+  // The colours and the value at the top of the map.
+  std::vector<Rgb> background_colours(const Lattice& lattice, double& top) const;
+  struct LegendValues {
+    double background_top = 0.0;
+    double field_top = 0.0;
+    double longest_strain = 0.0;
+  };
+  RgbImage with_legend(const RgbImage& frame, const Observation& observation,
+                       const LegendValues& values) const;
   void draw_traction(RgbImage& image, const Lattice& lattice) const;
   void draw_adhesions(RgbImage& image, const Lattice& lattice) const;
 
@@ -68,6 +91,8 @@ class FrameObserver final : public Observer {
   double spacing_um_;
   StrainOverlay overlay_;
   FieldMap field_map_;
+  FrameLegend legend_;
+  std::unique_ptr<TextRenderer> text_;  // the legend's font, when it is drawn
 };
 
 }  // namespace cellmatrix

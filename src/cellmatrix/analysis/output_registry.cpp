@@ -112,6 +112,9 @@ std::vector<ParamSpec> frame_specs() {
                  "colour map of a substrate field under the cells in frames",
                  {"none", "principal_strain", "hydrostatic_stress", "youngs_modulus"}),
       flag("traction_arrows", "false", "draw the nodal traction forces as arrows in frames"),
+      flag("legend", "true",
+           "a strip below each frame: MCS and time, the kinds, the colour map with its range "
+           "and unit, the strain lines' scale"),
       make_param("frame_field", ParamType::kString, "", std::nullopt, std::nullopt, "\"\"",
                  "chemical field ([fields.NAME]) drawn under the cells in frames, cells "
                  "semi-transparent on top (\"\" = none; not with frame_background)"),
@@ -186,9 +189,11 @@ OutputFactory frames_output() {
                                          ? FieldColourMap::kColour
                                          : FieldColourMap::kGrey;
               field_map.scale_max = v.real("field_scale_max");
+              field_map.name = name;
             }
+            const FrameLegend legend{v.boolean("legend"), s.seconds_per_mcs};
             return std::make_unique<FrameObserver>(out / "frames", style, s.spacing_um,
-                                                   substrate_overlay(v, s), field_map);
+                                                   substrate_overlay(v, s), field_map, legend);
           }};
 }
 
