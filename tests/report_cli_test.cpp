@@ -67,6 +67,31 @@ std::string rendered_dom(const fs::path& page, const fs::path& dir) {
   return r.out;
 }
 
+struct Png {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+  bool has(int x, int y, unsigned char r, unsigned char g, unsigned char b) const {
+    const std::size_t at = 3 * (static_cast<std::size_t>(y) * width + x);
+    return rgb[at] == r && rgb[at + 1] == g && rgb[at + 2] == b;
+  }
+};
+
+Png read_png(const fs::path& path) {
+  Png png;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) {
+    ADD_FAILURE() << "cannot read " << path;
+    return png;
+  }
+  image.format = PNG_FORMAT_RGB;
+  png.rgb.resize(PNG_IMAGE_SIZE(image));
+  EXPECT_TRUE(png_image_finish_read(&image, nullptr, png.rgb.data(), 0, nullptr));
+  png.width = static_cast<int>(image.width);
+  png.height = static_cast<int>(image.height);
+  return png;
+}
+
 struct Screenshot {
   int width = 0, height = 0;
   double inked = 0.0;       // fraction of pixels that are not (near) white
@@ -81,18 +106,12 @@ Screenshot screenshot(const fs::path& page, const fs::path& dir) {
                    "--screenshot=" + png.string(), "file://" + fs::absolute(page).string()},
                   dir, {"HOME=" + dir.string()});
   EXPECT_EQ(r.status, 0) << r.err;
+  const Png image = read_png(png);
+  const std::vector<unsigned char>& pixels = image.rgb;
   Screenshot s;
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, png.c_str())) {
-    ADD_FAILURE() << "cannot read " << png;
-    return s;
-  }
-  image.format = PNG_FORMAT_RGB;
-  std::vector<unsigned char> pixels(PNG_IMAGE_SIZE(image));
-  EXPECT_TRUE(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr));
-  s.width = static_cast<int>(image.width);
-  s.height = static_cast<int>(image.height);
+  s.width = image.width;
+  s.height = image.height;
+  if (pixels.empty()) return s;
   std::set<int> colours;
   std::size_t inked = 0;
   for (std::size_t i = 0; i + 2 < pixels.size(); i += 3) {
@@ -151,31 +170,6 @@ TEST(Report, ASweepsPagePlotsEachMeasureAgainstTheVariedKeyWithN) {
   EXPECT_EQ(html.find("http:"), std::string::npos);
   EXPECT_NE(rendered_dom(dir / "sweep" / "report.html", dir).find("data-images=\"ok:0\""),
             std::string::npos);
-}
-
-struct Png {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-  bool has(int x, int y, unsigned char r, unsigned char g, unsigned char b) const {
-    const std::size_t at = 3 * (static_cast<std::size_t>(y) * width + x);
-    return rgb[at] == r && rgb[at + 1] == g && rgb[at + 2] == b;
-  }
-};
-
-Png read_png(const fs::path& path) {
-  Png png;
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) {
-    ADD_FAILURE() << "cannot read " << path;
-    return png;
-  }
-  image.format = PNG_FORMAT_RGB;
-  png.rgb.resize(PNG_IMAGE_SIZE(image));
-  EXPECT_TRUE(png_image_finish_read(&image, nullptr, png.rgb.data(), 0, nullptr));
-  png.width = static_cast<int>(image.width);
-  png.height = static_cast<int>(image.height);
-  return png;
 }
 
 // Frames carry a legend strip below the lattice: text (near-black anti-aliased pixels), the

@@ -4,10 +4,19 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace cellmatrix::cli {
+
+// A failure a command reports as one line `error: <what>` with its exit status (2 bad
+// input, 1 other).
+struct CommandError : std::runtime_error {
+  CommandError(int status, const std::string& message)
+      : std::runtime_error(message), status(status) {}
+  int status;
+};
 
 struct RunOptions {
   std::string scenario;  // empty: the built-in default

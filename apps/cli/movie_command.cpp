@@ -19,12 +19,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cellmatrix/io/mcs_files.hpp"
 #include "commands.hpp"
 
 extern char** environ;
@@ -33,13 +33,6 @@ namespace cellmatrix::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A clear error the command reports on one line with its exit status.
-struct MovieError : std::runtime_error {
-  MovieError(int status, const std::string& message)
-      : std::runtime_error(message), status(status) {}
-  int status;
-};
 
 // ffmpeg on PATH, or nothing.
 std::optional<fs::path> find_ffmpeg() {
@@ -57,21 +50,10 @@ std::optional<fs::path> find_ffmpeg() {
 
 // frames/mcs_NNNNNN.png of a run, in MCS order.
 std::vector<fs::path> run_frames(const fs::path& run) {
-  std::map<long long, fs::path> by_mcs;
-  const fs::path folder = run / "frames";
-  if (fs::is_directory(folder)) {
-    for (const auto& entry : fs::directory_iterator(folder)) {
-      const std::string name = entry.path().filename().string();
-      if (!name.starts_with("mcs_") || !name.ends_with(".png")) continue;
-      const std::string digits = name.substr(4, name.size() - 8);
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-      by_mcs[std::stoll(digits)] = entry.path();
-    }
-  }
   std::vector<fs::path> frames;
-  for (const auto& [mcs, path] : by_mcs) frames.push_back(path);
+  for (const auto& [mcs, path] : files_by_mcs(run / "frames", "png")) frames.push_back(path);
   if (frames.empty()) {
-    throw MovieError(
+    throw CommandError(
         2, run.string() + ": no frames (frames/mcs_*.png); run with output.frame_every > 0");
   }
   return frames;
@@ -83,7 +65,7 @@ std::pair<int, int> png_size(const fs::path& png) {
   unsigned char header[24] = {};
   in.read(reinterpret_cast<char*>(header), sizeof header);
   if (!in || std::memcmp(header + 12, "IHDR", 4) != 0) {
-    throw MovieError(2, png.string() + ": not a PNG image");
+    throw CommandError(2, png.string() + ": not a PNG image");
   }
   auto be32 = [&](int at) {
     return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3];
@@ -97,7 +79,7 @@ class ScratchDir {
   ScratchDir() {
     std::string pattern = (fs::temp_directory_path() / "cellmatrix-movie-XXXXXX").string();
     if (::mkdtemp(pattern.data()) == nullptr) {
-      throw MovieError(1, "cannot create a scratch folder: " + std::string(std::strerror(errno)));
+      throw CommandError(1, "cannot create a scratch folder: " + std::string(std::strerror(errno)));
     }
     path_ = pattern;
   }
@@ -134,11 +116,11 @@ int run_ffmpeg(const fs::path& ffmpeg, std::vector<std::string> args) {
   pid_t pid = 0;
   if (const int failed = posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ);
       failed != 0) {
-    throw MovieError(1, "cannot start " + ffmpeg.string() + ": " + std::strerror(failed));
+    throw CommandError(1, "cannot start " + ffmpeg.string() + ": " + std::strerror(failed));
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw MovieError(1, "waitpid: " + std::string(std::strerror(errno)));
+    if (errno != EINTR) throw CommandError(1, "waitpid: " + std::string(std::strerror(errno)));
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
@@ -195,8 +177,8 @@ void encode(const fs::path& ffmpeg, const std::vector<std::string>& patterns,
   if (status != 0) {
     std::error_code ignored;
     fs::remove(partial, ignored);
-    throw MovieError(1,
-                     "ffmpeg failed (exit " + std::to_string(status) + ") making " + out.string());
+    throw CommandError(
+        1, "ffmpeg failed (exit " + std::to_string(status) + ") making " + out.string());
   }
   fs::rename(partial, out);
 }
@@ -214,7 +196,7 @@ std::vector<fs::path> sweep_runs(const fs::path& sweep, const std::vector<int>& 
       std::snprintf(name, sizeof name, "run_%06d", number);
       const fs::path run = sweep / "runs" / name;
       if (!fs::is_directory(run)) {
-        throw MovieError(
+        throw CommandError(
             2, sweep.string() + ": no run " + std::to_string(number) + " (" + run.string() + ")");
       }
       runs.push_back(run);
@@ -227,30 +209,30 @@ std::vector<fs::path> sweep_runs(const fs::path& sweep, const std::vector<int>& 
     }
   }
   std::sort(runs.begin(), runs.end());
-  if (runs.empty()) throw MovieError(2, sweep.string() + ": no finished run to make a movie of");
+  if (runs.empty()) throw CommandError(2, sweep.string() + ": no finished run to make a movie of");
   return runs;
 }
 
 void make_movies(const MovieOptions& options) {
   if (!(options.fps > 0 && options.fps <= 240)) {
-    throw MovieError(2, "--fps must be in (0, 240], not " + std::to_string(options.fps));
+    throw CommandError(2, "--fps must be in (0, 240], not " + std::to_string(options.fps));
   }
   if (!options.format.empty() && options.format != "mp4" && options.format != "gif") {
-    throw MovieError(2, "--format must be mp4 or gif, not '" + options.format + "'");
+    throw CommandError(2, "--format must be mp4 or gif, not '" + options.format + "'");
   }
   const fs::path dir = options.dir;
   const bool sweep = fs::exists(dir / "runs.csv");
   if (!sweep && !fs::exists(dir / "scenario.toml")) {
-    throw MovieError(2, dir.string() +
-                            ": neither a run folder (scenario.toml) nor a sweep "
-                            "folder (runs.csv)");
+    throw CommandError(2, dir.string() +
+                              ": neither a run folder (scenario.toml) nor a sweep "
+                              "folder (runs.csv)");
   }
-  if (!options.tile.empty() && !sweep) throw MovieError(2, "--tile needs a sweep folder");
+  if (!options.tile.empty() && !sweep) throw CommandError(2, "--tile needs a sweep folder");
   const std::optional<fs::path> ffmpeg = find_ffmpeg();
   if (!ffmpeg) {
-    throw MovieError(1,
-                     "`cellmatrix movie` needs ffmpeg, which is not on PATH (Debian package "
-                     "ffmpeg: apt-get install ffmpeg)");
+    throw CommandError(1,
+                       "`cellmatrix movie` needs ffmpeg, which is not on PATH (Debian package "
+                       "ffmpeg: apt-get install ffmpeg)");
   }
   ScratchDir scratch;
   const auto one_movie = [&](const std::vector<fs::path>& runs, const fs::path& out) {
@@ -274,10 +256,10 @@ void make_movies(const MovieOptions& options) {
     return;
   }
   if (!options.out.empty()) {
-    throw MovieError(2,
-                     "--out names one movie: give --tile RUNS for a sweep folder, or each "
-                     "run gets RUN_DIR/" +
-                         default_name(options));
+    throw CommandError(2,
+                       "--out names one movie: give --tile RUNS for a sweep folder, or each "
+                       "run gets RUN_DIR/" +
+                           default_name(options));
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     one_movie({runs[i]}, runs[i] / default_name(options));
@@ -291,7 +273,7 @@ int movie_command(const MovieOptions& options) {
   try {
     make_movies(options);
     return 0;
-  } catch (const MovieError& e) {
+  } catch (const CommandError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return e.status;
   } catch (const fs::filesystem_error& e) {

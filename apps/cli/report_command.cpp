@@ -28,6 +28,7 @@
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/io/base64.hpp"
 #include "cellmatrix/io/csv_reader.hpp"
+#include "cellmatrix/io/mcs_files.hpp"
 #include "cellmatrix/io/svg_plot.hpp"
 #include "cellmatrix/morphometry/measures.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
@@ -37,12 +38,6 @@ namespace cellmatrix::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ReportError : std::runtime_error {
-  ReportError(int status, const std::string& message)
-      : std::runtime_error(message), status(status) {}
-  int status;
-};
 
 // A movie larger than this is linked, not embedded (the page would be unwieldy).
 constexpr std::uintmax_t kMaxEmbeddedMovie = 40u << 20;
@@ -62,7 +57,7 @@ img.frame, video { width: 400px; height: auto; border: 1px solid #ccc; image-ren
 
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReportError(1, "cannot read " + path.string());
+  if (!in) throw CommandError(1, "cannot read " + path.string());
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -327,21 +322,8 @@ std::string provenance_table(const toml::table& scenario) {
 
 // ---- frames and movie ----------------------------------------------------------------------
 
-std::map<long long, fs::path> frames_by_mcs(const fs::path& run) {
-  std::map<long long, fs::path> frames;
-  if (!fs::is_directory(run / "frames")) return frames;
-  for (const auto& entry : fs::directory_iterator(run / "frames")) {
-    const std::string name = entry.path().filename().string();
-    if (!name.starts_with("mcs_") || !name.ends_with(".png")) continue;
-    if (const auto mcs = parse_number(name.substr(4, name.size() - 8))) {
-      frames[static_cast<long long>(*mcs)] = entry.path();
-    }
-  }
-  return frames;
-}
-
 std::string frames_section(const fs::path& run) {
-  const auto frames = frames_by_mcs(run);
+  const auto frames = files_by_mcs(run / "frames", "png");
   std::string out = "<h2>Frames</h2>";
   if (frames.empty()) {
     return out + "<p class=\"note\">no frames (run with output.frame_every &gt; 0)</p>";
@@ -434,7 +416,7 @@ std::string sweep_report(const fs::path& sweep) {
   const nlohmann::json plan = nlohmann::json::parse(read_bytes(sweep / "sweep.json"));
   const auto summary = read_csv_table(sweep / "summary.csv");
   if (!summary || summary->rows.empty()) {
-    throw ReportError(2, sweep.string() + ": no finished run in summary.csv to report on");
+    throw CommandError(2, sweep.string() + ": no finished run in summary.csv to report on");
   }
   std::vector<std::string> keys;
   for (const auto& v : plan["vary"]) keys.push_back(v["key"].get<std::string>());
@@ -496,9 +478,9 @@ void make_report(const ReportOptions& options) {
   const fs::path dir = options.dir;
   const bool sweep = fs::exists(dir / "sweep.json") && fs::exists(dir / "runs.csv");
   if (!sweep && !fs::exists(dir / "scenario.toml")) {
-    throw ReportError(2, dir.string() +
-                             ": neither a run folder (scenario.toml) nor a sweep "
-                             "folder (sweep.json, runs.csv)");
+    throw CommandError(2, dir.string() +
+                              ": neither a run folder (scenario.toml) nor a sweep "
+                              "folder (sweep.json, runs.csv)");
   }
   const fs::path out = options.out.empty() ? dir / "report.html" : fs::path(options.out);
   write_file_atomically(out, sweep ? sweep_report(dir) : run_report(dir));
@@ -511,7 +493,7 @@ int report_command(const ReportOptions& options) {
   try {
     make_report(options);
     return 0;
-  } catch (const ReportError& e) {
+  } catch (const CommandError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return e.status;
   } catch (const toml::parse_error& e) {

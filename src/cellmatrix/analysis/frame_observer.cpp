@@ -206,7 +206,7 @@ struct LegendPen {
 RgbImage FrameObserver::with_legend(const RgbImage& frame, const Observation& observation,
                                     const LegendValues& values) const {
   const int size = std::clamp(frame.width / 60, 11, 20);
-  if (!text_) const_cast<FrameObserver*>(this)->text_ = std::make_unique<TextRenderer>(size);
+  if (!text_) text_ = std::make_unique<TextRenderer>(size);
   const int line = text_->line_height();
   const bool map_line = overlay_.background != FrameBackground::kNone || field_map_.field;
   const bool marks_line =

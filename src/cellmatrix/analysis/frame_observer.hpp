@@ -92,7 +92,8 @@ class FrameObserver final : public Observer {
   StrainOverlay overlay_;
   FieldMap field_map_;
   FrameLegend legend_;
-  std::unique_ptr<TextRenderer> text_;  // the legend's font, when it is drawn
+  // The legend's font, made at the first frame (its size follows the frame's width).
+  mutable std::unique_ptr<TextRenderer> text_;
 };
 
 }  // namespace cellmatrix

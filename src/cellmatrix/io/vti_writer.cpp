@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
@@ -14,6 +13,7 @@
 
 #include "cellmatrix/io/atomic_file.hpp"
 #include "cellmatrix/io/base64.hpp"
+#include "cellmatrix/io/mcs_files.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -231,14 +231,6 @@ VtiEncoding vti_encoding_from(std::string_view name) {
 }
 
 void write_pvd_series(const std::filesystem::path& directory) {
-  std::map<long long, std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
-    const std::string name = entry.path().filename().string();
-    if (!name.starts_with("mcs_") || !name.ends_with(".vti")) continue;
-    const std::string digits = name.substr(4, name.size() - 8);
-    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    files[std::stoll(digits)] = name;
-  }
   Buffer out;
   out.append(
       std::string_view("<?xml version=\"1.0\"?>\n"
@@ -246,9 +238,9 @@ void write_pvd_series(const std::filesystem::path& directory) {
                        "byte_order=\"LittleEndian\">\n"
                        "  <Collection>\n"));
   const std::string folder = directory.filename().string();
-  for (const auto& [mcs, name] : files) {
+  for (const auto& [mcs, path] : files_by_mcs(directory, "vti")) {
     fmt::format_to(fmt::appender(out), "    <DataSet timestep=\"{}\" part=\"0\" file=\"", mcs);
-    append_xml_escaped(folder + "/" + name, out);
+    append_xml_escaped(folder + "/" + path.filename().string(), out);
     out.append(std::string_view("\"/>\n"));
   }
   out.append(std::string_view("  </Collection>\n</VTKFile>\n"));
