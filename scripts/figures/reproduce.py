@@ -155,6 +155,8 @@ def main() -> int:
                              "\"srun --mpi=pmix\" inside a Slurm job; default: "
                              "$CELLMATRIX_LAUNCHER, else none)")
     parser.add_argument("--validation", help="write the Markdown results table here")
+    parser.add_argument("--list", action="store_true",
+                        help="print the chosen catalogue rows (key and scenario) and run nothing")
     parser.add_argument("--fresh", action="store_true",
                         help="delete each chosen figure's output folder first (default: resume "
                              "its sweeps, reusing finished runs of the same plan)")
@@ -170,7 +172,11 @@ def main() -> int:
             parser.error(f"unknown figure(s) {', '.join(unknown) or '(none given)'}; "
                          f"known: {', '.join(known)} (a panel such as 2.4B or a figure inside "
                          "a row such as 3.4 finds its row)")
-        chosen = list(dict.fromkeys(found.values()))
+        chosen = list({fig.key: fig for fig in found.values()}.values())  # a row named twice runs once
+    if args.list:
+        for fig in chosen:
+            print(f"{fig.key}\t{fig.title}")
+        return 0
 
     binary = (REPO / args.build / "cellmatrix").resolve()
     if not binary.exists():
