@@ -21,9 +21,9 @@ using namespace cellmatrix::cli_harness;  // NOLINT(google-build-using-namespace
 const fs::path kCellSorting = fs::path(CELLMATRIX_SOURCE_DIR) / "scenarios/cpm/cell_sorting.toml";
 const std::string kChromium = "/usr/bin/chromium";
 
-std::vector<std::string> small_run(const fs::path& out) {
+std::vector<std::string> small_run(const fs::path& out, const fs::path& scenario = kCellSorting) {
   return {"run",
-          kCellSorting.string(),
+          scenario.string(),
           "--quiet",
           "--mcs",
           "30",
@@ -155,6 +155,32 @@ TEST(Report, ARunsPageOpensInABrowserWithEveryImageAndNoNetwork) {
   EXPECT_GT(shot.colours, 40u) << shot.colours;
 }
 
+// A scenario's [[expected]] ranges appear as shaded bands on the plots of their measures,
+// labelled with their source, and only there.
+TEST(Report, ExpectedRangesAreDrawnOnTheirMeasuresPlots) {
+  const fs::path dir = test_dir();
+  const fs::path scenario = dir / "with_expected.toml";
+  write_file(scenario, read_file(kCellSorting) +
+                           "\n[[expected]]\nmeasure = \"cells.area\"\nlow = 150.0\nhigh = 250.0\n"
+                           "from_mcs = 10\nsource = \"made-up source A\"\n"
+                           "[[expected]]\nmeasure = \"metrics.contacts_per_cell\"\nlow = 2.0\n"
+                           "high = 4.0\nsource = \"made-up source B\"\n");
+  run_ok(small_run(dir / "run", scenario), dir);
+  const Result r = run_cli({"report", (dir / "run").string()}, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_file(dir / "run" / "report.html");
+  EXPECT_EQ(count(html, "<rect class=\"expected\""), 2u);
+  EXPECT_NE(html.find("shaded, thesis: 150–250 from MCS 10: made-up source A"), std::string::npos);
+  EXPECT_NE(html.find("shaded, thesis: 2–4: made-up source B"), std::string::npos);
+  // Each in its own figure: the area band and its source between the area plot's title and
+  // the next plot.
+  const std::size_t area = html.find("<title>cell area (mean ± SD over the cells)</title>");
+  ASSERT_NE(area, std::string::npos);
+  const std::size_t next = html.find("<svg ", area);
+  EXPECT_LT(html.find("<rect class=\"expected\"", area), next);
+  EXPECT_LT(html.find("made-up source A", area), next);
+}
+
 TEST(Report, ASweepsPagePlotsEachMeasureAgainstTheVariedKeyWithN) {
   const fs::path dir = test_dir();
   run_ok({"sweep", kCellSorting.string(), "--vary", "cpm.temperature=2,8", "--replicates", "2",
@@ -203,8 +229,20 @@ TEST(FrameLegend, FramesExplainThemselvesBelowTheLattice) {
   EXPECT_EQ(bare.height, 60 * 3);
   ASSERT_EQ(framed.width, bare.width);
   ASSERT_GT(framed.height, bare.height + 20);  // two or three lines of text
-  // The lattice part is the same picture.
-  EXPECT_TRUE(std::equal(bare.rgb.begin(), bare.rgb.end(), framed.rgb.begin()));
+  // The lattice part is the same picture but for the MCS label at the top left, which the
+  // legend takes over (the bare frame keeps it): every differing pixel lies in that box.
+  int differing = 0;
+  for (int y = 0; y < bare.height; ++y) {
+    for (int x = 0; x < bare.width; ++x) {
+      const std::size_t at = 3 * (static_cast<std::size_t>(y) * bare.width + x);
+      if (std::equal(bare.rgb.begin() + at, bare.rgb.begin() + at + 3, framed.rgb.begin() + at)) {
+        continue;
+      }
+      ++differing;
+      EXPECT_TRUE(x < 60 && y < 16) << "pixel (" << x << ", " << y << ") differs";
+    }
+  }
+  EXPECT_GT(differing, 20) << "the bare frame's MCS label should be missing from the framed one";
   int dark = 0, swatch = 0, bar_blue = 0;
   for (int y = bare.height; y < framed.height; ++y) {
     for (int x = 0; x < framed.width; ++x) {

@@ -23,6 +23,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cellmatrix/io/atomic_file.hpp"
@@ -31,6 +32,7 @@
 #include "cellmatrix/io/mcs_files.hpp"
 #include "cellmatrix/io/svg_plot.hpp"
 #include "cellmatrix/morphometry/measures.hpp"
+#include "cellmatrix/scenario/expected_section.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
 #include "commands.hpp"
 
@@ -49,7 +51,8 @@ table { border-collapse: collapse; font-size: 13px; margin: 6px 0 14px; }
 td, th { border: 1px solid #ddd; padding: 3px 7px; text-align: left; vertical-align: top; }
 th { background: #f3f3f3; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
 .grid { display: flex; flex-wrap: wrap; gap: 10px; }
-figure { margin: 0; } figcaption { font-size: 12px; color: #555; text-align: center; }
+figure { margin: 0; } figcaption { font-size: 12px; color: #555; text-align: center; max-width: 420px; }
+figcaption .expected { color: #1d6e29; }
 img.frame, video { width: 400px; height: auto; border: 1px solid #ccc; image-rendering: pixelated; }
 .bar { background: #0072B2; height: 11px; display: inline-block; }
 .note { color: #666; font-size: 13px; }
@@ -134,26 +137,65 @@ double cell_value(const CsvTable& table, const std::vector<std::string>& row, co
   return parse_number(row[*column]).value_or(NAN);
 }
 
-// The shape measures of cells.csv per sample: mean ± SD over the cells, lengths in µm.
-std::string cell_series_plots(const CsvTable& cells, double spacing_um) {
-  struct Measure {
-    const char* column;
-    const char* title;
-    const char* unit;
-    double scale;
-  };
-  const Measure measures[] = {{"area_px", "cell area", "µm²", spacing_um * spacing_um},
-                              {"perimeter_px", "cell perimeter (unlike pairs)", "pairs", 1.0},
-                              {"length_px", "cell length (inertia tensor)", "µm", spacing_um},
-                              {"eccentricity", "eccentricity", "1", 1.0}};
+// The [[expected]] ranges of the run's scenario.toml (scenario/expected_section.hpp), by
+// measure name ("cells.area", "metrics.compactness"): the band (labelled with its range) and
+// its source, which goes under the plot.
+struct Expected {
+  PlotBand band;
+  std::string source;
+};
+using ExpectedBands = std::map<std::string, std::vector<Expected>>;
+
+ExpectedBands expected_bands(const toml::table& scenario) {
+  ExpectedBands bands;
+  const toml::array* entries = scenario["expected"].as_array();
+  if (entries == nullptr) return bands;
+  for (const toml::node& node : *entries) {
+    const toml::table* t = node.as_table();
+    if (t == nullptr) continue;
+    const double low = (*t)["low"].value_or(NAN), high = (*t)["high"].value_or(NAN);
+    const std::string source = (*t)["source"].value_or(std::string());
+    const auto from = (*t)["from_mcs"].value_or(std::int64_t{0});
+    std::string label = "thesis: " + number_text(low) + "–" + number_text(high);
+    if (from > 0) label += " from MCS " + std::to_string(from);
+    bands[(*t)["measure"].value_or(std::string())].push_back(
+        {{low, high, static_cast<double>(from), label}, source});
+  }
+  return bands;
+}
+
+// A figure: the plot of `spec` with the measure's bands, and a caption of `caption` and each
+// band's source.
+std::string figure_with_bands(PlotSpec spec, const std::vector<PlotSeries>& series,
+                              const ExpectedBands& bands, const std::string& measure,
+                              const std::string& caption) {
+  std::string sources;
+  if (const auto found = bands.find(measure); found != bands.end()) {
+    for (const Expected& e : found->second) {
+      spec.bands.push_back(e.band);
+      sources += "<br><span class=\"expected\">shaded, " + html_escape(e.band.label) + ": " +
+                 html_escape(e.source) + "</span>";
+    }
+  }
+  return "<figure>" + svg_plot(spec, series) + "<figcaption>" + html_escape(caption) + sources +
+         "</figcaption></figure>";
+}
+
+// The per-cell series of cells.csv per sample (expected_section.hpp's list): mean ± SD over
+// the cells, lengths in µm, with the scenario's expected ranges.
+std::string cell_series_plots(const CsvTable& cells, double spacing_um,
+                              const ExpectedBands& bands) {
+  const auto& measures = cell_series_measures();
   std::map<double, std::map<std::string, std::vector<double>>> by_mcs;
   std::map<std::string, std::pair<double, std::pair<double, double>>> last_position;
   for (const auto& row : cells.rows) {
     const double mcs = cell_value(cells, row, "mcs");
-    for (const Measure& m : measures) {
-      by_mcs[mcs][m.column].push_back(cell_value(cells, row, m.column) * m.scale);
+    for (const CellSeriesMeasure& m : measures) {
+      if (*m.column == '\0') continue;
+      by_mcs[mcs][m.measure].push_back(cell_value(cells, row, m.column) *
+                                       std::pow(spacing_um, m.spacing_power));
     }
-    by_mcs[mcs]["count"].push_back(1.0);
+    by_mcs[mcs]["cells.count"].push_back(1.0);
     // Speed from the centroid step since the cell's previous sample.
     const std::string id = row[*cells.column("cell")];
     const double x = cell_value(cells, row, "centroid_x_px");
@@ -162,27 +204,25 @@ std::string cell_series_plots(const CsvTable& cells, double spacing_um) {
       const auto& [at, where] = found->second;
       if (mcs > at) {
         const double step = std::hypot(x - where.first, y - where.second) * spacing_um;
-        by_mcs[mcs]["speed"].push_back(step / (mcs - at));
+        by_mcs[mcs]["cells.speed"].push_back(step / (mcs - at));
       }
     }
     last_position[id] = {mcs, {x, y}};
   }
   std::string out;
-  const auto plot = [&](const std::string& key, const std::string& title, const std::string& unit) {
-    PlotSeries s{title, {}, {}, {}, false};
+  for (const CellSeriesMeasure& m : measures) {
+    const bool count = std::string_view(m.measure) == "cells.count";
+    PlotSeries s{m.title, {}, {}, {}, false};
     for (const auto& [mcs, values] : by_mcs) {
-      const auto found = values.find(key);
-      const Moments m = found == values.end() ? Moments{} : moments(found->second);
+      const auto found = values.find(m.measure);
+      const Moments moment = found == values.end() ? Moments{} : moments(found->second);
       s.x.push_back(mcs);
-      s.y.push_back(key == "count" ? m.n : m.mean);
-      s.spread.push_back(key == "count" ? 0.0 : m.sd);
+      s.y.push_back(count ? moment.n : moment.mean);
+      s.spread.push_back(count ? 0.0 : moment.sd);
     }
-    out += "<figure>" + svg_plot({title + " (mean ± SD over the cells)", "MCS", unit}, {s}) +
-           "</figure>";
-  };
-  plot("count", "cells", "cells");
-  for (const Measure& m : measures) plot(m.column, m.title, m.unit);
-  plot("speed", "speed (centroid steps)", "µm/MCS");
+    out += figure_with_bands({std::string(m.title) + " (mean ± SD over the cells)", "MCS", m.unit},
+                             {s}, bands, m.measure, m.measure);
+  }
   return out;
 }
 
@@ -196,7 +236,7 @@ std::pair<std::string, std::string> measure_unit_and_definition(const std::strin
 
 // Every metrics.csv column against MCS, labelled with its unit and captioned with its
 // definition.
-std::string metrics_plots(const CsvTable& metrics) {
+std::string metrics_plots(const CsvTable& metrics, const ExpectedBands& bands) {
   std::string out;
   const auto mcs_column = metrics.column("mcs");
   if (!mcs_column) return out;
@@ -209,8 +249,8 @@ std::string metrics_plots(const CsvTable& metrics) {
       s.y.push_back(parse_number(row[c]).value_or(NAN));
     }
     const auto [unit, definition] = measure_unit_and_definition(name);
-    out += "<figure>" + svg_plot({name, "MCS", unit.empty() ? name : unit}, {s}) + "<figcaption>" +
-           html_escape(definition) + "</figcaption></figure>";
+    out += figure_with_bands({name, "MCS", unit.empty() ? name : unit}, {s}, bands,
+                             "metrics." + name, definition);
   }
   return out;
 }
@@ -375,6 +415,7 @@ std::string run_report(const fs::path& run) {
   if (fs::exists(run / "summary.json"))
     summary = nlohmann::json::parse(read_bytes(run / "summary.json"));
   const double spacing = scenario["lattice"]["spacing"].value_or(1.0);
+  const ExpectedBands bands = expected_bands(scenario);
   std::string body = "<p>" + html_escape(run.string()) + ": scenario " +
                      html_escape(summary.value("scenario_file", std::string("?"))) + ", " +
                      std::to_string(summary.value("mcs", 0)) + " MCS, seed " +
@@ -387,13 +428,13 @@ std::string run_report(const fs::path& run) {
   body += frames_section(run);
   body += "<h2>Cells over time (cells.csv)</h2>";
   if (const auto cells = read_csv_table(run / "cells.csv"); cells && !cells->rows.empty()) {
-    body += "<div class=\"grid\">" + cell_series_plots(*cells, spacing) + "</div>";
+    body += "<div class=\"grid\">" + cell_series_plots(*cells, spacing, bands) + "</div>";
   } else {
     body += "<p class=\"note\">no cells.csv (output.cells_every = 0)</p>";
   }
   body += "<h2>Measures over time (metrics.csv)</h2>";
   if (const auto metrics = read_csv_table(run / "metrics.csv"); metrics && !metrics->rows.empty()) {
-    body += "<div class=\"grid\">" + metrics_plots(*metrics) + "</div>";
+    body += "<div class=\"grid\">" + metrics_plots(*metrics, bands) + "</div>";
   } else {
     body +=
         "<p class=\"note\">no metrics.csv (turn it on with output.metrics_every &gt; 0; "

@@ -12,6 +12,13 @@
 #include "cellmatrix/io/png_writer.hpp"
 
 namespace cellmatrix {
+namespace {
+
+constexpr Rgb kStretchColour{20, 20, 20};
+constexpr Rgb kCompressionColour{200, 30, 30};
+constexpr Rgb kTractionColour{30, 60, 220};
+
+}  // namespace
 
 FrameObserver::FrameObserver(std::filesystem::path directory, FrameStyle style, double spacing_um,
                              StrainOverlay overlay, FieldMap field_map, FrameLegend legend)
@@ -33,9 +40,10 @@ void FrameObserver::observe(const Observation& observation) {
   const Lattice& lattice = observation.state.lattice();
   const std::vector<CellId> cells = lattice.snapshot();
   const CellRegistry& registry = observation.state.cells();
+  // With a legend, the MCS and the colour bar are in the strip below, not drawn over cells.
   FrameInput input{lattice.width(), lattice.height(),
                    cells,           {registry.kind_table(), registry.cell_count()},
-                   spacing_um_,     observation.mcs};
+                   spacing_um_,     legend_.enabled ? -1 : observation.mcs};
   LegendValues values;
   std::vector<Rgb> background;
   if (overlay_.background != FrameBackground::kNone) {
@@ -48,12 +56,12 @@ void FrameObserver::observe(const Observation& observation) {
     const double top = field_map_.scale_max > 0 ? field_map_.scale_max : field_scale_max(field);
     underlay = field_colours(field, field_map_.colour_map, top);
     input.underlay = underlay;
-    input.colour_bar = ColourBar{field_map_.colour_map, top};
+    if (!legend_.enabled) input.colour_bar = ColourBar{field_map_.colour_map, top};
     values.field_top = top;
   }
   const RgbImage image = render_frame(input, style_, [&](RgbImage& picture) {
-    if (overlay_.strain != nullptr) values.longest_strain = draw_strain(picture, lattice);
-    if (overlay_.nodal_force != nullptr) draw_traction(picture, lattice);
+    if (overlay_.strain != nullptr) values.strain = draw_strain(picture, lattice);
+    if (overlay_.nodal_force != nullptr) values.traction = draw_traction(picture, lattice);
     if (overlay_.adhesion_size != nullptr) draw_adhesions(picture, lattice);
   });
   const std::filesystem::path path = directory_ / mcs_file_name(observation.mcs, "png");
@@ -96,14 +104,22 @@ std::vector<Rgb> FrameObserver::background_colours(const Lattice& lattice, doubl
   return colours;
 }
 
-void FrameObserver::draw_traction(RgbImage& image, const Lattice& lattice) const {
+// Lines of overlays are about 2/3 of a site thick: visible at 3 pixels per site (2 pixels),
+// still thinner than the spacing between them.
+int overlay_line_thickness(int pixels_per_site) {
+  return std::max(1, (2 * pixels_per_site + 1) / 3);
+}
+
+FrameObserver::LineScale FrameObserver::draw_traction(RgbImage& image,
+                                                      const Lattice& lattice) const {
   const std::vector<Vec2>& force = *overlay_.nodal_force;
   const int every = std::max(1, overlay_.every);
   double largest = 0.0;
   for (const Vec2& f : force) largest = std::max(largest, std::hypot(f.x, f.y));
-  if (largest <= 0.0) return;
+  if (largest <= 0.0) return {};
   const double sites_per_force = every / largest;
   const int pps = style_.pixels_per_site;
+  const int thickness = overlay_line_thickness(pps);
   const int nodes_x = lattice.width() + 1;
   for (int j = 0; j <= lattice.height(); j += every) {
     for (int i = 0; i <= lattice.width(); i += every) {
@@ -112,9 +128,10 @@ void FrameObserver::draw_traction(RgbImage& image, const Lattice& lattice) const
       const PixelPoint a = site_to_pixel(i, j, lattice.height(), pps);
       const PixelPoint b = site_to_pixel(i + f.x * sites_per_force, j + f.y * sites_per_force,
                                          lattice.height(), pps);
-      draw_line(image, a.x, a.y, b.x, b.y, Rgb{30, 60, 220});
+      draw_line(image, a.x, a.y, b.x, b.y, kTractionColour, thickness);
     }
   }
+  return {largest, sites_per_force * pps, thickness};
 }
 
 void FrameObserver::draw_adhesions(RgbImage& image, const Lattice& lattice) const {
@@ -130,30 +147,82 @@ void FrameObserver::draw_adhesions(RgbImage& image, const Lattice& lattice) cons
   }
 }
 
-double FrameObserver::draw_strain(RgbImage& image, const Lattice& lattice) const {
+namespace {
+
+SymTensor2 tensor_of(const Principal& p) {
+  const double cc = p.cos * p.cos, ss = p.sin * p.sin, cs = p.cos * p.sin;
+  return {p.first * cc + p.second * ss, p.first * ss + p.second * cc, (p.first - p.second) * cs};
+}
+
+// Where the strain tensor differs from that of the next sample point on each side by less
+// than this fraction of the lines' reference strain (the one that spans a line spacing), the
+// field counts as uniform there. 5 % is
+// well below a line-length difference the eye sees and above the solver's noise.
+constexpr double kUniformTolerance = 0.05;
+// In uniform parts, one line in kUniformThinning² is drawn.
+constexpr int kUniformThinning = 3;
+// The 95th percentile of the sampled |ε₁| spans the line spacing; lines stop at 1.5 spacings
+// (two neighbours then overlap by at most half a spacing).
+constexpr double kScalePercentile = 0.95;
+constexpr double kLongestLine = 1.5;
+
+bool locally_uniform(const SiteField<Principal>& strain, int x, int y, int every, int width,
+                     int height, double tolerance) {
+  const SymTensor2 here = tensor_of(strain.at(x, y));
+  const int dx[] = {every, -every, 0, 0};
+  const int dy[] = {0, 0, every, -every};
+  for (int k = 0; k < 4; ++k) {
+    const int nx = x + dx[k], ny = y + dy[k];
+    if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+    const SymTensor2 there = tensor_of(strain.at(nx, ny));
+    const double difference = std::max(
+        {std::abs(here.xx - there.xx), std::abs(here.yy - there.yy), std::abs(here.xy - there.xy)});
+    if (difference > tolerance) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+FrameObserver::LineScale FrameObserver::draw_strain(RgbImage& image, const Lattice& lattice) const {
   const SiteField<Principal>& strain = *overlay_.strain;
   const int every = std::max(1, overlay_.every);
-  double largest = 0.0;
-  for (int y = 0; y < lattice.height(); ++y)
-    for (int x = 0; x < lattice.width(); ++x)
-      largest = std::max(largest, std::abs(strain.at(x, y).first));
-  if (largest <= 0.0) return 0.0;
-  const double sites_per_strain = every / largest;
+  const int w = lattice.width(), h = lattice.height();
+  std::vector<double> sampled;
+  for (int y = every / 2; y < h; y += every)
+    for (int x = every / 2; x < w; x += every) sampled.push_back(std::abs(strain.at(x, y).first));
+  if (sampled.empty()) return {};
+  const double largest = *std::max_element(sampled.begin(), sampled.end());
+  if (largest <= 0.0) return {};
+  // The strain that spans `every` sites: a high percentile rather than the maximum, so that a
+  // few peaks at cell edges do not shrink every other line to a speck; longer lines are
+  // clipped at kLongestLine × `every`.
+  auto at = sampled.begin() + static_cast<std::ptrdiff_t>(kScalePercentile * (sampled.size() - 1));
+  std::nth_element(sampled.begin(), at, sampled.end());
+  const double reference = *at > 0.0 ? *at : largest;
+  const double sites_per_strain = every / reference;
   const int pps = style_.pixels_per_site;
-  for (int y = every / 2; y < lattice.height(); y += every) {
-    for (int x = every / 2; x < lattice.width(); x += every) {
+  const int thickness = overlay_line_thickness(pps);
+  for (int y = every / 2, row = 0; y < h; y += every, ++row) {
+    for (int x = every / 2, column = 0; x < w; x += every, ++column) {
+      const bool thinned_out =
+          (row % kUniformThinning != 1 || column % kUniformThinning != 1) &&
+          locally_uniform(strain, x, y, every, w, h, kUniformTolerance * reference);
+      if (thinned_out) continue;
       const Principal& p = strain.at(x, y);
-      const double half = 0.5 * std::abs(p.first) * sites_per_strain;
+      const double half =
+          0.5 * std::min(std::abs(p.first) * sites_per_strain, kLongestLine * every);
       if (half * pps < 0.5) continue;
       const double cx = x + 0.5, cy = y + 0.5;
       const PixelPoint a =
           site_to_pixel(cx - half * p.cos, cy - half * p.sin, lattice.height(), pps);
       const PixelPoint b =
           site_to_pixel(cx + half * p.cos, cy + half * p.sin, lattice.height(), pps);
-      draw_line(image, a.x, a.y, b.x, b.y, p.first >= 0 ? Rgb{20, 20, 20} : Rgb{200, 30, 30});
+      draw_line(image, a.x, a.y, b.x, b.y, p.first >= 0 ? kStretchColour : kCompressionColour,
+                thickness);
     }
   }
-  return largest;
+  return {largest, sites_per_strain * pps, thickness, reference * kLongestLine};
 }
 
 namespace {
@@ -164,6 +233,13 @@ std::string number_text(double v) {
   return text;
 }
 
+// A stress or modulus in Pa, kPa or MPa, whichever reads best.
+std::string pressure_text(double pascal) {
+  if (std::abs(pascal) >= 1e6) return number_text(pascal / 1e6) + " MPa";
+  if (std::abs(pascal) >= 1e3) return number_text(pascal / 1e3) + " kPa";
+  return number_text(pascal) + " Pa";
+}
+
 // A physical time in the unit that reads best.
 std::string time_text(double seconds) {
   if (seconds < 120) return number_text(seconds) + " s";
@@ -171,13 +247,32 @@ std::string time_text(double seconds) {
   return number_text(seconds / 3600) + " h";
 }
 
-// Draws one legend line left to right; `x` advances past each item.
+// Draws legend items left to right, starting a new line where the next item would run past
+// the right edge; an item (a swatch and its name, a scale stroke and its label) stays on one
+// line. `bottom` is the lowest pixel row drawn so far.
 struct LegendPen {
   RgbImage& image;
   const TextRenderer& text;
-  int x;
+  int left;
+  int right;
   int y;
   int line;  // line height
+  int x = left;
+  int bottom = y + line;
+
+  void new_line() {
+    x = left;
+    y += line;
+    bottom = y + line;
+  }
+  // Makes room for an item `width` pixels wide.
+  void fit(int width) {
+    if (x > left && x + width > right) new_line();
+  }
+  int words_width(const std::string& t) const { return text.width(t) + line / 2; }
+  int swatch_width() const { return line * 2 / 3 + line / 4; }
+  int stroke_width(int length) const { return (length > 0 ? length : line) + line / 4; }
+  int gradient_width() const { return 5 * line + line / 4; }
 
   void words(const std::string& t, Rgb colour = {0, 0, 0}) {
     x = text.draw(image, x, y, t, colour) + line / 2;
@@ -186,18 +281,37 @@ struct LegendPen {
     const int size = line * 2 / 3;
     image.fill_rect(x, y + (line - size) / 2, size, size, {60, 60, 60});
     image.fill_rect(x + 1, y + (line - size) / 2 + 1, size - 2, size - 2, colour);
-    x += size + line / 4;
+    x += swatch_width();
   }
-  void stroke(Rgb colour) {
+  void stroke(Rgb colour, int length = 0, int thickness = 0) {
+    if (length <= 0) length = line;
+    if (thickness <= 0) thickness = std::max(1, line / 8);
     const int mid = y + line / 2;
-    draw_line(image, x, mid, x + line, mid, colour, std::max(1, line / 8));
-    x += line + line / 4;
+    draw_line(image, x, mid, x + length, mid, colour, thickness);
+    x += stroke_width(length);
   }
   template <typename Map>
   void gradient(Map map) {
     const int width = 5 * line, height = line * 2 / 3, top = y + (line - height) / 2;
     for (int i = 0; i < width; ++i) image.fill_rect(x + i, top, 1, height, map(i / (width - 1.0)));
-    x += width + line / 4;
+    x += gradient_width();
+  }
+  // Composite items, kept on one line.
+  void named_swatch(Rgb colour, const std::string& name) {
+    fit(swatch_width() + words_width(name));
+    swatch(colour);
+    words(name);
+  }
+  void labelled_stroke(Rgb colour, int length, int thickness, const std::string& label) {
+    fit(stroke_width(length) + words_width(label));
+    stroke(colour, length, thickness);
+    words(label);
+  }
+  template <typename Map>
+  void labelled_gradient(Map map, const std::string& label) {
+    fit(gradient_width() + words_width(label));
+    gradient(map);
+    words(label);
   }
 };
 
@@ -208,15 +322,11 @@ RgbImage FrameObserver::with_legend(const RgbImage& frame, const Observation& ob
   const int size = std::clamp(frame.width / 60, 11, 20);
   if (!text_) text_ = std::make_unique<TextRenderer>(size);
   const int line = text_->line_height();
-  const bool map_line = overlay_.background != FrameBackground::kNone || field_map_.field;
-  const bool marks_line =
-      overlay_.strain != nullptr || overlay_.adhesion_size != nullptr || overlay_.nodal_force;
-  const int lines = 1 + (map_line ? 1 : 0) + (marks_line ? 1 : 0);
-  RgbImage out(frame.width, frame.height + lines * line + line / 2, {255, 255, 255});
-  std::copy(frame.rgb.begin(), frame.rgb.end(), out.rgb.begin());
-  int y = frame.height + line / 4;
+  // Drawn on a canvas with room for more lines than a legend takes, then cut to its height.
+  RgbImage canvas(frame.width, frame.height + 12 * line, {255, 255, 255});
+  std::copy(frame.rgb.begin(), frame.rgb.end(), canvas.rgb.begin());
+  LegendPen pen{canvas, *text_, line / 3, frame.width - line / 3, frame.height + line / 4, line};
   // MCS, time and the kinds.
-  LegendPen pen{out, *text_, line / 3, y, line};
   std::string when = "MCS " + std::to_string(observation.mcs);
   if (legend_.seconds_per_mcs > 0) {
     when += " · t = " + time_text(observation.mcs * legend_.seconds_per_mcs);
@@ -224,47 +334,54 @@ RgbImage FrameObserver::with_legend(const RgbImage& frame, const Observation& ob
   pen.words(when);
   const auto& kinds = observation.state.cells().kinds();
   for (std::size_t k = 1; k < kinds.size(); ++k) {
-    pen.swatch(kind_colour(static_cast<KindId>(k)));
-    pen.words(kinds[k].name);
+    pen.named_swatch(kind_colour(static_cast<KindId>(k)), kinds[k].name);
   }
-  y += line;
-  if (map_line) {
-    LegendPen map{out, *text_, line / 3, y, line};
-    if (field_map_.field != nullptr) {
-      map.gradient([&](double t) { return field_colour(t, field_map_.colour_map); });
-      map.words("0 – " + number_text(values.field_top) + "  " + field_map_.name);
-    } else {
-      map.gradient(colour_map);
-      const bool strain = overlay_.background == FrameBackground::kPrincipalStrain;
-      const std::string name = strain ? "|ε₁| principal strain"
-                               : overlay_.background == FrameBackground::kHydrostaticStress
-                                   ? "hydrostatic stress"
-                                   : "Young's modulus E";
-      map.words("0 – " +
-                (strain ? number_text(100 * values.background_top) + " %"
-                        : number_text(values.background_top) + " Pa") +
-                "  " + name + " (medium sites)");
-    }
-    y += line;
+  if (field_map_.field != nullptr) {
+    pen.new_line();
+    pen.labelled_gradient([&](double t) { return field_colour(t, field_map_.colour_map); },
+                          "0 – " + number_text(values.field_top) +
+                              (field_map_.unit.empty() ? "" : " " + field_map_.unit) + "  " +
+                              field_map_.name + " (chemical field)");
+  } else if (overlay_.background != FrameBackground::kNone) {
+    pen.new_line();
+    const bool strain = overlay_.background == FrameBackground::kPrincipalStrain;
+    const std::string name = strain ? "|ε₁| principal strain"
+                             : overlay_.background == FrameBackground::kHydrostaticStress
+                                 ? "hydrostatic stress"
+                                 : "Young's modulus E";
+    pen.labelled_gradient(colour_map, "0 – " +
+                                          (strain ? number_text(100 * values.background_top) + " %"
+                                                  : pressure_text(values.background_top)) +
+                                          "  " + name + " (medium sites)");
   }
-  if (marks_line) {
-    LegendPen marks{out, *text_, line / 3, y, line};
-    if (overlay_.strain != nullptr && values.longest_strain > 0) {
-      marks.stroke({20, 20, 20});
-      marks.words("stretch");
-      marks.stroke({200, 30, 30});
-      marks.words("compression: strain lines, the longest |ε₁| = " +
-                  number_text(100 * values.longest_strain) + " %");
-    }
-    if (overlay_.adhesion_size != nullptr) {
-      marks.gradient(colour_map);
-      marks.words("focal adhesion N / N_max");
-    }
-    if (overlay_.nodal_force != nullptr) {
-      marks.stroke({30, 60, 220});
-      marks.words("traction");
-    }
+  if (overlay_.strain != nullptr || overlay_.adhesion_size != nullptr || overlay_.nodal_force) {
+    pen.new_line();
   }
+  if (const LineScale& s = values.strain; overlay_.strain != nullptr && s.largest > 0) {
+    // The scale: a line of a round strain, drawn as long and thick as in the frame.
+    const double round = round_value_at_most(std::min(s.largest, s.clipped_at));
+    pen.labelled_stroke(kStretchColour, static_cast<int>(std::lround(round * s.pixels_per_unit)),
+                        s.thickness, "= " + number_text(100 * round) + " % stretch,");
+    pen.labelled_stroke(kCompressionColour, 0, s.thickness,
+                        "compression (largest " + number_text(100 * s.largest) + " %" +
+                            (s.largest > s.clipped_at
+                                 ? ", lines clipped at " + number_text(100 * s.clipped_at) + " %)"
+                                 : ")"));
+  }
+  if (overlay_.adhesion_size != nullptr) {
+    pen.labelled_gradient(colour_map, "focal adhesion N / N_max");
+  }
+  if (const LineScale& s = values.traction; overlay_.nodal_force != nullptr && s.largest > 0) {
+    const double round = round_value_at_most(s.largest);
+    // Nodal forces are per metre of substrate thickness (traction/fma_traction.hpp).
+    pen.labelled_stroke(kTractionColour, static_cast<int>(std::lround(round * s.pixels_per_unit)),
+                        s.thickness, "= " + number_text(1e3 * round) + " nN/µm traction");
+  }
+  const int height = std::min(canvas.height, pen.bottom + line / 4);
+  RgbImage out(frame.width, height, {255, 255, 255});
+  std::copy(canvas.rgb.begin(),
+            canvas.rgb.begin() + static_cast<std::ptrdiff_t>(3) * frame.width * height,
+            out.rgb.begin());
   return out;
 }
 

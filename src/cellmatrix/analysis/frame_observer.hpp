@@ -18,8 +18,11 @@ namespace cellmatrix {
 
 // Optional substrate overlays of frames (thesis figures):
 //  * principal-strain line pieces: on every `every`-th site, a segment along the first
-//    principal direction with length ∝ |ε₁| (the largest |ε₁| of the frame spans `every`
-//    sites), black for stretch, red for compression;
+//    principal direction with length ∝ |ε₁| (the 95th percentile of the sampled |ε₁| spans
+//    `every` sites, longer lines are clipped at 1.5 × `every`), black for stretch, red for
+//    compression, about 2/3 of a site thick; where the
+//    strain is uniform (a stretched substrate away from cells) only every third piece in each
+//    direction is drawn, so a uniform stretch shows as sparse lines instead of hatching;
 //  * a colour map under the cells (medium sites): |ε₁|, the hydrostatic stress or E, scaled
 //    from 0 to the frame's maximum (white → blue → dark red);
 //  * traction arrows: on every `every`-th node, the nodal force, the largest spanning `every`
@@ -48,7 +51,8 @@ struct FieldMap {
   // Concentration at the dark (grey) or yellow (colour) end. 0: the frame's own maximum; a
   // fixed value makes the frames of a movie comparable.
   double scale_max = 0;
-  std::string name = {};  // the field's name, for the legend
+  std::string name = {};  // the field's name and unit, for the legend
+  std::string unit = {};
 };
 
 // A strip below the frame that explains it (drawn with io/text_renderer): the MCS and the
@@ -72,18 +76,25 @@ class FrameObserver final : public Observer {
   void finish() override {}
 
  private:
-  // The largest |ε₁| (the longest line's strain), 0 when nothing was drawn.
-  double draw_strain(RgbImage& image, const Lattice& lattice) const;
+  // What a legend needs to draw the scale of the lines or arrows that were drawn.
+  struct LineScale {
+    double largest = 0.0;          // the largest |ε₁| or nodal force (N/m of thickness); 0: none
+    double pixels_per_unit = 0.0;  // length in pixels of a line of |ε₁| = 1 or a force of 1 N
+    int thickness = 1;
+    double clipped_at = 1e300;  // lines of a larger value are drawn at this value's length
+  };
+  LineScale draw_strain(RgbImage& image, const Lattice& lattice) const;
+  LineScale draw_traction(RgbImage& image, const Lattice& lattice) const;
   // The colours and the value at the top of the map.
   std::vector<Rgb> background_colours(const Lattice& lattice, double& top) const;
   struct LegendValues {
     double background_top = 0.0;
     double field_top = 0.0;
-    double longest_strain = 0.0;
+    LineScale strain;
+    LineScale traction;
   };
   RgbImage with_legend(const RgbImage& frame, const Observation& observation,
                        const LegendValues& values) const;
-  void draw_traction(RgbImage& image, const Lattice& lattice) const;
   void draw_adhesions(RgbImage& image, const Lattice& lattice) const;
 
   std::filesystem::path directory_;

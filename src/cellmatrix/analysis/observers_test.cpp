@@ -140,6 +140,52 @@ TEST_F(FieldFixture, FixedScaleAndSaturation) {
   EXPECT_EQ(site_pixel(pixels, 39, 0), (Rgb{0, 0, 0}));
 }
 
+// Strain lines: a uniform stretch along y everywhere but a block around the cell where the
+// strain varies along x. In the uniform part only every third sample point in each direction
+// (rows and columns 1, 4, 7, ... of the 3-site grid) keeps its line; in the varying block every
+// sample point has one.
+TEST_F(FieldFixture, StrainLinesAreThinnedWhereTheStrainIsUniform) {
+  SiteField<Principal>& strain =
+      fields.add<Principal>("strain", LatticeGeometry(state.lattice()), Principal{});
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const bool varying = x >= 8 && x < 23 && y <= 10;
+      // Along y (cos 0, sin 1) outside; along x inside, 0.03 more per 3-site step, far above
+      // the 5 % of the reference strain (≈ 0.3) that counts as uniform.
+      strain.at(x, y) =
+          varying ? Principal{0.1 + 0.01 * x, 0.0, 1.0, 0.0} : Principal{0.1, 0.0, 0.0, 1.0};
+    }
+  }
+  StrainOverlay overlay;
+  overlay.strain = &strain;
+  overlay.every = 3;
+  FrameStyle style;
+  style.pixels_per_site = kPixelsPerSite;
+  style.draw_scale_bar = false;
+  FrameObserver observer(dir / "frames", style, 2.0, overlay);
+  const Hamiltonian hamiltonian;
+  observer.observe({state, hamiltonian, 7});
+  int w = 0, h = 0;
+  const std::vector<std::uint32_t> pixels =
+      read_png_ids(dir / "frames" / mcs_file_name(7, "png"), w, h);
+  ASSERT_EQ(w, kWidth * kPixelsPerSite);
+  const Rgb line{20, 20, 20};
+  // Sample points are at 1 + 3k; uniform ones keep their line when k mod 3 = 1 (4, 13, 22, 31).
+  EXPECT_EQ(site_pixel(pixels, 31, 22), line);
+  EXPECT_EQ(site_pixel(pixels, 4, 13), line);
+  EXPECT_EQ(site_pixel(pixels, 34, 22), kMediumColour);  // k = 11: thinned out
+  EXPECT_EQ(site_pixel(pixels, 31, 25), kMediumColour);  // row k = 8
+  EXPECT_EQ(site_pixel(pixels, 37, 1), kMediumColour);   // k = 12, 0
+  // Varying: every sample point, also k = 5 and 6 (x = 16, 19) on row k = 3 (y = 10).
+  EXPECT_EQ(site_pixel(pixels, 16, 10), line);
+  EXPECT_EQ(site_pixel(pixels, 19, 10), line);
+  // Lines are 2 pixels thick at 3 pixels per site: a line along y (x = 31) covers both pixel
+  // columns 94 and 95 at its centre row.
+  const std::size_t row = static_cast<std::size_t>(3 * 22 + 1) * w;
+  EXPECT_EQ(pixels[row + 94], 0x141414u);
+  EXPECT_EQ(pixels[row + 95], 0x141414u);
+}
+
 TEST_F(FieldFixture, FieldMapAndSubstrateBackgroundAreExclusive) {
   StrainOverlay overlay;
   overlay.background = FrameBackground::kYoungsModulus;

@@ -190,6 +190,11 @@ OutputFactory frames_output() {
                                          : FieldColourMap::kGrey;
               field_map.scale_max = v.real("field_scale_max");
               field_map.name = name;
+              const auto& names = s.chemical_fields;
+              const auto at = std::find(names.begin(), names.end(), name) - names.begin();
+              if (static_cast<std::size_t>(at) < s.chemical_field_units.size()) {
+                field_map.unit = s.chemical_field_units[static_cast<std::size_t>(at)];
+              }
             }
             const FrameLegend legend{v.boolean("legend"), s.seconds_per_mcs};
             return std::make_unique<FrameObserver>(out / "frames", style, s.spacing_um,

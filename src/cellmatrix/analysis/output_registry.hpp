@@ -44,6 +44,7 @@ struct OutputSources {
   double seconds_per_mcs = 0.0;              // 0: time_s columns stay empty
   double closing_angle_deg = 0.0;            // aggregates' closing line (the stretch axis, §3.5)
   std::vector<std::string> chemical_fields;  // the [fields.NAME] names, in scenario order
+  std::vector<std::string> chemical_field_units;  // their `unit`s, in the same order
 };
 
 struct OutputFactory {

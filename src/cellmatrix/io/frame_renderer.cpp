@@ -258,9 +258,8 @@ std::vector<Rgb> field_colours(std::span<const double> values, FieldColourMap ma
   return colours;
 }
 
-double auto_scale_bar_um(double lattice_width_um) {
-  if (!(lattice_width_um > 0) || !std::isfinite(lattice_width_um)) return 0;
-  const double target = lattice_width_um / 5;
+double round_value_at_most(double target) {
+  if (!(target > 0) || !std::isfinite(target)) return 0;
   const int exponent = static_cast<int>(std::floor(std::log10(target)));
   // Dividing by an exact power of ten (rather than multiplying by 10^-k, which is inexact)
   // keeps lengths like 0.05 at their shortest decimal form for the label.

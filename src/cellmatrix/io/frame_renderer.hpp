@@ -120,9 +120,14 @@ double field_scale_max(std::span<const double> values);
 std::vector<Rgb> field_colours(std::span<const double> values, FieldColourMap map,
                                double scale_max);
 
-// The scale-bar length chosen when FrameStyle::scale_bar_um is 0: the largest 1, 2 or 5 × 10^k
-// not above lattice_width_um / 5 (0 if lattice_width_um is not positive).
-double auto_scale_bar_um(double lattice_width_um);
+// The largest 1, 2 or 5 × 10^k not above `limit` (0 if `limit` is not positive or finite): the
+// round lengths of scale bars and of the strain lines' scale.
+double round_value_at_most(double limit);
+// The scale-bar length chosen when FrameStyle::scale_bar_um is 0: round_value_at_most of a
+// fifth of lattice_width_um.
+inline double auto_scale_bar_um(double lattice_width_um) {
+  return round_value_at_most(lattice_width_um / 5);
+}
 
 // A point in image pixel coordinates: pixel (px, py) is the square [px, px + 1) × [py, py + 1),
 // y down.

@@ -64,6 +64,13 @@ Axes axes_for(const PlotSpec& spec, const std::vector<PlotSeries>& series) {
       axes.y.add(s.y[i] + d);
     }
   }
+  if (!axes.x.empty()) {
+    for (const PlotBand& b : spec.bands) {
+      if (b.from_x > axes.x.high) continue;  // not drawn
+      axes.y.add(b.low);
+      axes.y.add(b.high);
+    }
+  }
   if (!axes.y.empty()) {
     const std::vector<double> ticks = nice_ticks(axes.y.low, axes.y.high);
     axes.y.low = std::min(axes.y.low, ticks.front());
@@ -163,15 +170,53 @@ std::string draw_series(const Axes& a, const PlotSeries& s, const char* colour) 
   return out;
 }
 
-std::string legend(const PlotSpec& spec, const std::vector<PlotSeries>& series) {
-  if (series.size() < 2) return "";
+constexpr const char* kBandColour = "#2a9d3a";
+
+// The expected ranges as shaded bands with dashed edges (class "expected", which tests and
+// style sheets find), clipped to the x range of the data.
+std::string draw_bands(const Axes& a) {
+  std::string out;
+  char buffer[320];
+  for (const PlotBand& b : a.spec.bands) {
+    if (!std::isfinite(b.low) || !std::isfinite(b.high)) continue;
+    const double from = std::max(b.from_x, a.x.low);
+    if (from > a.x.high) continue;
+    const double x0 = a.px(from), x1 = a.spec.width - kRight;
+    const double top = a.py(std::max(b.low, b.high)), bottom = a.py(std::min(b.low, b.high));
+    std::snprintf(buffer, sizeof buffer,
+                  "<rect class=\"expected\" x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+                  "height=\"%.1f\" fill=\"%s\" fill-opacity=\"0.14\" stroke=\"%s\" "
+                  "stroke-dasharray=\"4 3\" stroke-width=\"0.8\"><title>",
+                  x0, top, std::max(x1 - x0, 1.0), std::max(bottom - top, 1.0), kBandColour,
+                  kBandColour);
+    out += buffer + html_escape(b.label) + "</title></rect>";
+  }
+  return out;
+}
+
+std::string legend(const Axes& a, const std::vector<PlotSeries>& series) {
+  const PlotSpec& spec = a.spec;
   std::string out;
   double y = kTop + 10.0;
-  for (std::size_t i = 0; i < series.size(); ++i, y += 14) {
-    const char* colour = kColours[i % std::size(kColours)];
-    out += line(spec.width - 150.0, y - 4, spec.width - 136.0, y - 4,
-                (std::string("stroke=\"") + colour + "\" stroke-width=\"2\"").c_str());
-    out += text_at(spec.width - 132.0, y, series[i].label, "start");
+  if (series.size() >= 2) {
+    for (std::size_t i = 0; i < series.size(); ++i, y += 14) {
+      const char* colour = kColours[i % std::size(kColours)];
+      out += line(spec.width - 150.0, y - 4, spec.width - 136.0, y - 4,
+                  (std::string("stroke=\"") + colour + "\" stroke-width=\"2\"").c_str());
+      out += text_at(spec.width - 132.0, y, series[i].label, "start");
+    }
+  }
+  // Band labels go under the plot's title, left-aligned (they are longer than series names).
+  double band_y = kTop + 10.0;
+  for (const PlotBand& b : spec.bands) {
+    if (b.from_x > a.x.high || !std::isfinite(b.low) || !std::isfinite(b.high)) continue;
+    char swatch[200];
+    std::snprintf(swatch, sizeof swatch,
+                  "<rect x=\"%d\" y=\"%.1f\" width=\"12\" height=\"8\" fill=\"%s\" "
+                  "fill-opacity=\"0.3\"/>",
+                  kLeft + 4, band_y - 8, kBandColour);
+    out += swatch + text_at(kLeft + 20.0, band_y, b.label, "start", " font-size=\"10\"");
+    band_y += 13;
   }
   return out;
 }
@@ -225,11 +270,11 @@ std::string svg_plot(const PlotSpec& spec, const std::vector<PlotSeries>& series
     out += text_at(spec.width / 2.0, spec.height / 2.0, spec.title + ": no data", "middle");
     return out + "</svg>";
   }
-  out += frame_and_ticks(axes);
+  out += draw_bands(axes) + frame_and_ticks(axes);
   for (std::size_t i = 0; i < series.size(); ++i) {
     out += draw_series(axes, series[i], kColours[i % std::size(kColours)]);
   }
-  out += legend(spec, series);
+  out += legend(axes, series);
   return out + "</svg>";
 }
 

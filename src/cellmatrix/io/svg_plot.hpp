@@ -17,6 +17,15 @@ struct PlotSeries {
   bool points = false;         // markers with error bars instead of a line with a band
 };
 
+// An expected range drawn behind the data: a shaded horizontal band [low, high] from x = from_x
+// to the right edge, with `label` (what it is and where it comes from) in the legend.
+struct PlotBand {
+  double low = 0;
+  double high = 0;
+  double from_x = -1e300;
+  std::string label;
+};
+
 struct PlotSpec {
   std::string title;
   std::string x_label;
@@ -24,6 +33,7 @@ struct PlotSpec {
   bool log_x = false;
   int width = 420;
   int height = 260;
+  std::vector<PlotBand> bands = {};  // drawn first, the y axis covers them
 };
 
 // About `target` round tick values (1, 2 or 5 × 10^k steps) covering [low, high].

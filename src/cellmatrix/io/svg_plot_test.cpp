@@ -53,6 +53,28 @@ TEST(SvgPlot, PointsWithErrorBarsOnALogAxisAndALegend) {
   EXPECT_NE(svg.find(">1e+04</text>"), std::string::npos);  // a decade tick
 }
 
+// An expected range: a shaded rect from its from_x to the right edge, labelled; the y axis
+// grows to hold it even when the data stay below it.
+TEST(SvgPlot, AnExpectedRangeIsABandTheAxisCovers) {
+  PlotSeries s{"area", {0, 100, 200, 300}, {10, 20, 30, 40}, {}, false};
+  PlotSpec spec{"area", "MCS", "µm²", false, 420, 260};
+  spec.bands.push_back({90, 110, 100, "thesis: 90–110 µm² (fig. X)"});
+  const std::string svg = svg_plot(spec, {s});
+  EXPECT_EQ(count(svg, "<rect class=\"expected\""), 1u);
+  EXPECT_NE(svg.find("thesis: 90–110 µm² (fig. X)"), std::string::npos);
+  EXPECT_NE(svg.find(">100</text>"), std::string::npos);  // a tick at or above the band's top
+  // The band starts at x = 100 of 0..300: a third of the way along the frame (62 to 396 px).
+  const std::size_t at = svg.find("<rect class=\"expected\" x=\"");
+  ASSERT_NE(at, std::string::npos);
+  const double x = std::stod(svg.substr(at + 26));
+  EXPECT_NEAR(x, 62 + (420 - 62 - 24) / 3.0, 0.2);
+  // A band that starts after the data is left out, with its label.
+  spec.bands = {{90, 110, 500, "late"}};
+  const std::string late = svg_plot(spec, {s});
+  EXPECT_EQ(count(late, "<rect class=\"expected\""), 0u);
+  EXPECT_EQ(late.find("late"), std::string::npos);
+}
+
 TEST(SvgPlot, NoFinitePointSaysSo) {
   PlotSeries s{"x", {0, 1}, {std::nan(""), std::numeric_limits<double>::infinity()}, {}};
   const std::string svg = svg_plot({"empty", "MCS", "y", false, 420, 260}, {s});

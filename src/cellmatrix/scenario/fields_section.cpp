@@ -31,7 +31,10 @@ const ObjectSpec& field_spec() {
        make_param("steps_per_mcs", ParamType::kInteger, "1", 0.0, std::nullopt, "15",
                   "field steps per MCS (table 6.1: 15)"),
        make_param("start_mcs", ParamType::kInteger, "MCS", 0.0, std::nullopt, "0",
-                  "the field runs from this MCS on (ch. 6: 100)")}};
+                  "the field runs from this MCS on (ch. 6: 100)"),
+       make_param("unit", ParamType::kString, "", std::nullopt, std::nullopt, "\"a.u.\"",
+                  "the unit of c, shown in frame legends (ch. 6 concentrations are "
+                  "dimensionless: arbitrary units)")}};
   return s;
 }
 

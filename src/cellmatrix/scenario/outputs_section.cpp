@@ -109,7 +109,10 @@ OutputSources output_sources(Simulation& simulation, const Scenario& s) {
   if (s.substrate()) {
     sources.closing_angle_deg = stretch_axis_deg(s.substrate()->real("stretch_angle_deg"));
   }
-  for (const NamedObject& f : s.fields()) sources.chemical_fields.push_back(f.name);
+  for (const NamedObject& f : s.fields()) {
+    sources.chemical_fields.push_back(f.name);
+    sources.chemical_field_units.push_back(f.values.text("unit"));
+  }
   return sources;
 }
 

@@ -110,6 +110,31 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
                "unknown cell kind 'x'", 6);
 }
 
+// [[expected]] ranges: a known measure, low <= high and a source; they reach the resolved
+// scenario (the report reads them from the run folder) and change nothing else.
+TEST(Scenario, ExpectedRangesAreCheckedAndKept) {
+  const std::string head = "[lattice]\nwidth = 10\nheight = 10\n[[expected]]\n";
+  expect_error(head + "measure = \"cells.araa\"\nlow = 1\nhigh = 2\nsource = \"fig\"\n",
+               "unknown measure 'cells.araa' in 'expected.0.measure' (did you mean "
+               "'cells.area'?)",
+               5);
+  expect_error(head + "measure = \"metrics.compactness\"\nlow = 2\nhigh = 1\nsource = \"f\"\n",
+               "'expected.0.high' must be at least 'expected.0.low'", 7);
+  expect_error(head + "measure = \"cells.area\"\nlow = 1\nhigh = 2\nsource = \"\"\n",
+               "say where the range comes from", 8);
+  expect_error(head + "measure = \"cells.area\"\nlow = 1\nsource = \"fig\"\n",
+               "missing required key 'expected.0.high'", 4);
+  const Scenario s =
+      load_scenario_text(std::string(kSmall) +
+                             "[[expected]]\nmeasure = \"metrics.compactness\"\nlow = 0.2\n"
+                             "high = 0.4\nfrom_mcs = 100\nsource = \"fig. 2.5\"\n",
+                         "small.toml", ".");
+  const std::string text = format_toml(s.resolved());
+  EXPECT_NE(text.find("[[expected]]"), std::string::npos) << text;
+  EXPECT_NE(text.find("measure = 'metrics.compactness'"), std::string::npos) << text;
+  EXPECT_NE(text.find("from_mcs = 100"), std::string::npos) << text;
+}
+
 // A solver key the chosen solver does not read is refused (it was silently ignored), at its
 // line; the solvers that read it accept it.
 TEST(Scenario, SolverKeysMustBeReadByTheSolver) {

@@ -9,6 +9,7 @@
 #include "cellmatrix/init/initialiser.hpp"
 #include "cellmatrix/scenario/adhesions_section.hpp"
 #include "cellmatrix/scenario/cpm_sections.hpp"
+#include "cellmatrix/scenario/expected_section.hpp"
 #include "cellmatrix/scenario/fields_section.hpp"
 #include "cellmatrix/scenario/scenario_specs.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
@@ -167,6 +168,13 @@ std::vector<SectionEntry> make_registry() {
   outputs.specs = specs_of(output_registry);
   outputs.check = check_output_types;
   entries.push_back(std::move(outputs));
+
+  SectionEntry expected = section("expected", SectionShape::kArray);
+  expected.describe_note = "(thesis ranges drawn in `cellmatrix report`; no effect on the run)";
+  expected.specs = one_spec(expected_spec);
+  expected.check = [](const std::vector<const toml::table*>&,
+                      const std::vector<NamedObject>& objects) { check_expected(objects); };
+  entries.push_back(std::move(expected));
   return entries;
 }
 
