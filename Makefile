@@ -96,3 +96,9 @@ snapshot-check:
 snapshot-record:
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	/usr/bin/python3 scripts/scenario_snapshot.py record --build $(BUILD)
+
+# One example frame per chapter into docs/frames/ (scripts/docs_frames.sh, a few minutes).
+.PHONY: docs-frames
+docs-frames:
+	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
+	scripts/docs_frames.sh $(BUILD)
