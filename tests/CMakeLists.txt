@@ -30,3 +30,6 @@ add_dependencies(movie_cli_test cellmatrix_cli)
 # cellmatrix report end to end, rendered in headless Chromium (screenshot read with libpng).
 cellmatrix_add_test(report_cli_test LABEL fast SOURCES report_cli_test.cpp LIBS PNG::PNG)
 add_dependencies(report_cli_test cellmatrix_cli)
+# Hostile input through the CLI (issue 15): bounds, truncation, impossible set-ups, solves.
+cellmatrix_add_test(hardening_cli_test LABEL fast SOURCES hardening_cli_test.cpp)
+add_dependencies(hardening_cli_test cellmatrix_cli)

@@ -869,7 +869,8 @@ TEST(CliHelp, EveryCommandShowsExamplesAndTyposAreCaught) {
       << typo.err;
   const Result negative = run_cli({"run", "--mcs", "-5"}, dir);
   EXPECT_EQ(negative.status, 2);
-  EXPECT_NE(negative.err.find("--mcs: must be a whole number >= 0, not '-5'"), std::string::npos)
+  EXPECT_NE(negative.err.find("--mcs: must be a whole number in [0, 2147483647], not '-5'"),
+            std::string::npos)
       << negative.err;
 }
 

@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
   run_app->add_option("scenario", run.scenario, "scenario TOML file");
   run_app->add_option("--set", run.overrides, "override a scenario key: KEY=VALUE")
       ->type_name("KEY=VALUE");
-  auto* seed_option =
-      run_app->add_option("--seed", seed, "random seed (overrides simulation.seed)");
+  auto* seed_option = run_app->add_option("--seed", seed, "random seed (overrides simulation.seed)")
+                          ->check(cellmatrix::cli::whole_number(9223372036854775807u));
   auto* mcs_option = run_app->add_option("--mcs", mcs, "MCS to run (overrides simulation.mcs)")
                          ->check(cellmatrix::cli::whole_number());
   run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");

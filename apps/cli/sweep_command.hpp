@@ -9,21 +9,29 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace cellmatrix::cli {
 
-// A count option (--mcs, --checkpoint-every): digits only, so that "--mcs -5" or "--mcs 1.5"
-// is one line ("--mcs: must be a whole number >= 0, not '-5'") instead of CLI11's range text.
-inline CLI::Validator whole_number() {
+// A count option (--mcs, --checkpoint-every, --seed): digits only and at most `largest` (the
+// bound of the scenario file's key: 2³¹ − 1 for MCS counts, 2⁶³ − 1 for seeds), so that
+// "--mcs -5" is one line ("--mcs: must be a whole number in [0, 2147483647], not '-5'") and
+// --mcs/--seed are checked as strictly as the file.
+inline CLI::Validator whole_number(std::uint64_t largest = 2147483647u) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [largest](std::string& text) -> std::string {
         const std::size_t start = !text.empty() && text[0] == '+' ? 1 : 0;
         const bool digits =
             text.size() > start && text.find_first_not_of("0123456789", start) == std::string::npos;
-        return digits ? std::string() : "must be a whole number >= 0, not '" + text + "'";
+        std::uint64_t value = 0;
+        const bool parsed =
+            digits && std::from_chars(text.data() + start, text.data() + text.size(), value).ec ==
+                          std::errc();
+        if (parsed && value <= largest) return std::string();
+        return "must be a whole number in [0, " + std::to_string(largest) + "], not '" + text + "'";
       },
       "COUNT", "whole number");
 }

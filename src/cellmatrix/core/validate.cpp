@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -176,8 +177,22 @@ std::optional<double> number_of(const toml::node& node) {
   return std::nullopt;
 }
 
+// The largest integer parameter without an explicit maximum (INT32_MAX).
+constexpr double kLargestCount = 2147483647.0;
+
+// " (unit: Pa)" for a spec with a physical unit, "" otherwise.
+std::string unit_note(const ParamSpec& spec) {
+  if (spec.unit.empty() || spec.unit == "1") return "";
+  return " (unit: " + spec.unit + ")";
+}
+
 std::string format_bound(const std::optional<double>& bound, const char* infinity) {
-  return bound ? fmt::format("{:g}", *bound) : std::string(infinity);
+  if (!bound) return infinity;
+  // Whole bounds in full (2147483647, not 2.14748e+09); others as the shortest %g.
+  if (std::abs(*bound) < 1e16 && *bound == std::floor(*bound)) {
+    return std::to_string(static_cast<std::int64_t>(*bound));
+  }
+  return fmt::format("{:g}", *bound);
 }
 
 // "a:b" with two non-empty kind names; whitespace is rejected because kind names never have it
@@ -246,15 +261,27 @@ class ValueChecker {
     }
     const std::optional<double> number = number_of(value);
     if (!number) fail_type(value, name, "a real number");
+    // No parameter means anything at inf or nan (an energy or a modulus of inf makes every
+    // ΔH nan and the run meaningless), whatever its bounds.
+    if (!std::isfinite(*number)) {
+      fail(value, name,
+           fmt::format("'{}' = {:g} is not a finite number{}", name, *number, unit_note(spec)));
+    }
+    // Integers are counts, sizes and indices that the model holds in 32 bits: without a stated
+    // maximum the largest is 2³¹ − 1 (4294967296 used to wrap to 0).
+    const std::optional<double> max =
+        spec.max ? spec.max
+                 : (spec.type == ParamType::kInteger ? std::optional<double>(kLargestCount)
+                                                     : std::nullopt);
     // Written as negated comparisons so that NaN is out of any range.
     const bool below = spec.min && !(*number >= *spec.min);
-    const bool above = spec.max && !(*number <= *spec.max);
+    const bool above = max && !(*number <= *max);
     if (below || above) {
       const std::string shown = value.is_integer() ? std::to_string(value.as_integer()->get())
                                                    : fmt::format("{:g}", *number);
       fail(value, name,
-           fmt::format("'{}' = {} is out of range [{}, {}]", name, shown,
-                       format_bound(spec.min, "-inf"), format_bound(spec.max, "inf")));
+           fmt::format("'{}' = {} is out of range [{}, {}]{}", name, shown,
+                       format_bound(spec.min, "-inf"), format_bound(max, "inf"), unit_note(spec)));
     }
   }
 

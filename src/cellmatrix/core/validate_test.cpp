@@ -47,6 +47,7 @@ ObjectSpec test_spec() {
       param("target_area", ParamType::kRealPerKind, "50", 0.0),
       param("adhesion", ParamType::kKindPairTable, "{}", -100.0, 100.0),
       param("drift", ParamType::kReal, "0.0", std::nullopt, 1.0),
+      param("steps_total", ParamType::kInteger, "0", 0.0),
   };
   spec.params[4].choices = {"moore", "von_neumann"};
   return spec;
@@ -198,7 +199,12 @@ TEST(ValidateObject, OutOfRange) {
       {"steps = 0", "'cpm.steps' = 0 is out of range [1, 1000]"},
       {"steps = 1001", "'cpm.steps' = 1001 is out of range [1, 1000]"},
       {"temperature = -0.5", "'cpm.temperature' = -0.5 is out of range [0, inf]"},
-      {"temperature = nan", "'cpm.temperature' = nan is out of range [0, inf]"},
+      {"temperature = nan", "'cpm.temperature' = nan is not a finite number"},
+      {"temperature = inf", "'cpm.temperature' = inf is not a finite number"},
+      {"drift = -inf", "'cpm.drift' = -inf is not a finite number"},
+      // An integer without a stated maximum is a 32-bit count (2³² used to wrap to 0).
+      {"steps_total = 4294967296",
+       "'cpm.steps_total' = 4294967296 is out of range [0, 2147483647]"},
       {"drift = 7", "'cpm.drift' = 7 is out of range [-inf, 1]"},
       {"position = [1, 200]", "'cpm.position[1]' = 200 is out of range [0, 100]"},
       {"target_area = -1", "'cpm.target_area' = -1 is out of range [0, inf]"},

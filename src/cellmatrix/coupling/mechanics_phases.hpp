@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "cellmatrix/coupling/simulation.hpp"
@@ -36,7 +37,14 @@ class SubstrateSolvePhase final : public Operation {
  public:
   explicit SubstrateSolvePhase(Substrate& substrate) : substrate_(substrate) {}
   std::string_view name() const override { return "solve"; }
-  void apply(SimulationContext&) override { substrate_.solve(); }
+  // A solve that does not converge stops the run, naming the MCS.
+  void apply(SimulationContext& context) override {
+    try {
+      substrate_.solve();
+    } catch (const SolveFailed& e) {
+      throw SolveFailed("MCS " + std::to_string(context.mcs) + ": " + e.what());
+    }
+  }
 
  private:
   Substrate& substrate_;

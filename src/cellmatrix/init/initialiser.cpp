@@ -134,10 +134,24 @@ void apply_scatter(const ParamValues& v, CpmState& state, RandomStream& random,
   const auto width = static_cast<std::uint32_t>(region.x1 - region.x0);
   const auto height = static_cast<std::uint32_t>(region.y1 - region.y0);
   const Neighbourhood moore = Neighbourhood::of_order(2);
+  // Seeds of seed_area sites that never touch: more than region / seed_area cannot fit.
+  const std::int64_t region_sites = static_cast<std::int64_t>(width) * height;
+  if (count * seed_area > region_sites) {
+    throw v.error("count", "'" + v.path() + ".count' = " + std::to_string(count) + " seeds of " +
+                               std::to_string(seed_area) + " sites cannot fit in its region of " +
+                               std::to_string(region_sites) + " sites");
+  }
+  // Random tries until `count` seeds are placed; a long run of misses means the region is
+  // (nearly) full, so give up then rather than after 1000 × count tries (minutes for a few
+  // thousand cells that cannot fit).
+  constexpr std::int64_t kMissesBeforeGivingUp = 20000;
   std::int64_t placed = 0;
-  for (std::int64_t tries = 0; placed < count; ++tries) {
-    if (tries > 1000 * count) {
-      throw v.error("count", "could not place " + std::to_string(count) + " cells without overlap");
+  for (std::int64_t misses = 0; placed < count;) {
+    if (misses >= kMissesBeforeGivingUp) {
+      throw v.error("count", "could place only " + std::to_string(placed) + " of " +
+                                 std::to_string(count) + " seeds without overlap in '" + v.path() +
+                                 "' (" + std::to_string(kMissesBeforeGivingUp) +
+                                 " tries in a row found no room)");
     }
     const int x = region.x0 + static_cast<int>(random.below(width));
     const int y = region.y0 + static_cast<int>(random.below(height));
@@ -151,9 +165,13 @@ void apply_scatter(const ParamValues& v, CpmState& state, RandomStream& random,
         if (n != kMediumCell && n != kOutsideLattice) free = false;
       }
     }
-    if (!free) continue;
+    if (!free) {
+      ++misses;
+      continue;
+    }
     place_cell(state, sites, kind);
     ++placed;
+    misses = 0;
   }
 }
 

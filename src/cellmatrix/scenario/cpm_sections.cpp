@@ -1,6 +1,10 @@
 // The build hooks of the CPM's sections (cpm_sections.hpp).
 #include "cellmatrix/scenario/cpm_sections.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -72,6 +76,14 @@ void add_cpm_constraints(const Scenario& s, SimulationParts& parts) {
         connectivity == "moore" ? Connectivity::kMoore : Connectivity::kVonNeumann, lattice));
   }
   if (const auto border = s.cpm().integer("frozen_border"); border > 0) {
+    // The frozen sites are the `border` outermost rows and columns on each side.
+    if (2 * border >= std::min<std::int64_t>(lattice.width(), lattice.height())) {
+      throw s.cpm().error("frozen_border",
+                          fmt::format("'cpm.frozen_border' = {} sites leaves no free site on a "
+                                      "{}×{} lattice (at most {})",
+                                      border, lattice.width(), lattice.height(),
+                                      (std::min(lattice.width(), lattice.height()) - 1) / 2));
+    }
     parts.hamiltonian.add_constraint(
         std::make_unique<FrozenBorderConstraint>(static_cast<int>(border), lattice));
   }
@@ -102,6 +114,20 @@ void apply_initialisers(const Scenario& s, SimulationParts& parts) {
     RandomStream random(s.seed(), stream_number(StreamId::kInitialiser), i);
     find_initialiser(s.init()[i].type)
         ->apply(s.init()[i].values, *parts.state, random, s.directory);
+  }
+  // A CPM without cells has nothing to simulate (e.g. a target area larger than the lattice
+  // or a density that rounds to no cell).
+  const CellRegistry& cells = parts.state->cells();
+  bool any_cell = false;
+  for (CellId c = 1; c < cells.cell_count() && !any_cell; ++c) any_cell = cells.area(c) > 0;
+  if (!any_cell) {
+    if (s.init().empty()) {
+      throw s.lattice().error("width", "the scenario places no cell: add an [[init]] table");
+    }
+    throw s.init().back().values.error(
+        "type",
+        "the [[init]] tables placed no cell (check their count, density, area or "
+        "image)");
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/scenario_specs.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
 
 namespace cellmatrix {
@@ -200,6 +201,14 @@ namespace {
 
 Scenario finish_loading(toml::table root, const std::string& file, const std::string& directory,
                         const ScenarioOptions& options) {
+  // --seed and --mcs replace the file's values, which must still be valid (a file whose
+  // simulation.mcs = -1 used to run under --mcs 3 although validate refused it).
+  if (options.seed || options.mcs) {
+    if (const toml::table* simulation = root["simulation"].as_table()) {
+      check_keys_and_values(*simulation, fixed_section_specs().at("simulation"), file,
+                            "simulation");
+    }
+  }
   for (const std::string& text : options.overrides) apply_override(root, parse_override(text));
   if (options.seed) {
     apply_override(root, {"simulation.seed", std::to_string(*options.seed)});

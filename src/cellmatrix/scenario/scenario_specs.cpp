@@ -35,7 +35,9 @@ const std::map<std::string, ObjectSpec>& fixed_section_specs() {
       {"simulation",
        {"simulation",
         "run length, seed and sampler",
-        {integer("seed", "1", 0, std::nullopt, "1", "random seed (every stream derives from it)"),
+        {// Any non-negative TOML integer: a sweep's runs get 64-bit seeds.
+         integer("seed", "1", 0, 9223372036854775807.0, "1",
+                 "random seed (every stream derives from it)"),
          integer("mcs", "MCS", 0, std::nullopt, "1000", "Monte Carlo steps to run"),
          choice("sampler", {"boundary", "plain"}, "boundary",
                 "Metropolis sampler: boundary (fast, same dynamics) or plain (reference)"),
@@ -48,14 +50,14 @@ const std::map<std::string, ObjectSpec>& fixed_section_specs() {
         "the 2D square lattice",
         {integer("width", "sites", 3, 46000, "", "sites along x"),
          integer("height", "sites", 3, 46000, "", "sites along y"),
-         real("spacing", "µm", 1e-6, std::nullopt, "2.5",
+         real("spacing", "µm", 1e-6, 1e6, "2.5",
               "lattice spacing Δx (ch. 2–4: 2.5 µm, ch. 6: 2 µm)"),
          choice("boundary_x", {"wall", "periodic"}, "wall", "boundary along x"),
          choice("boundary_y", {"wall", "periodic"}, "wall", "boundary along y")}}},
       {"cpm",
        {"cpm",
         "Metropolis dynamics (thesis §1.2.1, eq. 2.2)",
-        {real("temperature", "energy", 0, std::nullopt, "1",
+        {real("temperature", "energy", 0, 1e12, "1",
               "cellular temperature T (ch. 2–3: 1, ch. 4: 2, ch. 6: 50)"),
          integer("copy_neighbourhood", "1", 1, 10, "2",
                  "order of the copy-target neighbourhood (1 = von Neumann, 2 = Moore)"),
@@ -73,7 +75,8 @@ const ObjectSpec& kind_spec() {
       "kinds",
       "a cell kind ([[kinds]] table; the medium is kind 0 and implicit)",
       {{"name", ParamType::kString, "", std::nullopt, std::nullopt, "", "kind name", {}},
-       real("target_area", "sites", 0, std::nullopt, "0",
+       // At most the largest lattice (46000²); 0 = none (ch. 4's compression term).
+       real("target_area", "sites", 0, 2.2e9, "0",
             "target area A of cells of this kind (ch. 2, 3, 6: 50)")}};
   return spec;
 }

@@ -63,7 +63,8 @@ const ObjectSpec& substrate_spec() {
   static const ObjectSpec s{
       "substrate",
       "linear elastic plane-stress substrate, one bilinear element per site (eq. 2.3–2.6)",
-      {make_param("youngs_modulus", ParamType::kReal, "Pa", 1e-3, std::nullopt, "10000",
+      // Up to 1e13 Pa: glass (fig. 4.3's 1e11) with room; 1e308 overflowed the assembly.
+      {make_param("youngs_modulus", ParamType::kReal, "Pa", 1e-3, 1e13, "10000",
                   "Young's modulus E (ch. 2: 0.5–32 kPa); E₀ of a gradient"),
        make_param("poisson_ratio", ParamType::kReal, "1", 0.0, 0.4999, "0.45", "Poisson's ratio ν"),
        make_param("modulus", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"uniform\"",

@@ -1,5 +1,7 @@
 #include "cellmatrix/substrate/substrate.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
@@ -93,6 +95,14 @@ const SolveReport& Substrate::solve() {
   total_seconds_ += last_report_.seconds;
   max_residual_ = std::max(max_residual_, last_report_.relative_residual);
   ++solves_;
+  if (!(last_report_.relative_residual <= kUntrustedResidual)) {
+    throw SolveFailed(fmt::format(
+        "the substrate solve ({}) did not converge: relative residual {:.3g} after {} "
+        "iterations (above {:g}); check substrate.youngs_modulus and the traction, or raise "
+        "substrate.max_iterations",
+        solver_->name(), last_report_.relative_residual, last_report_.iterations,
+        kUntrustedResidual));
+  }
   return last_report_;
 }
 

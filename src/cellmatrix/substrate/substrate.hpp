@@ -13,6 +13,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,14 @@ SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeome
 // The moduli of a substrate as a view of its youngs_modulus field (element (i, j) = site (i, j)).
 ElementModuli moduli_view(const SiteField<double>& youngs_modulus);
 
+// The residual above which a solve is refused: 1e-2, a hundred times what the least accurate
+// shipped solver setting leaves (jacobi_pcg's original rule, ≈ 1e-4 on the 300² network).
+inline constexpr double kUntrustedResidual = 1e-2;
+
+struct SolveFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class Substrate {
  public:
   // `problem` must match the lattice (mesh nx × ny = lattice width × height). Its moduli end
@@ -55,6 +64,9 @@ class Substrate {
   // checkpoints with the other loads.
   void set_boundary_load(std::vector<double> load) { boundary_load_ = std::move(load); }
   const std::vector<double>& boundary_load() const { return boundary_load_; }
+  // Solves K u = f. Throws SolveFailed when the relative residual is not finite or above
+  // kUntrustedResidual: a displacement that far from solving the problem is not a result
+  // (E or the traction out of the solver's reach, too few iterations).
   const SolveReport& solve();
   // Writes the strain fields, and the stress fields when something reads them (a term, a
   // phase or an output took `stress` or `hydrostatic_stress` with FieldRegistry::read):

@@ -12,7 +12,7 @@ ParamSpec traction_spec() {
           ParamType::kReal,
           "nN/µm",
           0.0,
-          std::nullopt,
+          1e6,  // 10⁸ × the thesis's 0.01; 1e308 made the load inf
           "0.01",
           "μ, cell tension per unit length (1 nN/µm = 1e-3 N/m; ch. 2: 0.01, ch. 3: 0.0025)",
           {}};

@@ -31,8 +31,8 @@ EnergyTermFactory chemotaxis_term_factory() {
   return {{"chemotaxis",
            "extensions up a gradient: −λ_c·(c(x′) − c(x)) (Merks et al. 2008); directional",
            {field_spec(),
-            make_param("lambda", ParamType::kReal, "energy per concentration", std::nullopt,
-                       std::nullopt, "", "λ_c (negative: chemorepulsion)"),
+            make_param("lambda", ParamType::kReal, "energy per concentration", -1e12, 1e12, "",
+                       "λ_c (negative: chemorepulsion)"),
             make_param("contact_inhibited", ParamType::kBoolean, "", std::nullopt, std::nullopt,
                        "false", "only extensions into the medium count")}},
           [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {

@@ -158,7 +158,7 @@ EnergyTermFactory durotaxis_term_factory() {
        ParamType::kRealPerKind,
        "energy",
        0.0,
-       std::nullopt,
+       1e12,  // as the area terms' λ: far above the thesis's values, ΔH stays finite
        "",
        "λ_dur, strength of the strain bias (ch. 2: 10, ch. 3: 24)",
        {}},

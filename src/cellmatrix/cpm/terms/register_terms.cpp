@@ -1,5 +1,9 @@
 #include "cellmatrix/cpm/terms/register_terms.hpp"
 
+#include <fmt/format.h>
+
+#include <type_traits>
+
 #include "cellmatrix/cpm/terms/adhesion_term.hpp"
 #include "cellmatrix/cpm/terms/area_terms.hpp"
 #include "cellmatrix/cpm/terms/chemical_terms.hpp"
@@ -10,7 +14,27 @@ namespace cellmatrix {
 namespace {
 
 ParamSpec lambda_spec(const std::string& doc) {
-  return {"lambda", ParamType::kRealPerKind, "energy", 0.0, std::nullopt, "", doc, {}};
+  // 1e12: far above any thesis value (ch. 2: 500) and low enough that λ·a² stays finite on
+  // any lattice the lattice bounds allow.
+  return {"lambda", ParamType::kRealPerKind, "energy", 0.0, 1e12, "", doc, {}};
+}
+
+// λ((a − A)/A)² divides by A: every kind it acts on (λ > 0) needs a target area (0 made every
+// ΔH nan, so that nothing moved).
+void require_target_areas(const ParamValues& v, const CellRegistry& cells,
+                          const std::vector<double>& lambda) {
+  const auto& kinds = cells.kinds();
+  for (std::size_t k = 1; k < kinds.size() && k < lambda.size(); ++k) {
+    if (lambda[k] > 0 && !(kinds[k].target_area >= 1)) {
+      throw v.error("lambda", "'" + v.path() +
+                                  "' (area_relative) divides by the target area, "
+                                  "and kind '" +
+                                  kinds[k].name + "' has target_area = " +
+                                  fmt::format("{:g}", kinds[k].target_area) +
+                                  " (give it a target area of at least 1 site, or use "
+                                  "area_absolute or compression)");
+    }
+  }
 }
 
 template <class Law>
@@ -19,6 +43,9 @@ EnergyTermFactory area_factory(std::string doc, std::string lambda_doc) {
           [](const ParamValues& v, const TermContext& ctx) -> HamiltonianParts {
             Law law;
             law.lambda = per_kind_values(v, "lambda", ctx.cells);
+            if constexpr (std::is_same_v<Law, RelativeAreaLaw>) {
+              require_target_areas(v, ctx.cells, law.lambda);
+            }
             return {std::make_unique<CellAreaTerm<Law>>(std::move(law)), nullptr};
           }};
 }

@@ -1,0 +1,150 @@
+// Hostile input (issue 15): each case was accepted, crashed, hung or wrapped around before, and
+// is now bad input (exit 2) with one line naming the file or option, the line and the key, or a
+// failure (exit 1) naming what failed; no run folder is left behind for bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli_harness.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace cellmatrix::cli_harness;  // NOLINT(google-build-using-namespace)
+
+const fs::path kScenarios = fs::path(CELLMATRIX_SOURCE_DIR) / "scenarios";
+
+// `validate` and `run` of `scenario` with `sets` both refuse it with exit 2 and a message
+// containing `expected`, and the run leaves no folder.
+void expect_bad_input(const fs::path& scenario, const std::vector<std::string>& sets,
+                      const std::string& expected) {
+  const fs::path dir = test_dir();
+  std::vector<std::string> validate = {"validate", scenario.string()};
+  std::vector<std::string> run = {"run",   scenario.string(),     "--quiet", "--mcs", "2",
+                                  "--out", (dir / "run").string()};
+  for (const std::string& set : sets) {
+    validate.insert(validate.end(), {"--set", set});
+    run.insert(run.end(), {"--set", set});
+  }
+  for (const auto& args : {validate, run}) {
+    const Result r = run_cli(args, dir);
+    EXPECT_EQ(r.status, 2) << describe(args, r);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << describe(args, r);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+const fs::path kSorting = kScenarios / "cpm/cell_sorting.toml";
+const fs::path kNetwork = kScenarios / "ch2/network.toml";
+
+TEST(Hardening, IntegersAreNotTruncatedTo32Bits) {
+  // 2³² used to act as 0 (frozen_border) or 1 (an area of 2³² + 1).
+  expect_bad_input(
+      kNetwork, {"cpm.frozen_border=4294967296"},
+      "'cpm.frozen_border' = 4294967296 is out of range [0, 2147483647] (unit: sites)");
+  expect_bad_input(kSorting, {"init.0.count=4294967297"}, "'init.0.count' = 4294967297");
+}
+
+TEST(Hardening, InfiniteNumbersAreRefusedWithTheirUnit) {
+  expect_bad_input(kNetwork, {"cpm.temperature=inf"},
+                   "'cpm.temperature' = inf is not a finite number (unit: energy)");
+  expect_bad_input(kNetwork, {"lattice.spacing=inf"}, "'lattice.spacing' = inf is not a finite");
+  expect_bad_input(kNetwork, {"energy.area.lambda=inf"}, "'energy.area.lambda' = inf");
+}
+
+TEST(Hardening, PhysicalBoundsKeepEnergiesAndLoadsFinite) {
+  expect_bad_input(kNetwork, {"substrate.youngs_modulus=1e308"},
+                   "'substrate.youngs_modulus' = 1e+308 is out of range [0.001, 10000000000000] "
+                   "(unit: Pa)");
+  expect_bad_input(kNetwork, {"traction.traction=1e308"}, "'traction.traction' = 1e+308");
+  expect_bad_input(kNetwork, {"energy.area.lambda=1e308"}, "'energy.area.lambda' = 1e+308");
+  expect_bad_input(kNetwork, {"energy.durotaxis.lambda=1e308"},
+                   "'energy.durotaxis.lambda' = 1e+308");
+  expect_bad_input(kNetwork, {"cpm.temperature=1e308"}, "'cpm.temperature' = 1e+308");
+}
+
+TEST(Hardening, ARelativeAreaConstraintNeedsATargetArea) {
+  // λ((a − A)/A)² with A = 0 made every energy nan and nothing moved.
+  expect_bad_input(kNetwork, {"kinds.0.target_area=0"},
+                   "(area_relative) divides by the target area, and kind 'endothelial' has "
+                   "target_area = 0");
+}
+
+TEST(Hardening, ARunThatPlacesNoCellIsBadInput) {
+  expect_bad_input(kNetwork, {"kinds.0.target_area=1e9"}, "the [[init]] tables placed no cell");
+}
+
+TEST(Hardening, AFrozenBorderThatLeavesNoFreeSiteIsBadInput) {
+  expect_bad_input(kNetwork, {"cpm.frozen_border=150"},
+                   "'cpm.frozen_border' = 150 sites leaves no free site on a 300×300 lattice "
+                   "(at most 149)");
+}
+
+TEST(Hardening, ScatterThatCannotFitFailsFastWithTheCountPlaced) {
+  // 100000 one-site seeds in 88804 sites: refused before any try.
+  expect_bad_input(kNetwork, {"init.0.density=0", "init.0.count=100000"},
+                   "cannot fit in its region of 88804 sites");
+  // 20000 four-site seeds fit by area, not with the gaps between them: refused after a run
+  // of misses (it took 1000 × count tries, minutes, before), with the number placed.
+  expect_bad_input(kNetwork, {"init.0.density=0", "init.0.count=20000", "init.0.seed_area=4"},
+                   "could place only ");
+}
+
+TEST(Hardening, MinusMcsAndSeedAreCheckedAsStrictlyAsTheFile) {
+  const fs::path dir = test_dir();
+  const fs::path file = dir / "bad_mcs.toml";
+  std::string text = read_file(kSorting);
+  const std::size_t at = text.find("\nmcs = ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at + 1, text.find('\n', at + 1) - at - 1, "mcs = -1");
+  write_file(file, text);
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 2;
+  // The file's own invalid value is an error even when --mcs replaces it.
+  const Result r =
+      run_cli({"run", file.string(), "--mcs", "3", "--out", (dir / "a").string()}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad_mcs.toml:" + std::to_string(line) +
+                       ": 'simulation.mcs' = -1 is out of range"),
+            std::string::npos)
+      << r.err;
+  // A bad --seed names --seed, not "--set: 'simulation.seed'".
+  for (const char* seed : {"-1", "18446744073709551615", "1.5"}) {
+    const Result s =
+        run_cli({"run", kSorting.string(), "--seed", seed, "--out", (dir / "b").string()}, dir);
+    EXPECT_EQ(s.status, 2) << seed;
+    EXPECT_NE(s.err.find("--seed: must be a whole number in [0, 9223372036854775807]"),
+              std::string::npos)
+        << s.err;
+    EXPECT_EQ(s.err.find("--set"), std::string::npos) << s.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_FALSE(fs::exists(dir / "b"));
+}
+
+TEST(Hardening, ASolveThatDoesNotConvergeStopsTheRunNamingTheMcs) {
+  // One multigrid cycle leaves a relative residual ≈ 0.07: that is not a displacement field.
+  const fs::path dir = test_dir();
+  const std::vector<std::string> args = {"run",
+                                         kNetwork.string(),
+                                         "--quiet",
+                                         "--mcs",
+                                         "3",
+                                         "--out",
+                                         (dir / "run").string(),
+                                         "--set",
+                                         "substrate.solver=multigrid",
+                                         "--set",
+                                         "substrate.max_iterations=1"};
+  const Result r = run_cli(args, dir);
+  EXPECT_EQ(r.status, 1) << describe(args, r);
+  EXPECT_NE(r.err.find("MCS 0: the substrate solve (multigrid) did not converge: relative "
+                       "residual"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
