@@ -31,5 +31,5 @@ add_dependencies(movie_cli_test cellmatrix_cli)
 cellmatrix_add_test(report_cli_test LABEL fast SOURCES report_cli_test.cpp LIBS PNG::PNG)
 add_dependencies(report_cli_test cellmatrix_cli)
 # Hostile input through the CLI (issue 15): bounds, truncation, impossible set-ups, solves.
-cellmatrix_add_test(hardening_cli_test LABEL fast SOURCES hardening_cli_test.cpp)
+cellmatrix_add_test(hardening_cli_test LABEL fast SOURCES hardening_cli_test.cpp LIBS ZLIB::ZLIB)
 add_dependencies(hardening_cli_test cellmatrix_cli)

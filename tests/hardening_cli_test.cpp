@@ -2,6 +2,8 @@
 // is now bad input (exit 2) with one line naming the file or option, the line and the key, or a
 // failure (exit 1) naming what failed; no run folder is left behind for bad input.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -144,6 +146,99 @@ TEST(Hardening, ASolveThatDoesNotConvergeStopsTheRunNamingTheMcs) {
   EXPECT_NE(r.err.find("MCS 0: the substrate solve (multigrid) did not converge: relative "
                        "residual"),
             std::string::npos)
+      << r.err;
+}
+
+TEST(Hardening, RunsThatDoNotFitInMemoryAreRefusedBeforeAllocating) {
+  // 46000² passed the lattice bounds and then aborted on std::bad_alloc.
+  expect_bad_input(kNetwork, {"lattice.width=46000", "lattice.height=46000"},
+                   "the run needs about ");
+  // 2000² at 32 pixels per site passed validate and then needed a 12 GB frame (with
+  // --max-memory 8G so the check does not depend on this machine's memory).
+  const fs::path dir = test_dir();
+  const fs::path layout = kScenarios / "cpm/network_layout.toml";
+  const Result frames =
+      run_cli({"validate", layout.string(), "--max-memory", "8G", "--set", "lattice.width=2000",
+               "--set", "lattice.height=2000", "--set", "output.pixels_per_site=32"},
+              dir);
+  EXPECT_EQ(frames.status, 2);
+  EXPECT_NE(frames.err.find("frames 24.6 GB), more than the 8.59 GB it may use; "
+                            "'output.pixels_per_site' is the largest part"),
+            std::string::npos)
+      << frames.err;
+  // The budget is --max-memory's: the 300² network with the direct solver needs ≈ 370 MB.
+  const Result small = run_cli({"validate", kNetwork.string(), "--max-memory", "100M"}, dir);
+  EXPECT_EQ(small.status, 2);
+  EXPECT_NE(small.err.find("'substrate.solver' is the largest part"), std::string::npos)
+      << small.err;
+  EXPECT_EQ(run_cli({"validate", kNetwork.string(), "--max-memory", "1G"}, dir).status, 0);
+  const Result bad = run_cli({"validate", kNetwork.string(), "--max-memory", "1X"}, dir);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--max-memory: must be a size such as 8G"), std::string::npos) << bad.err;
+}
+
+// An [[init]] image of `file` on a 20 × 20 lattice.
+fs::path image_scenario(const fs::path& dir, const std::string& file) {
+  const fs::path scenario = dir / "image.toml";
+  write_file(scenario,
+             "[lattice]\nwidth = 20\nheight = 20\n[[kinds]]\nname = \"a\"\ntarget_area = 10\n"
+             "[[init]]\ntype = \"image\"\nkind = \"a\"\nfile = \"" +
+                 file + "\"\n");
+  return scenario;
+}
+
+TEST(Hardening, InputFilesMustBeRegularFilesAndAreNotEchoed) {
+  const fs::path dir = test_dir();
+  // A device grew memory until killed; a FIFO blocked validate.
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& file : {std::string("/dev/zero"), fifo.string()}) {
+    const Result r = run_cli({"validate", image_scenario(dir, file).string()}, dir);
+    EXPECT_EQ(r.status, 2) << file;
+    EXPECT_NE(r.err.find("image.toml:10: cannot read '" + file + "': it is not a regular file"),
+              std::string::npos)
+        << r.err;
+  }
+  const Result scenario = run_cli({"validate", fifo.string()}, dir);
+  EXPECT_EQ(scenario.status, 2);
+  EXPECT_NE(scenario.err.find("it is not a regular file"), std::string::npos) << scenario.err;
+  // A CSV layout's bad field is quoted only as a short escaped excerpt.
+  const fs::path csv = dir / "layout.csv";
+  write_file(csv, "password=hunter2-very-long-secret-value\x01,0\n0,0\n");
+  const Result secret = run_cli({"validate", image_scenario(dir, csv.string()).string()}, dir);
+  EXPECT_EQ(secret.status, 2);
+  EXPECT_NE(secret.err.find("'password=hunter2-very-lo…'"), std::string::npos) << secret.err;
+  EXPECT_EQ(secret.err.find("secret"), std::string::npos) << secret.err;
+}
+
+TEST(Hardening, APngHeaderIsCheckedBeforeItsPixelsAreDecoded) {
+  // A 100 000 × 100 000 greyscale header in a file of a hundred bytes.
+  const fs::path dir = test_dir();
+  const fs::path png = dir / "huge.png";
+  const std::string signature = "\x89PNG\r\n\x1a\n";
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    const auto crc = static_cast<std::uint32_t>(
+        ::crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+    return be32(static_cast<std::uint32_t>(data.size())) + body + be32(crc);
+  };
+  const std::string header = be32(100000) + be32(100000) + std::string("\x08\x00\x00\x00\x00", 5);
+  // png_read_info reads up to the first image data chunk: a little compressed data.
+  uLongf packed_size = compressBound(100);
+  std::string packed(packed_size, '\0');
+  const std::string zeros(100, '\0');
+  ASSERT_EQ(::compress(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
+                       reinterpret_cast<const Bytef*>(zeros.data()), 100),
+            Z_OK);
+  packed.resize(packed_size);
+  write_file(png, signature + chunk("IHDR", header) + chunk("IDAT", packed) + chunk("IEND", ""));
+  const Result r = run_cli({"validate", image_scenario(dir, png.string()).string()}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("huge.png' is 100000×100000, the lattice is 20×20"), std::string::npos)
       << r.err;
 }
 

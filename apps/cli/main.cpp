@@ -2,10 +2,13 @@
 // describe.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "cellmatrix/core/build_info.hpp"
+#include "cellmatrix/core/memory_budget.hpp"
 #include "cellmatrix/core/validate.hpp"
 #include "commands.hpp"
 #include "sweep_command.hpp"
@@ -26,13 +29,51 @@ bool is_unknown_command(const CLI::App& app, int argc, char** argv) {
   return true;
 }
 
+// --max-memory SIZE (run, sweep, validate): the memory budget a run's lattice, substrate,
+// fields and frames are checked against (core/memory_budget.hpp).
+void add_max_memory_option(CLI::App& command, std::string& max_memory) {
+  command
+      .add_option("--max-memory", max_memory,
+                  "memory a run may use, e.g. 8G or 512M (default: the available memory)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            return cellmatrix::parse_bytes(text) ? std::string()
+                                                 : "must be a size such as 8G, 512M or "
+                                                   "1000000 (bytes), not '" +
+                                                       text + "'";
+          },
+          "SIZE", "size"));
+}
+
+int dispatch(int argc, char** argv);
+
 }  // namespace
 
+// Every exception ends as one line and exit 1 (bad input is exit 2, reported by the commands):
+// std::bad_alloc used to abort with SIGABRT.
 int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "error: out of memory (a lattice, solver or frame larger than the machine's "
+                 "memory; --max-memory sets the budget that is checked first)\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "error: unknown failure\n");
+  }
+  return 1;
+}
+
+namespace {
+
+int dispatch(int argc, char** argv) {
   CLI::App app{"cellmatrix: cell–ECM mechanics with the Cellular Potts Model"};
   app.require_subcommand(1);
   app.set_version_flag("--version", CELLMATRIX_VERSION " (" CELLMATRIX_GIT_HASH ")");
 
+  std::string max_memory;
   cellmatrix::cli::RunOptions run;
   std::uint64_t seed = 0;
   std::int64_t mcs = 0;
@@ -46,6 +87,7 @@ int main(int argc, char** argv) {
                          ->check(cellmatrix::cli::whole_number());
   run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");
   run_app->add_flag("--quiet", run.quiet, "no progress output");
+  add_max_memory_option(*run_app, max_memory);
   run_app
       ->add_option("--checkpoint-every", run.checkpoint_every,
                    "write RUN_DIR/checkpoint.bin every K MCS (complete state; see --resume)")
@@ -64,6 +106,7 @@ int main(int argc, char** argv) {
   CLI::App* validate_app = app.add_subcommand("validate", "check a scenario without running it");
   validate_app->add_option("scenario", validate_scenario, "scenario TOML file")->required();
   validate_app->add_option("--set", validate_overrides, "override a scenario key: KEY=VALUE");
+  add_max_memory_option(*validate_app, max_memory);
   validate_app->footer("Example:\n  cellmatrix validate my.toml --set cpm.temperature=4");
 
   std::string describe_type;
@@ -76,6 +119,7 @@ int main(int argc, char** argv) {
 
   cellmatrix::cli::SweepOptions sweep;
   CLI::App* sweep_app = cellmatrix::cli::add_sweep_subcommand(app, sweep);
+  add_max_memory_option(*sweep_app, max_memory);
 
   cellmatrix::cli::AnalyzeOptions analyze;
   CLI::App* analyze_app = app.add_subcommand(
@@ -125,6 +169,8 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (!max_memory.empty())
+    cellmatrix::set_memory_budget_bytes(*cellmatrix::parse_bytes(max_memory));
   if (*seed_option) run.seed = seed;
   if (*mcs_option) run.mcs = mcs;
 
@@ -145,3 +191,4 @@ int main(int argc, char** argv) {
   }
   return cellmatrix::cli::describe_command(describe_type);
 }
+}  // namespace

@@ -1,5 +1,5 @@
 add_library(cellmatrix_core STATIC random.cpp param_spec.cpp param_values.cpp checkpoint_archive.cpp
-                                   validate.cpp)
+                                   validate.cpp input_files.cpp memory_budget.cpp)
 target_include_directories(cellmatrix_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(cellmatrix_core PUBLIC tomlplusplus::tomlplusplus fmt::fmt PRIVATE ZLIB::ZLIB)

@@ -20,6 +20,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "cellmatrix/core/input_files.hpp"
+
 namespace cellmatrix {
 namespace {
 
@@ -468,10 +470,12 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 toml::table load_toml_file(const std::string& path) {
   const std::string cannot_open = "cannot open scenario file: ";
-  std::error_code ignored;
-  // An ifstream happily "opens" a directory and then reads nothing; say what is wrong instead.
-  if (std::filesystem::is_directory(path, ignored)) {
+  // An ifstream happily "opens" a directory and then reads nothing, and blocks on a FIFO;
+  // say what is wrong instead.
+  if (const std::string problem = input_file_problem(path); problem == "is a directory") {
     throw InputError(path, 0, "", cannot_open + "it is a directory");
+  } else if (!problem.empty() && problem != "does not exist") {
+    throw InputError(path, 0, "", cannot_open + "it " + problem);
   }
   errno = 0;
   std::ifstream in(path, std::ios::binary);

@@ -238,7 +238,9 @@ void apply_image(const ParamValues& v, CpmState& state, RandomStream&,
     for (double id : grid.values) ids.push_back(static_cast<CellId>(id));
   } else {
     try {
-      const std::vector<std::uint32_t> raw = read_png_ids(path, width, height);  // lattice order
+      // The header's size is checked against the lattice before any pixel is decoded.
+      const std::vector<std::uint32_t> raw = read_png_ids(
+          path, width, height, state.lattice().width(), state.lattice().height());  // lattice order
       ids.assign(raw.begin(), raw.end());
     } catch (const std::runtime_error& e) {
       throw v.error("file", e.what());

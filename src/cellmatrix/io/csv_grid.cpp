@@ -6,12 +6,17 @@
 #include <fstream>
 
 #include "cellmatrix/core/error.hpp"
+#include "cellmatrix/core/input_files.hpp"
 #include "cellmatrix/io/csv_reader.hpp"
 
 namespace cellmatrix {
 
 CsvGrid read_csv_grid(const std::filesystem::path& path,
                       const std::function<std::string(double)>& check) {
+  if (const std::string problem = input_file_problem(path);
+      !problem.empty() && problem != "does not exist") {
+    throw InputError(path.string(), 0, "", "cannot read it: it " + problem);
+  }
   std::ifstream in(path);
   if (!in)
     throw InputError(path.string(), 0, "", std::string("cannot open: ") + std::strerror(errno));
@@ -28,11 +33,11 @@ CsvGrid read_csv_grid(const std::filesystem::path& path,
       const double value = std::strtod(field.c_str(), &end);
       while (end && (*end == ' ' || *end == '\t')) ++end;
       if (field.empty() || end == field.c_str() || *end != '\0') {
-        throw InputError(path.string(), line_number, "", "not a number: '" + field + "'");
+        throw InputError(path.string(), line_number, "", "not a number: '" + excerpt(field) + "'");
       }
       if (check) {
         if (const std::string problem = check(value); !problem.empty()) {
-          throw InputError(path.string(), line_number, "", problem + ": '" + field + "'");
+          throw InputError(path.string(), line_number, "", problem + ": '" + excerpt(field) + "'");
         }
       }
       row.push_back(value);

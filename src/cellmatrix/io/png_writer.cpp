@@ -14,6 +14,7 @@
 #include <string>
 #include <system_error>
 
+#include "cellmatrix/core/input_files.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 
 namespace cellmatrix {
@@ -94,6 +95,11 @@ struct PngReadJob {
   int channels = 0;
   int bit_depth = 0;
   bool unsupported_format = false;
+  // > 0: the size the image must have, checked from its header before any row is decoded (a
+  // tiny file can declare 100000 × 100000 pixels).
+  png_uint_32 expected_width = 0;
+  png_uint_32 expected_height = 0;
+  bool wrong_size = false;
 };
 
 void on_png_read(png_structp png, png_bytep data, png_size_t length) {
@@ -106,6 +112,13 @@ void on_png_read(png_structp png, png_bytep data, png_size_t length) {
 [[gnu::noinline]] void read_png_body(PngReadJob& job) {
   png_set_read_fn(job.png, &job, on_png_read);
   png_read_info(job.png, job.info);
+  job.width = png_get_image_width(job.png, job.info);
+  job.height = png_get_image_height(job.png, job.info);
+  if (job.expected_width > 0 &&
+      (job.width != job.expected_width || job.height != job.expected_height)) {
+    job.wrong_size = true;
+    return;
+  }
   const int colour_type = png_get_color_type(job.png, job.info);
   const int bit_depth = png_get_bit_depth(job.png, job.info);
   if (colour_type == PNG_COLOR_TYPE_PALETTE) {
@@ -140,6 +153,10 @@ bool run_png_read(PngReadJob& job) {
 }
 
 std::vector<std::uint8_t> read_whole_file(const std::filesystem::path& path) {
+  if (const std::string problem = input_file_problem(path);
+      !problem.empty() && problem != "does not exist") {
+    throw std::runtime_error(fmt::format("cannot read '{}': it {}", path.string(), problem));
+  }
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -214,8 +231,8 @@ void write_png_atomically(const std::filesystem::path& path, const RgbImage& ima
   write_binary_atomically(path, bytes);
 }
 
-std::vector<std::uint32_t> read_png_ids(const std::filesystem::path& path, int& width,
-                                        int& height) {
+std::vector<std::uint32_t> read_png_ids(const std::filesystem::path& path, int& width, int& height,
+                                        int expected_width, int expected_height) {
   const std::vector<std::uint8_t> file = read_whole_file(path);
   constexpr std::size_t kSignatureBytes = 8;
   if (file.size() < kSignatureBytes || png_sig_cmp(file.data(), 0, kSignatureBytes) != 0) {
@@ -228,6 +245,8 @@ std::vector<std::uint32_t> read_png_ids(const std::filesystem::path& path, int& 
   job.file = &file;
   job.pixels = &pixels;
   job.rows = &rows;
+  job.expected_width = static_cast<png_uint_32>(std::max(expected_width, 0));
+  job.expected_height = static_cast<png_uint_32>(std::max(expected_height, 0));
   job.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
   if (job.png == nullptr) {
     throw std::runtime_error(fmt::format("cannot read '{}': no libpng reader", path.string()));
@@ -241,6 +260,12 @@ std::vector<std::uint32_t> read_png_ids(const std::filesystem::path& path, int& 
   const bool ok = job.info != nullptr && run_png_read(job);
   if (!ok) {
     throw std::runtime_error(fmt::format("cannot read PNG '{}': {}", path.string(), sink.message));
+  }
+  if (job.wrong_size) {
+    width = static_cast<int>(std::min<png_uint_32>(job.width, 2147483647u));
+    height = static_cast<int>(std::min<png_uint_32>(job.height, 2147483647u));
+    throw PngSizeMismatch(fmt::format("'{}' is {}×{}, the lattice is {}×{}", path.string(),
+                                      job.width, job.height, expected_width, expected_height));
   }
   if (job.unsupported_format) {
     throw std::runtime_error(fmt::format(

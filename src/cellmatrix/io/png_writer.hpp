@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "cellmatrix/core/ids.hpp"
@@ -69,8 +70,14 @@ void write_png_atomically(const std::filesystem::path& path, const RgbImage& ima
 // colour-profile chunks are ignored: ids must come out exactly as stored.
 // The result is in LATTICE order: index x + y * width with y = 0 the BOTTOM row of the image,
 // so a layout appears in the simulation (and in its frames) the same way up as in the file.
-// Throws std::runtime_error naming the file.
-std::vector<std::uint32_t> read_png_ids(const std::filesystem::path& path, int& width, int& height);
+// Throws std::runtime_error naming the file; only a regular file of at most 1 GiB is read
+// (core/input_files.hpp). With expected_width > 0 the header's size is checked before any
+// pixel is decoded: PngSizeMismatch (a runtime_error) when it differs.
+struct PngSizeMismatch : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+std::vector<std::uint32_t> read_png_ids(const std::filesystem::path& path, int& width, int& height,
+                                        int expected_width = 0, int expected_height = 0);
 
 // The inverse of read_png_ids for RGB files: `ids` in lattice order (y = 0 at the bottom),
 // each id stored as r << 16 | g << 8 | b. Throws std::invalid_argument if ids.size() !=

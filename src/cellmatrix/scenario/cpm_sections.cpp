@@ -4,10 +4,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
 
+#include "cellmatrix/core/memory_budget.hpp"
 #include "cellmatrix/core/stream_ids.hpp"
 #include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
 #include "cellmatrix/cpm/terms/register_yield.hpp"
@@ -46,9 +48,89 @@ void check_periodic_extent(const Scenario& s, const Neighbourhood& stencil) {
   }
 }
 
+// Bytes per site, measured on the 300² network (peak RSS over the binary's own ≈ 6 MB): the
+// CPM state, sampler and site fields ≈ 60; the substrate with multigrid or Jacobi-PCG ≈ 400,
+// with the direct solver ≈ 3600 (its factor grows as n·log n, scaled from 90 000 sites). Each
+// chemical field ≈ 24 (values and scratch). Rounded up, so the estimate errs on the safe side.
+constexpr double kCpmBytesPerSite = 64;
+constexpr double kIterativeSubstrateBytesPerSite = 500;
+constexpr double kDirectSubstrateBytesPerSite = 4000;
+constexpr double kFieldBytesPerSite = 32;
+
+struct MemoryPart {
+  double bytes;
+  std::string what;
+  const ParamValues* values;  // the table and key to name when this part is the largest
+  std::string key;
+};
+
+// The frames' image (and its legend, PNG buffer) for the [output] shorthand and [[outputs]]
+// tables of type frames: 3 bytes a pixel, about twice over.
+double frame_bytes(const Scenario& s, double sites, const ParamValues*& values) {
+  double largest = 0;
+  auto consider = [&](const ParamValues& v, bool on) {
+    if (!on || !v.has("pixels_per_site")) return;
+    const double pps = static_cast<double>(v.integer("pixels_per_site"));
+    const double bytes = 2.0 * 3.0 * sites * pps * pps;
+    if (bytes > largest) {
+      largest = bytes;
+      values = &v;
+    }
+  };
+  consider(s.output(), s.output().integer("frame_every") > 0);
+  for (const NamedObject& o : s.outputs()) consider(o.values, o.type == "frames");
+  return largest;
+}
+
+// Refuses a scenario whose lattice, substrate, fields or frames would not fit in the memory
+// budget (core/memory_budget.hpp), before anything is allocated.
+void check_memory_needed(const Scenario& s) {
+  const std::uint64_t budget = memory_budget_bytes();
+  if (budget == 0) return;
+  const double sites = static_cast<double>(s.lattice().integer("width")) *
+                       static_cast<double>(s.lattice().integer("height"));
+  std::vector<MemoryPart> parts;
+  parts.push_back({kCpmBytesPerSite * sites, "lattice", &s.lattice(), "width"});
+  if (const ParamValues* substrate = s.substrate()) {
+    const bool direct = substrate->text("solver") == "direct";
+    const double growth = std::max(1.0, std::log2(sites) / std::log2(90000.0));
+    parts.push_back(
+        {(direct ? kDirectSubstrateBytesPerSite * growth : kIterativeSubstrateBytesPerSite) * sites,
+         "substrate (" + substrate->text("solver") + " solver)", substrate, "solver"});
+  }
+  if (!s.fields().empty()) {
+    parts.push_back({kFieldBytesPerSite * sites * static_cast<double>(s.fields().size()),
+                     "chemical fields", &s.fields().front().values, "diffusion"});
+  }
+  const ParamValues* frames = nullptr;
+  if (const double bytes = frame_bytes(s, sites, frames); bytes > 0) {
+    parts.push_back({bytes, "frames", frames, "pixels_per_site"});
+  }
+  double total = 0;
+  const MemoryPart* largest = &parts.front();
+  for (const MemoryPart& p : parts) {
+    total += p.bytes;
+    if (p.bytes > largest->bytes) largest = &p;
+  }
+  if (total <= static_cast<double>(budget)) return;
+  std::string breakdown;
+  for (const MemoryPart& p : parts) {
+    breakdown += (breakdown.empty() ? "" : ", ") + p.what + " " + format_bytes(p.bytes);
+  }
+  throw largest->values->error(
+      largest->key,
+      fmt::format("the run needs about {} of memory on its {}×{} lattice ({}), more than the {} "
+                  "it may use; '{}.{}' is the largest part (a smaller lattice, "
+                  "pixels_per_site or an iterative solver needs less; --max-memory sets the "
+                  "budget)",
+                  format_bytes(total), s.lattice().integer("width"), s.lattice().integer("height"),
+                  breakdown, format_bytes(budget), largest->values->path(), largest->key));
+}
+
 }  // namespace
 
 void build_cpm_state(const Scenario& s, SimulationParts& parts) {
+  check_memory_needed(s);
   std::vector<CellKind> kinds{{"medium", 0.0}};
   for (const NamedObject& k : s.kinds()) {
     kinds.push_back({k.values.text("name"), k.values.real("target_area")});
