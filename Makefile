@@ -21,7 +21,7 @@ build: configure
 # Only the CLI: a newcomer's first result should not wait for the test suite to compile.
 run: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
-	./$(BUILD)/cellmatrix run --out runs/default
+	./$(BUILD)/cellmatrix run --out runs/default --overwrite
 	./$(BUILD)/cellmatrix movie runs/default
 	./$(BUILD)/cellmatrix report runs/default
 

@@ -1,8 +1,12 @@
 // Hostile input (issue 15): each case was accepted, crashed, hung or wrapped around before, and
 // is now bad input (exit 2) with one line naming the file or option, the line and the key, or a
 // failure (exit 1) naming what failed; no run folder is left behind for bad input.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -240,6 +244,127 @@ TEST(Hardening, APngHeaderIsCheckedBeforeItsPixelsAreDecoded) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("huge.png' is 100000×100000, the lattice is 20×20"), std::string::npos)
       << r.err;
+}
+
+// A 40 × 40 cell-sorting run of `mcs` MCS into `out`, with `extra` arguments.
+std::vector<std::string> sorting_run(const fs::path& out, int mcs,
+                                     const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"run",
+                                   kSorting.string(),
+                                   "--quiet",
+                                   "--mcs",
+                                   std::to_string(mcs),
+                                   "--out",
+                                   out.string(),
+                                   "--set",
+                                   "lattice.width=40",
+                                   "--set",
+                                   "lattice.height=40",
+                                   "--set",
+                                   "init.0.count=12",
+                                   "--set",
+                                   "output.frame_every=1"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+TEST(RunFolder, ANewRunRefusesAFolderThatHoldsAnythingUnlessOverwrite) {
+  const fs::path dir = test_dir();
+  const fs::path out = dir / "run";
+  ASSERT_EQ(run_cli(sorting_run(out, 6), dir).status, 0);
+  const std::string first = read_file(out / "cells.csv");
+  // A second run into it: refused, nothing touched (it used to overwrite summary.json and
+  // cells.csv and leave the first run's frames beside the new ones).
+  const Result again = run_cli(sorting_run(out, 2), dir);
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.err.find("the run folder is not empty; use another --out, or --overwrite"),
+            std::string::npos)
+      << again.err;
+  EXPECT_EQ(read_file(out / "cells.csv"), first);
+  EXPECT_TRUE(fs::exists(out / "frames" / "mcs_000006.png"));
+  // --overwrite empties it first: no frame of the first run is left.
+  ASSERT_EQ(run_cli(sorting_run(out, 2, {"--overwrite"}), dir).status, 0);
+  EXPECT_FALSE(fs::exists(out / "frames" / "mcs_000006.png"));
+  EXPECT_TRUE(fs::exists(out / "frames" / "mcs_000002.png"));
+  EXPECT_FALSE(fs::exists(out / "run.lock"));  // the lock goes with the run
+  // ...but only a run folder: a folder without scenario.toml keeps its files.
+  const fs::path other = dir / "notes";
+  fs::create_directories(other);
+  write_file(other / "thesis.txt", "mine");
+  const Result refused = run_cli(sorting_run(other, 2, {"--overwrite"}), dir);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("--overwrite empties only a run folder"), std::string::npos);
+  EXPECT_EQ(read_file(other / "thesis.txt"), "mine");
+}
+
+TEST(RunFolder, ResumeIsLockedVerifiedFirstAndRefusesLinks) {
+  const fs::path dir = test_dir();
+  const fs::path out = dir / "run";
+  // SIGTERM stops the run after an MCS with its files whole (exit 130), the checkpoint kept.
+  const std::vector<std::string> args =
+      sorting_run(out, 100000, {"--checkpoint-every", "3", "--set", "output.frame_every=0"});
+  std::vector<std::string> argv = args;
+  argv.insert(argv.begin(), kBinary);
+  const pid_t pid = start(argv, dir, "long");
+  for (int i = 0; i < 600 && !fs::exists(out / "checkpoint.bin"); ++i) ::usleep(50000);
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_for(pid), 130) << read_file(dir / "long.err");
+  EXPECT_NE(read_file(dir / "long.err").find("interrupted by signal 15 after MCS"),
+            std::string::npos);
+  const std::string partial = read_file(out / "cells.csv.partial");
+  // A leftover temporary file of a killed writer is removed when the folder is used again.
+  write_file(out / "frames.tmp.12345", "half");
+  // Another process holds the lock: refused.
+  {
+    const int fd = ::open((out / "run.lock").c_str(), O_RDWR | O_CREAT, 0666);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    const Result locked = run_cli({"run", "--resume", out.string(), "--quiet"}, dir);
+    EXPECT_EQ(locked.status, 2);
+    EXPECT_NE(locked.err.find("in use by another cellmatrix process"), std::string::npos)
+        << locked.err;
+    ::close(fd);
+  }
+  // A corrupt checkpoint is refused before anything is written: cells.csv.partial used to be
+  // rewritten to its header, so the good checkpoint could no longer resume it.
+  const std::string good = read_file(out / "checkpoint.bin");
+  std::string bad = good;
+  bad[bad.size() / 2] = static_cast<char>(bad[bad.size() / 2] ^ 0x5a);
+  write_file(out / "checkpoint.bin", bad);
+  const Result corrupt = run_cli({"run", "--resume", out.string(), "--quiet"}, dir);
+  EXPECT_NE(corrupt.status, 0);
+  EXPECT_EQ(read_file(out / "cells.csv.partial"), partial);
+  write_file(out / "checkpoint.bin", good);
+  // A symbolic link inside the folder is refused (frames would be written through it).
+  fs::create_directory_symlink(dir, out / "frames_link");
+  const Result linked = run_cli({"run", "--resume", out.string(), "--quiet"}, dir);
+  EXPECT_EQ(linked.status, 2);
+  EXPECT_NE(linked.err.find("is a symbolic link inside the run folder"), std::string::npos)
+      << linked.err;
+  fs::remove(out / "frames_link");
+  EXPECT_EQ(read_file(out / "cells.csv.partial"), partial);
+  // The good checkpoint still resumes (interrupted again, as the run is long).
+  const pid_t resumed = start({kBinary, "run", "--resume", out.string(), "--quiet"}, dir, "resume");
+  ::usleep(300000);
+  ::kill(resumed, SIGTERM);
+  EXPECT_EQ(wait_for(resumed), 130) << read_file(dir / "resume.err");
+  EXPECT_FALSE(fs::exists(out / "frames.tmp.12345"));
+  EXPECT_GT(read_file(out / "cells.csv.partial").size(), partial.size());
+}
+
+TEST(Sweep, FailedRunsAreListedAndNoOutputsLineIsPrinted) {
+  const fs::path dir = test_dir();
+  // The first point converges; the second (one multigrid iteration) cannot, so its run fails.
+  const Result r =
+      run_cli({"sweep", kNetwork.string(), "--vary", "substrate.max_iterations=1000,1", "--mcs",
+               "1", "--jobs", "1", "--quiet", "--out", (dir / "sweep").string(), "--set",
+               "substrate.solver=multigrid", "--set", "lattice.width=60", "--set",
+               "lattice.height=60", "--set", "output.frame_every=0"},
+              dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out.find("outputs:"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("1 of 2 runs failed: run_000001"), std::string::npos) << r.err;
 }
 
 }  // namespace

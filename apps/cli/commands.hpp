@@ -27,6 +27,7 @@ struct RunOptions {
   bool quiet = false;
   std::int64_t checkpoint_every = 0;  // > 0: RUN_DIR/checkpoint.bin every K MCS
   std::string resume;                 // non-empty: continue this run folder from its checkpoint
+  bool overwrite = false;             // an existing run folder at `out` is emptied first
 };
 
 int run_command(const RunOptions& options);

@@ -88,6 +88,8 @@ int dispatch(int argc, char** argv) {
   run_app->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");
   run_app->add_flag("--quiet", run.quiet, "no progress output");
   add_max_memory_option(*run_app, max_memory);
+  run_app->add_flag("--overwrite", run.overwrite,
+                    "replace the run folder --out if it holds a run (it is emptied first)");
   run_app
       ->add_option("--checkpoint-every", run.checkpoint_every,
                    "write RUN_DIR/checkpoint.bin every K MCS (complete state; see --resume)")

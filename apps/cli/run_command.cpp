@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cellmatrix/core/error.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "commands.hpp"
 #include "run_folder.hpp"
@@ -19,6 +20,33 @@ Scenario load(const std::string& file, const ScenarioOptions& options) {
 
 std::string scenario_stem(const std::string& file) {
   return file.empty() ? "default" : fs::path(file).stem().string();
+}
+
+// A new run goes into an empty (or missing) folder: one that holds anything is refused unless
+// --overwrite, which empties it — and only a folder that is a run folder (has scenario.toml),
+// so that a mistyped --out cannot delete unrelated files. (Writing over a finished run left
+// its old frames, VTIs and metrics.csv beside the new ones.)
+void prepare_out_folder(const fs::path& out, bool overwrite) {
+  std::error_code error;
+  if (!fs::exists(out, error)) return;
+  if (!fs::is_directory(out, error)) {
+    throw InputError(out.string(), 0, "", "--out names a file, not a folder");
+  }
+  if (fs::is_empty(out, error)) return;
+  if (!overwrite) {
+    throw InputError(out.string(), 0, "",
+                     "the run folder is not empty; use another --out, or --overwrite to replace "
+                     "the run in it");
+  }
+  if (!fs::exists(out / "scenario.toml", error)) {
+    throw InputError(out.string(), 0, "",
+                     "--overwrite empties only a run folder (one with a scenario.toml), and this "
+                     "folder has none; nothing was removed");
+  }
+  const RunLock lock(out);  // not while another process runs in it
+  for (const auto& entry : fs::directory_iterator(out)) {
+    if (entry.path().filename() != "run.lock") fs::remove_all(entry.path());
+  }
 }
 
 }  // namespace
@@ -58,9 +86,16 @@ int resume_command(const RunOptions& options) {
   RunFolderOptions folder{options.quiet, setup_start};
   folder.checkpoint_every = options.checkpoint_every;
   folder.resume = true;
+  install_interrupt_handlers();
   try {
     run_into_folder(*scenario, *simulation, out, folder);
     std::printf("outputs: %s\n", out.string().c_str());
+  } catch (const InputError& e) {  // the folder is locked, or holds a link
+    std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
+    return 2;
+  } catch (const RunInterrupted& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 130;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
@@ -86,6 +121,13 @@ int run_command(const RunOptions& options) {
   const fs::path out = options.out.empty() ? fs::path("runs") / scenario_stem(options.scenario)
                                            : fs::path(options.out);
   try {
+    prepare_out_folder(out, options.overwrite);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
+    return 2;
+  }
+  install_interrupt_handlers();
+  try {
     RunFolderOptions folder{options.quiet, setup_start};
     folder.checkpoint_every = options.checkpoint_every;
     run_into_folder(*scenario, *simulation, out, folder);
@@ -93,6 +135,9 @@ int run_command(const RunOptions& options) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
     return 2;
+  } catch (const RunInterrupted& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 130;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

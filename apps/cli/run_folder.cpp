@@ -1,14 +1,23 @@
 #include "run_folder.hpp"
 
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cellmatrix/core/build_info.hpp"
 #include "cellmatrix/core/checkpoint_archive.hpp"
+#include "cellmatrix/core/error.hpp"
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "progress.hpp"
@@ -18,6 +27,33 @@ namespace cellmatrix::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+volatile std::sig_atomic_t g_interrupt_signal = 0;
+
+// Symbolic links inside a run folder (a `frames` link, a `cells.csv.partial` link) made the run
+// write through them, outside the folder.
+void refuse_symbolic_links(const fs::path& out) {
+  for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
+       ++it) {
+    if (it->is_symlink()) {
+      throw InputError(it->path().string(), 0, "",
+                       "is a symbolic link inside the run folder; cellmatrix does not write "
+                       "through links (remove it, or use another --out)");
+    }
+  }
+}
+
+// NAME.tmp.PID files of a process that was killed mid-write (io/atomic_file.cpp's names).
+void remove_stale_temporary_files(const fs::path& out) {
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    if (entry.is_regular_file() &&
+        entry.path().filename().string().find(".tmp.") != std::string::npos) {
+      stale.push_back(entry.path());
+    }
+  }
+  for (const fs::path& path : stale) fs::remove(path);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -118,13 +154,50 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
 
 }  // namespace
 
+void install_interrupt_handlers() {
+  struct sigaction action {};
+  action.sa_handler = [](int signal) { g_interrupt_signal = signal; };
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+RunLock::RunLock(const fs::path& dir) : path_(dir / "run.lock") {
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+  if (fd_ < 0) {
+    throw InputError(path_.string(), 0, "",
+                     std::string("cannot create the run's lock file: ") + std::strerror(errno));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(dir.string(), 0, "",
+                     "the run folder is in use by another cellmatrix process (" + path_.string() +
+                         " is locked); wait for it, or use another --out");
+  }
+}
+
+RunLock::~RunLock() {
+  if (fd_ < 0) return;
+  std::error_code ignored;
+  fs::remove(path_, ignored);  // a finished folder holds only the run's own files
+  ::close(fd_);                // releases the lock
+}
+
 nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
                                const fs::path& out, const RunFolderOptions& options) {
   fs::create_directories(out);
+  const RunLock lock(out);
+  refuse_symbolic_links(out);
+  remove_stale_temporary_files(out);
   const fs::path checkpoint = out / "checkpoint.bin";
   std::string scenario_text;
   if (options.resume) {
     scenario_text = read_text(out / "scenario.toml");
+    // Verified before any observer opens (and truncates) a table: a refused resume leaves the
+    // folder as it was, so a good checkpoint elsewhere or a fixed binary can still resume it.
+    simulation.set_scenario_hash(content_hash(scenario_text));
+    simulation.verify_checkpoint(checkpoint);
   } else {
     toml::table resolved = scenario.resolved();
     resolved.insert("provenance", provenance(simulation, scenario));
@@ -153,6 +226,13 @@ nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
   // neither repeats nor skips an observation.
   simulation.run(remaining, [&](std::int64_t done) {
     progress.update(done);
+    if (const int signal = g_interrupt_signal; signal != 0) {
+      throw RunInterrupted(fmt::format(
+          "interrupted by signal {} after MCS {} of {}{}", signal, simulation.mcs(), scenario.mcs(),
+          options.checkpoint_every > 0 ? " (cellmatrix run --resume continues from the last "
+                                         "checkpoint)"
+                                       : ""));
+    }
     const std::int64_t k = options.checkpoint_every;
     if (k > 0 && simulation.mcs() % k == 0 && simulation.mcs() < scenario.mcs()) {
       simulation.write_checkpoint(checkpoint);

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "cellmatrix/scenario/scenario.hpp"
 
@@ -27,6 +28,30 @@ struct RunFolderOptions {
   // checkpoint records, and the files end bit-identical to an uninterrupted run's (except the
   // wall times in summary.json).
   bool resume = false;
+};
+
+// Set from SIGINT/SIGTERM handlers (install_interrupt_handlers): a run stops after the MCS it
+// is computing, with its files whole (RunInterrupted), instead of dying mid-write.
+void install_interrupt_handlers();
+struct RunInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The rules of a run folder (README, "Run folders"), checked by run_into_folder:
+//   - an exclusive lock, DIR/run.lock (flock), for the life of the run: a second run or resume
+//     into the folder is refused (InputError);
+//   - nothing in the folder is a symbolic link (it would write elsewhere);
+//   - leftover temporary files (NAME.tmp.PID of a killed process) are removed first.
+class RunLock {
+ public:
+  explicit RunLock(const std::filesystem::path& dir);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
 };
 
 // Runs the built `simulation` of `scenario` for scenario.mcs() MCS, writing the run folder

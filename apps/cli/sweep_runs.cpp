@@ -143,6 +143,15 @@ std::size_t SweepLedger::count(RunStatus status) const {
   return n;
 }
 
+std::vector<std::size_t> SweepLedger::runs_with(RunStatus status) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::size_t> runs;
+  for (const RunRecord& r : records_) {
+    if (r.status == status) runs.push_back(r.run);
+  }
+  return runs;
+}
+
 void run_on_threads(const SweepSpec& spec, int jobs, RunDispenser& dispenser, SweepLedger& ledger) {
   auto work = [&] {
     while (const std::optional<std::size_t> run = dispenser.take()) {

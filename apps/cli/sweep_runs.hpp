@@ -72,6 +72,8 @@ class SweepLedger {
   void finish();        // ends the progress bar and writes the tables; throws as write_tables
 
   std::size_t count(RunStatus status) const;
+  // The run indices with `status`, in run order.
+  std::vector<std::size_t> runs_with(RunStatus status) const;
 
  private:
   void write_tables_locked();

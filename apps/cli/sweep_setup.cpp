@@ -286,12 +286,23 @@ int finish_sweep(const PreparedSweep& sweep, SweepLedger& ledger) {
   }
   const std::size_t failed = ledger.count(RunStatus::kFailed);
   const std::size_t pending = ledger.count(RunStatus::kPending);
-  std::printf("outputs: %s\n", sweep.spec.dir.string().c_str());
-  if (failed + pending == 0) return 0;
+  if (failed + pending == 0) {
+    std::printf("outputs: %s\n", sweep.spec.dir.string().c_str());
+    return 0;
+  }
+  // The failed runs by folder (each holds its own error in the sweep's log and runs.csv), the
+  // first few by name: "outputs:" is printed only for a complete sweep.
+  std::string listed;
+  const std::vector<std::size_t> runs = ledger.runs_with(RunStatus::kFailed);
+  constexpr std::size_t kListed = 10;
+  for (std::size_t i = 0; i < runs.size() && i < kListed; ++i) {
+    listed += (listed.empty() ? "" : ", ") + run_folder_name(runs[i]);
+  }
+  if (runs.size() > kListed) listed += ", ...";
   std::fprintf(stderr,
-               "error: %zu of %zu runs failed (%s); run the same command again to redo them\n",
-               failed + pending, sweep.spec.plan.run_count(),
-               (sweep.spec.dir / "runs.csv").string().c_str());
+               "error: %zu of %zu runs failed%s%s (%s); run the same command again to redo them\n",
+               failed + pending, sweep.spec.plan.run_count(), listed.empty() ? "" : ": ",
+               listed.c_str(), (sweep.spec.dir / "runs.csv").string().c_str());
   return 1;
 }
 

@@ -317,6 +317,11 @@ void Simulation::write_checkpoint(const std::filesystem::path& path) const {
   write_binary_atomically(path, encode_checkpoint(checkpoint_header(), out.body()));
 }
 
+void Simulation::verify_checkpoint(const std::filesystem::path& path, BuildCheck build) const {
+  const DecodedCheckpoint checkpoint = read_checkpoint_file(path);
+  check_header(checkpoint.header, path.string(), build);
+}
+
 CheckpointHeader Simulation::read_checkpoint(const std::filesystem::path& path, BuildCheck build) {
   DecodedCheckpoint checkpoint = read_checkpoint_file(path);
   check_header(checkpoint.header, path.string(), build);

@@ -118,6 +118,10 @@ class Simulation {
   enum class BuildCheck { kSameBuild, kAnyBuild };
   CheckpointHeader read_checkpoint(const std::filesystem::path& path,
                                    BuildCheck build = BuildCheck::kSameBuild);
+  // The checks of read_checkpoint (the file decodes, its checksum, build and scenario hash
+  // match) without loading anything: a resume verifies before it touches the run folder.
+  void verify_checkpoint(const std::filesystem::path& path,
+                         BuildCheck build = BuildCheck::kSameBuild) const;
   // Written into checkpoints and compared on reading; supplied by the caller.
   void set_scenario_hash(std::string hash) { scenario_hash_ = std::move(hash); }
   const std::string& scenario_hash() const { return scenario_hash_; }
