@@ -102,3 +102,12 @@ snapshot-record:
 docs-frames:
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	scripts/docs_frames.sh $(BUILD)
+
+# The mutation fuzzer for FUZZ_SECONDS (default an hour) from FUZZ_SEED; failures are kept in
+# runs/fuzz/failures (scripts/fuzz_scenarios.py).
+FUZZ_SECONDS ?= 3600
+FUZZ_SEED ?= 7
+.PHONY: fuzz
+fuzz:
+	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
+	/usr/bin/python3 scripts/fuzz_scenarios.py --build $(BUILD) --seconds $(FUZZ_SECONDS) --seed $(FUZZ_SEED)

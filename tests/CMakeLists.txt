@@ -33,3 +33,11 @@ add_dependencies(report_cli_test cellmatrix_cli)
 # Hostile input through the CLI (issue 15): bounds, truncation, impossible set-ups, solves.
 cellmatrix_add_test(hardening_cli_test LABEL fast SOURCES hardening_cli_test.cpp LIBS ZLIB::ZLIB)
 add_dependencies(hardening_cli_test cellmatrix_cli)
+# The mutation fuzzer over the shipped scenarios (scripts/fuzz_scenarios.py): 300 mutants of a
+# fixed seed, each through validate (and run for the small scenarios). `make fuzz` runs it for
+# an hour.
+add_test(NAME fuzz_scenarios
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_scenarios.py
+                 --build ${CMAKE_BINARY_DIR} --count 300 --seed 1
+                 --keep ${CMAKE_BINARY_DIR}/fuzz_failures)
+set_tests_properties(fuzz_scenarios PROPERTIES LABELS fast TIMEOUT 900)

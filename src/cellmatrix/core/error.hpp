@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace cellmatrix {
 
@@ -18,7 +19,10 @@ class InputError : public std::runtime_error {
   int line() const { return line_; }  // 0 when unknown
   const std::string& key() const { return key_; }
 
-  // "FILE:LINE: message" (or "FILE: message" without a line).
+  // "FILE:LINE: message" (or "FILE: message" without a line), on one line: control
+  // characters and Unicode line breaks (which a message may quote from the input, e.g. the
+  // TOML parser's "saw '\u2028'") are written as escapes, so a message is always one line
+  // and cannot carry terminal escape sequences.
   std::string located_message() const {
     // Built by appending: GCC 12 reports a false -Wrestrict for chained operator+ (PR 105329).
     std::string text;
@@ -27,8 +31,30 @@ class InputError : public std::runtime_error {
       if (line_ > 0) text.append(":").append(std::to_string(line_));
       text.append(": ");
     }
-    text.append(what());
+    append_escaped(text, what());
     return text;
+  }
+
+  static void append_escaped(std::string& out, std::string_view text) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const auto byte = static_cast<unsigned char>(text[i]);
+      // U+2028, U+2029 (E2 80 A8/A9) and U+0085 (C2 85) break lines in many viewers.
+      if (byte == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80 &&
+          (static_cast<unsigned char>(text[i + 2]) & 0xFE) == 0xA8) {
+        out.append(static_cast<unsigned char>(text[i + 2]) == 0xA8 ? "\\u2028" : "\\u2029");
+        i += 2;
+      } else if (byte == 0xC2 && i + 1 < text.size() &&
+                 static_cast<unsigned char>(text[i + 1]) == 0x85) {
+        out.append("\\u0085");
+        i += 1;
+      } else if (byte < 0x20 || byte == 0x7F) {
+        out.append("\\x").push_back(kHex[byte >> 4]);
+        out.push_back(kHex[byte & 15]);
+      } else {
+        out.push_back(text[i]);
+      }
+    }
   }
 
  private:

@@ -220,6 +220,13 @@ TEST(ValidateObject, OutOfRange) {
   }
 }
 
+// A message quoting the input stays one line without terminal escapes (the mutation fuzzer
+// found the TOML parser quoting a U+2028 line separator).
+TEST(InputErrorMessage, ControlCharactersAndLineSeparatorsAreEscaped) {
+  const InputError e("f.toml", 3, "", "saw '\u2028', '\x1b[31m', '\n' and 'µ'");
+  EXPECT_EQ(e.located_message(), "f.toml:3: saw '\\u2028', '\\x1b[31m', '\\x0a' and 'µ'");
+}
+
 TEST(ValidateObject, BoundsAreInclusive) {
   EXPECT_NO_THROW(validate_cpm("steps = 1\ntemperature = 0\nposition = [0, 100]\n"));
   EXPECT_NO_THROW(validate_cpm("steps = 1000\nadhesion = {\"a:b\" = -100.0}\n"));
