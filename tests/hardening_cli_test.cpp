@@ -353,6 +353,36 @@ TEST(RunFolder, ResumeIsLockedVerifiedFirstAndRefusesLinks) {
   EXPECT_GT(read_file(out / "cells.csv.partial").size(), partial.size());
 }
 
+// A run's input files are copied into RUN/inputs/ and its scenario.toml names the copies, so
+// the folder reruns from anywhere (a relative image path used to break reruns, resumes and
+// analyses from the run's own scenario.toml).
+TEST(RunFolder, InputFilesAreCopiedSoTheRunFolderIsSelfContained) {
+  const fs::path dir = test_dir();
+  fs::create_directories(dir / "scenario");
+  write_file(dir / "scenario" / "layout.csv", "1,1,0\n1,1,0\n0,0,2\n");
+  write_file(dir / "scenario" / "img.toml",
+             "[lattice]\nwidth = 3\nheight = 3\n[[kinds]]\nname = \"a\"\ntarget_area = 2\n"
+             "[energy.adhesion]\nJ = {\"a:medium\" = 1, \"a:a\" = 1}\n[[init]]\n"
+             "type = \"image\"\nkind = \"a\"\nfile = \"layout.csv\"\n[output]\ncells_every = 1\n"
+             "frame_every = 0\n");
+  ASSERT_EQ(run_cli({"run", (dir / "scenario" / "img.toml").string(), "--mcs", "3", "--quiet",
+                     "--out", (dir / "first").string()},
+                    dir)
+                .status,
+            0);
+  EXPECT_EQ(read_file(dir / "first" / "inputs" / "00_layout.csv"),
+            read_file(dir / "scenario" / "layout.csv"));
+  EXPECT_NE(read_file(dir / "first" / "scenario.toml").find("file = 'inputs/00_layout.csv'"),
+            std::string::npos);
+  // With the original gone: the run folder's scenario.toml reruns it alike.
+  fs::remove_all(dir / "scenario");
+  const Result again = run_cli({"run", (dir / "first" / "scenario.toml").string(), "--quiet",
+                                "--out", (dir / "second").string()},
+                               dir);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(read_file(dir / "second" / "cells.csv"), read_file(dir / "first" / "cells.csv"));
+}
+
 TEST(Sweep, FailedRunsAreListedAndNoOutputsLineIsPrinted) {
   const fs::path dir = test_dir();
   // The first point converges; the second (one multigrid iteration) cannot, so its run fails.

@@ -130,6 +130,7 @@ int run_command(const RunOptions& options) {
   try {
     RunFolderOptions folder{options.quiet, setup_start};
     folder.checkpoint_every = options.checkpoint_every;
+    folder.bundle_inputs = true;
     run_into_folder(*scenario, *simulation, out, folder);
     std::printf("outputs: %s\n", out.string().c_str());
   } catch (const InputError& e) {

@@ -55,6 +55,37 @@ void remove_stale_temporary_files(const fs::path& out) {
   for (const fs::path& path : stale) fs::remove(path);
 }
 
+// Copies `key`'s file (relative to the scenario's folder) to out/inputs/NN_NAME and points
+// the table at the copy, relative to the run folder.
+void bundle_file(toml::table& table, const std::string& key, const Scenario& s, const fs::path& out,
+                 int& number) {
+  const std::string named = table[key].value_or(std::string());
+  if (named.empty()) return;
+  fs::path source = named;
+  if (source.is_relative()) source = fs::path(s.directory) / source;
+  const std::string copy_name = fmt::format("{:02d}_{}", number++, source.filename().string());
+  fs::create_directories(out / "inputs");
+  fs::copy_file(source, out / "inputs" / copy_name, fs::copy_options::overwrite_existing);
+  table.insert_or_assign(key, (fs::path("inputs") / copy_name).string());
+}
+
+void bundle_input_files(toml::table& resolved, const Scenario& s, const fs::path& out) {
+  int number = 0;
+  if (toml::array* init = resolved["init"].as_array()) {
+    for (toml::node& node : *init) {
+      toml::table* t = node.as_table();
+      if (t != nullptr && (*t)["type"].value_or(std::string()) == "image") {
+        bundle_file(*t, "file", s, out, number);
+      }
+    }
+  }
+  if (toml::table* substrate = resolved["substrate"].as_table()) {
+    if ((*substrate)["modulus"].value_or(std::string()) == "file") {
+      bundle_file(*substrate, "modulus_file", s, out, number);
+    }
+  }
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -200,6 +231,7 @@ nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
     simulation.verify_checkpoint(checkpoint);
   } else {
     toml::table resolved = scenario.resolved();
+    if (options.bundle_inputs) bundle_input_files(resolved, scenario, out);
     resolved.insert("provenance", provenance(simulation, scenario));
     scenario_text = format_toml(resolved);
     write_file_atomically(out / "scenario.toml", scenario_text);

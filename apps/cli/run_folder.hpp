@@ -28,6 +28,11 @@ struct RunFolderOptions {
   // checkpoint records, and the files end bit-identical to an uninterrupted run's (except the
   // wall times in summary.json).
   bool resume = false;
+  // Copy the input files the scenario names (init images and CSV layouts, the modulus file)
+  // into out/inputs/ and name the copies in out/scenario.toml, so that the run folder reruns,
+  // resumes and analyses from anywhere (`cellmatrix run`; a sweep's runs keep the paths, which
+  // its resume compares with the plan).
+  bool bundle_inputs = false;
 };
 
 // Set from SIGINT/SIGTERM handlers (install_interrupt_handlers): a run stops after the MCS it
