@@ -144,6 +144,8 @@ struct PySimulation {
         simulation(std::make_unique<Simulation>(build_simulation(scenario))) {
     // A checkpoint belongs to the scenario the simulation was built from.
     simulation->set_scenario_hash(content_hash(format_toml(scenario.resolved())));
+    // Python shows the state before the first MCS (e.g. a static stretch's strain field).
+    simulation->prepare();
   }
 
   // Every method but the views calls this first.

@@ -147,6 +147,7 @@ void Simulation::observe(std::int64_t last_mcs) {
 void Simulation::run_observing(std::int64_t mcs, std::int64_t observed_as_last,
                                const std::function<void(std::int64_t)>& on_step) {
   const std::int64_t end = mcs_ + mcs;
+  prepare();
   observe(observed_as_last);
   while (mcs_ < end) {
     step();

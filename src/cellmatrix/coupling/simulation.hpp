@@ -147,6 +147,18 @@ class Simulation {
     }
     return nullptr;
   }
+  // Work done once, when the simulation first runs (before its first observation), not when
+  // it is built: a static substrate solve, so that `validate` (which only builds) never pays
+  // for a factorisation (a 400² direct solve took a minute on a loaded machine).
+  void add_before_first_run(std::function<void()> action) {
+    before_first_run_.push_back(std::move(action));
+  }
+  // Does that work now (once; run() then skips it): for front ends that show the state before
+  // the first MCS, like the Python API's fields right after building.
+  void prepare() {
+    for (const auto& action : before_first_run_) action();
+    before_first_run_.clear();
+  }
   // The substrate, when the scenario has one (phases refer to it; the simulation owns it).
   Substrate* substrate() const { return substrate_.get(); }
   Substrate& set_substrate(std::unique_ptr<Substrate> substrate) {
@@ -189,6 +201,7 @@ class Simulation {
   std::unique_ptr<Hamiltonian> hamiltonian_;  // heap: phases may keep its address
   std::uint64_t seed_;
   std::int64_t mcs_ = 0;
+  std::vector<std::function<void()>> before_first_run_;
   std::vector<std::unique_ptr<Operation>> phases_;
   std::vector<PhaseTiming> timings_;
   std::vector<std::pair<std::unique_ptr<Observer>, Trigger>> observers_;

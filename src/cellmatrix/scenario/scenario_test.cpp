@@ -173,6 +173,22 @@ gradient_slope = 20        # Pa/µm
 gradient_origin = 25       # µm: element 10
 )";
 
+// A substrate without traction (a static stretch) is solved when the run starts, not when the
+// simulation is built: `validate` only builds, and a 400² direct solve made it take a minute
+// (found by the mutation fuzzer, ch3/confluent without its [traction]).
+TEST(Scenario, AStaticSubstrateIsSolvedWhenTheRunStartsNotWhenBuilt) {
+  const std::string stretched = std::string(kSubstrate) +
+                                "boundary = \"stretch\"\nstretch_stress = 100\n[[init]]\n"
+                                "type = \"disc\"\nkind = \"cell\"\narea = 20\ncenter = [25, 10]\n";
+  Simulation sim = build_simulation(load_scenario_text(stretched, "static.toml", "."));
+  ASSERT_NE(sim.substrate(), nullptr);
+  EXPECT_EQ(sim.substrate()->solves(), 0);
+  sim.run(0);
+  EXPECT_EQ(sim.substrate()->solves(), 1);
+  sim.run(2);
+  EXPECT_EQ(sim.substrate()->solves(), 1);  // the load never changes
+}
+
 // E(x) = max(1 Pa, E₀ + slope·(x − x₀)) per element, x = i·Δx (thesis §4.4.5).
 TEST(Scenario, StiffnessGradientPerElement) {
   Simulation sim = build_simulation(load_scenario_text(kSubstrate, "gradient.toml", "."));

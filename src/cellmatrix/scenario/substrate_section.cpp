@@ -160,8 +160,13 @@ void add_substrate(const Scenario& s, SimulationParts& parts) {
 void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& simulation) {
   Substrate& substrate = simulation.set_substrate(std::move(parts.substrate));
   if (!s.traction()) {
-    substrate.solve();
-    substrate.update_fields();
+    // The boundary load alone (a static stretch): solved once, when the run starts. A run
+    // resumed from a checkpoint has the solved displacement already (and re-solving it warm
+    // could change its last bits), so only its fields are derived again.
+    simulation.add_before_first_run([&substrate] {
+      if (substrate.solves() == 0) substrate.solve();
+      substrate.update_fields();
+    });
   }
 }
 
