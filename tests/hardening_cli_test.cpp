@@ -346,7 +346,10 @@ TEST(RunFolder, ResumeIsLockedVerifiedFirstAndRefusesLinks) {
   EXPECT_EQ(read_file(out / "cells.csv.partial"), partial);
   // The good checkpoint still resumes (interrupted again, as the run is long).
   const pid_t resumed = start({kBinary, "run", "--resume", out.string(), "--quiet"}, dir, "resume");
-  ::usleep(300000);
+  // Stopped once it has added rows (under the sanitizers the start alone takes seconds).
+  for (int i = 0; i < 1200 && read_file(out / "cells.csv.partial").size() <= partial.size(); ++i) {
+    ::usleep(50000);
+  }
   ::kill(resumed, SIGTERM);
   EXPECT_EQ(wait_for(resumed), 130) << read_file(dir / "resume.err");
   EXPECT_FALSE(fs::exists(out / "frames.tmp.12345"));
