@@ -73,6 +73,23 @@ TEST(Hardening, PhysicalBoundsKeepEnergiesAndLoadsFinite) {
   expect_bad_input(kNetwork, {"cpm.temperature=1e308"}, "'cpm.temperature' = 1e+308");
 }
 
+TEST(Hardening, ANodalRunHasABoundedLength) {
+  // 100000 min (69 days of embryo) was accepted and ran for minutes.
+  const fs::path dir = test_dir();
+  const std::string nodal = (kScenarios / "ch5/nodal.toml").string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"validate", nodal, "--set", "nodal.t_end_min=100000"},
+        std::vector<std::string>{"run", nodal, "--quiet", "--set", "nodal.t_end_min=100000",
+                                 "--out", (dir / "run").string()}}) {
+    const Result r = run_cli(args, dir);
+    EXPECT_EQ(r.status, 2) << describe(args, r);
+    EXPECT_NE(r.err.find("'nodal.t_end_min' = 100000 is out of range [0, 14400] (unit: min)"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
 TEST(Hardening, ARelativeAreaConstraintNeedsATargetArea) {
   // λ((a − A)/A)² with A = 0 made every energy nan and nothing moved.
   expect_bad_input(kNetwork, {"kinds.0.target_area=0"},

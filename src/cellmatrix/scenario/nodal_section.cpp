@@ -115,7 +115,9 @@ const ObjectSpec& nodal_spec() {
        real("length_um", "µm", 1e-6, std::nullopt, "1000.0", "L, length of the tissue"),
        real("dx_um", "µm", 1e-6, std::nullopt, "1.0", "Δx; L/Δx must be a whole number"),
        real("dt_s", "s", 1e-9, std::nullopt, "15.0", "Δt, backward-Euler time step"),
-       real("t_end_min", "min", 0.0, std::nullopt, "360.0",
+       // At most 10 days: gastrulation takes hours (fig. 5.3: 180 min); 100000 min (69 days)
+       // ran for minutes (found by make fuzz).
+       real("t_end_min", "min", 0.0, 14400.0, "360.0",
             "t_end, simulated time; a whole number of dt_s"),
        real("profile_every_min", "min", 0.0, std::nullopt, "30.0",
             "profiles.csv interval, a whole number of dt_s (0 = t = 0 and t_end only)"),
