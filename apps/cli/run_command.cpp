@@ -49,6 +49,28 @@ void prepare_out_folder(const fs::path& out, bool overwrite) {
   }
 }
 
+// run_into_folder with SIGINT/SIGTERM stopping it cleanly, its outcome reported as one line:
+// "outputs: DIR" and 0; bad input found in the folder (it is locked, or holds a link) 2; an
+// interrupted run 130; any other failure 1.
+int run_and_report(const Scenario& scenario, Simulation& simulation, const fs::path& out,
+                   const RunFolderOptions& folder) {
+  install_interrupt_handlers();
+  try {
+    run_into_folder(scenario, simulation, out, folder);
+    std::printf("outputs: %s\n", out.string().c_str());
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
+    return 2;
+  } catch (const RunInterrupted& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 // `cellmatrix run --resume RUN_DIR`: the scenario is the run folder's resolved scenario.toml
@@ -86,21 +108,7 @@ int resume_command(const RunOptions& options) {
   RunFolderOptions folder{options.quiet, setup_start};
   folder.checkpoint_every = options.checkpoint_every;
   folder.resume = true;
-  install_interrupt_handlers();
-  try {
-    run_into_folder(*scenario, *simulation, out, folder);
-    std::printf("outputs: %s\n", out.string().c_str());
-  } catch (const InputError& e) {  // the folder is locked, or holds a link
-    std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
-    return 2;
-  } catch (const RunInterrupted& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return run_and_report(*scenario, *simulation, out, folder);
 }
 
 int run_command(const RunOptions& options) {
@@ -126,24 +134,10 @@ int run_command(const RunOptions& options) {
     std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
     return 2;
   }
-  install_interrupt_handlers();
-  try {
-    RunFolderOptions folder{options.quiet, setup_start};
-    folder.checkpoint_every = options.checkpoint_every;
-    folder.bundle_inputs = true;
-    run_into_folder(*scenario, *simulation, out, folder);
-    std::printf("outputs: %s\n", out.string().c_str());
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.located_message().c_str());
-    return 2;
-  } catch (const RunInterrupted& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  RunFolderOptions folder{options.quiet, setup_start};
+  folder.checkpoint_every = options.checkpoint_every;
+  folder.bundle_inputs = true;
+  return run_and_report(*scenario, *simulation, out, folder);
 }
 
 int validate_command(const std::string& file, const std::vector<std::string>& overrides) {

@@ -30,23 +30,17 @@ namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_interrupt_signal = 0;
 
-// Symbolic links inside a run folder (a `frames` link, a `cells.csv.partial` link) made the run
-// write through them, outside the folder.
-void refuse_symbolic_links(const fs::path& out) {
-  for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
-       ++it) {
-    if (it->is_symlink()) {
-      throw InputError(it->path().string(), 0, "",
+// One walk over the folder: symbolic links inside it (a `frames` link, a `cells.csv.partial`
+// link) made the run write through them, outside the folder, so they are refused; NAME.tmp.PID
+// files of a process killed mid-write (io/atomic_file.cpp's names) are removed.
+void check_and_clean_folder(const fs::path& out) {
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    if (entry.is_symlink()) {
+      throw InputError(entry.path().string(), 0, "",
                        "is a symbolic link inside the run folder; cellmatrix does not write "
                        "through links (remove it, or use another --out)");
     }
-  }
-}
-
-// NAME.tmp.PID files of a process that was killed mid-write (io/atomic_file.cpp's names).
-void remove_stale_temporary_files(const fs::path& out) {
-  std::vector<fs::path> stale;
-  for (const auto& entry : fs::recursive_directory_iterator(out)) {
     if (entry.is_regular_file() &&
         entry.path().filename().string().find(".tmp.") != std::string::npos) {
       stale.push_back(entry.path());
@@ -219,8 +213,7 @@ nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
                                const fs::path& out, const RunFolderOptions& options) {
   fs::create_directories(out);
   const RunLock lock(out);
-  refuse_symbolic_links(out);
-  remove_stale_temporary_files(out);
+  check_and_clean_folder(out);
   const fs::path checkpoint = out / "checkpoint.bin";
   std::string scenario_text;
   if (options.resume) {

@@ -7,7 +7,7 @@ namespace cellmatrix {
 std::string input_file_problem(const std::filesystem::path& path, std::uintmax_t max_bytes) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (error || status.type() == std::filesystem::file_type::not_found) return "does not exist";
+  if (error || status.type() == std::filesystem::file_type::not_found) return {};
   if (status.type() == std::filesystem::file_type::directory) return "is a directory";
   if (status.type() != std::filesystem::file_type::regular) {
     return "is not a regular file (a FIFO, socket or device cannot be an input)";

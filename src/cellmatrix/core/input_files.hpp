@@ -15,9 +15,10 @@ namespace cellmatrix {
 // largest lattice would not be written by hand).
 inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{1} << 30;
 
-// An empty string if `path` is a regular file (following symlinks) of at most max_bytes,
-// else why not: "does not exist", "is a directory", "is not a regular file (a FIFO, socket or
-// device)", "is N bytes, more than the ... an input file may have".
+// An empty string if `path` is a regular file (following symlinks) of at most max_bytes, or
+// does not exist (the caller's open reports that, in its own words); else why not: "is a
+// directory", "is not a regular file (a FIFO, socket or device ...)", "is N bytes, more than
+// the ... an input file may have".
 std::string input_file_problem(const std::filesystem::path& path,
                                std::uintmax_t max_bytes = kMaxInputFileBytes);
 

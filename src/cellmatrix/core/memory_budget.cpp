@@ -50,22 +50,12 @@ std::optional<std::uint64_t> parse_bytes(std::string_view text) {
   if (!text.empty() && (text.back() == 'B' || text.back() == 'b')) text.remove_suffix(1);
   std::uint64_t scale = 1;
   if (!text.empty() && std::isalpha(static_cast<unsigned char>(text.back()))) {
-    switch (std::tolower(static_cast<unsigned char>(text.back()))) {
-      case 'k':
-        scale = std::uint64_t{1} << 10;
-        break;
-      case 'm':
-        scale = std::uint64_t{1} << 20;
-        break;
-      case 'g':
-        scale = std::uint64_t{1} << 30;
-        break;
-      case 't':
-        scale = std::uint64_t{1} << 40;
-        break;
-      default:
-        return std::nullopt;
-    }
+    // k, m, g, t: 2^10, 2^20, 2^30, 2^40.
+    constexpr std::string_view kSuffixes = "kmgt";
+    const std::size_t power =
+        kSuffixes.find(static_cast<char>(std::tolower(static_cast<unsigned char>(text.back()))));
+    if (power == std::string_view::npos) return std::nullopt;
+    scale = std::uint64_t{1} << (10 * (power + 1));
     text.remove_suffix(1);
   }
   std::uint64_t value = 0;

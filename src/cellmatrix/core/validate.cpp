@@ -472,9 +472,7 @@ toml::table load_toml_file(const std::string& path) {
   const std::string cannot_open = "cannot open scenario file: ";
   // An ifstream happily "opens" a directory and then reads nothing, and blocks on a FIFO;
   // say what is wrong instead.
-  if (const std::string problem = input_file_problem(path); problem == "is a directory") {
-    throw InputError(path, 0, "", cannot_open + "it is a directory");
-  } else if (!problem.empty() && problem != "does not exist") {
+  if (const std::string problem = input_file_problem(path); !problem.empty()) {
     throw InputError(path, 0, "", cannot_open + "it " + problem);
   }
   errno = 0;

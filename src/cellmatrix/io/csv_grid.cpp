@@ -13,8 +13,7 @@ namespace cellmatrix {
 
 CsvGrid read_csv_grid(const std::filesystem::path& path,
                       const std::function<std::string(double)>& check) {
-  if (const std::string problem = input_file_problem(path);
-      !problem.empty() && problem != "does not exist") {
+  if (const std::string problem = input_file_problem(path); !problem.empty()) {
     throw InputError(path.string(), 0, "", "cannot read it: it " + problem);
   }
   std::ifstream in(path);

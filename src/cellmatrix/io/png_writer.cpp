@@ -153,8 +153,7 @@ bool run_png_read(PngReadJob& job) {
 }
 
 std::vector<std::uint8_t> read_whole_file(const std::filesystem::path& path) {
-  if (const std::string problem = input_file_problem(path);
-      !problem.empty() && problem != "does not exist") {
+  if (const std::string problem = input_file_problem(path); !problem.empty()) {
     throw std::runtime_error(fmt::format("cannot read '{}': it {}", path.string(), problem));
   }
   errno = 0;
