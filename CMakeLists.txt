@@ -13,6 +13,9 @@ option(CELLMATRIX_WERROR "Treat warnings as errors" OFF)
 option(CELLMATRIX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(CELLMATRIX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CELLMATRIX_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# The libFuzzer target fuzz/scenario_fuzzer (`make libfuzzer`): clang only, everything built
+# with ASan + UBSan and libFuzzer's coverage instrumentation.
+option(CELLMATRIX_LIBFUZZER "Build the libFuzzer target (clang; ASan + UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict positives on std::string operator+ at -O2/-O3
@@ -25,6 +28,14 @@ if(CELLMATRIX_WERROR)
 endif()
 if(CELLMATRIX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CELLMATRIX_LIBFUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CELLMATRIX_LIBFUZZER needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -116,6 +127,7 @@ endif()
 
 add_subdirectory(src/cellmatrix)
 add_subdirectory(apps/cli)
+add_subdirectory(fuzz)
 if(CELLMATRIX_WITH_PYTHON)
   add_subdirectory(python)
 endif()

@@ -59,7 +59,8 @@ format-check:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
 
 clean:
-	rm -rf $(BUILD) build-asan $(BUILD).configure.log build-asan.configure.log
+	rm -rf $(BUILD) build-asan build-libfuzzer $(BUILD).configure.log build-asan.configure.log \
+	  build-libfuzzer.configure.log
 
 # Thesis fig. 5.2E: x_signal(t) of the Nodal/FurinA model for F = 0 ... 5e-6 mol/L
 # (scripts/nodal_furin_sweep.sh); writes runs/figure_nodal/x_signal.png.
@@ -111,3 +112,17 @@ FUZZ_SEED ?= 7
 fuzz:
 	@cmake --build $(BUILD) -j $(JOBS) --target cellmatrix_cli
 	/usr/bin/python3 scripts/fuzz_scenarios.py --build $(BUILD) --seconds $(FUZZ_SECONDS) --seed $(FUZZ_SEED)
+
+# The libFuzzer target for the TOML -> validated-scenario path (fuzz/scenario_fuzzer.cpp), built
+# with clang under ASan + UBSan in build-libfuzzer and run for LIBFUZZER_SECONDS (CI: 120);
+# findings are kept in runs/libfuzzer/crashes (scripts/libfuzzer.sh).
+LIBFUZZER_SECONDS ?= 600
+.PHONY: libfuzzer
+libfuzzer:
+	@bash scripts/install-deps.sh fuzz
+	@cmake -S . -B build-libfuzzer -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCELLMATRIX_LIBFUZZER=ON -DCELLMATRIX_BUILD_TESTS=OFF -DCELLMATRIX_BUILD_BENCH=OFF \
+	  -DCELLMATRIX_PYTHON=OFF -DCELLMATRIX_MPI=OFF $(CMAKE_FLAGS) > build-libfuzzer.configure.log 2>&1 \
+	  || (cat build-libfuzzer.configure.log; exit 1)
+	@cmake --build build-libfuzzer -j $(JOBS) --target scenario_fuzzer
+	scripts/libfuzzer.sh build-libfuzzer $(LIBFUZZER_SECONDS)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages cellmatrix needs, if any is missing (run as root).
 # Every package and the reason for it is listed in README.md ("Dependencies").
+#   scripts/install-deps.sh        what building, running and testing need
+#   scripts/install-deps.sh fuzz   those and clang with its libFuzzer runtime (make libfuzzer)
 set -euo pipefail
 packages=(
   build-essential cmake git pkg-config
@@ -17,6 +19,9 @@ packages=(
   libopenmpi-dev openmpi-bin
   libboost-dev
 )
+if [ "${1:-}" = "fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -73,6 +73,17 @@ TEST(Hardening, PhysicalBoundsKeepEnergiesAndLoadsFinite) {
   expect_bad_input(kNetwork, {"cpm.temperature=1e308"}, "'cpm.temperature' = 1e+308");
 }
 
+// Found by the libFuzzer target: D = 1.5e-2 m²/s asked for 1.2e10 explicit sub-steps, a count
+// that overflowed an int (undefined behaviour) before the stability check could refuse it.
+TEST(Hardening, AFieldStepNeverNeedsUnboundedSubsteps) {
+  const fs::path branching = kScenarios / "ch6/branching.toml";
+  expect_bad_input(branching, {"fields.inhibitor.diffusion=1.5e-2"},
+                   "'fields.inhibitor.diffusion' = 0.015 is out of range [0, 0.001] (unit: m²/s)");
+  expect_bad_input(branching,
+                   {"fields.inhibitor.diffusion=1e-3", "fields.inhibitor.on_unstable=substep"},
+                   "forward-Euler sub-steps (more than 1e+06); use the implicit scheme");
+}
+
 TEST(Hardening, ANodalRunHasABoundedLength) {
   // 100000 min (69 days of embryo) was accepted and ran for minutes.
   const fs::path dir = test_dir();

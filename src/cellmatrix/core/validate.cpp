@@ -519,8 +519,9 @@ void check_keys_and_values(const toml::table& table, const ObjectSpec& spec,
     }
     if (std::find(ignored_keys.begin(), ignored_keys.end(), key) != ignored_keys.end()) continue;
     std::string message = "unknown key '" + name + "'";
+    // An init-capture: clang before 16 (the libFuzzer build) cannot capture a binding.
     const auto renamed = std::find_if(spec.renamed_keys.begin(), spec.renamed_keys.end(),
-                                      [&](const auto& r) { return r.first == key; });
+                                      [&key = key](const auto& r) { return r.first == key; });
     if (renamed != spec.renamed_keys.end()) {
       message += " (renamed '" + join_key(path, renamed->second) + "')";
     } else if (auto suggestion = closest_match(std::string(key), spec_keys)) {

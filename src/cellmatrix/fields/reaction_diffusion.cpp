@@ -70,6 +70,15 @@ int ReactionDiffusion::substeps_for(double dt) const {
   if (params_.scheme == TimeScheme::kImplicit) return 1;
   const double lambda = 4.0 * d_over_h2_ + max_rate_;
   if (dt * lambda <= 1.0) return 1;
+  // Beyond the cap a step would run for hours (and the count would overflow an int).
+  if (!(dt * lambda <= kMaxSubsteps)) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "reaction-diffusion: dt = " << dt << " s would need " << dt * lambda
+        << " forward-Euler sub-steps (more than " << kMaxSubsteps
+        << "); use the implicit scheme or a smaller D or dt";
+    throw std::invalid_argument(msg.str());
+  }
   // ceil() may land one short when dt·λ is just above an integer; the loop settles it.
   int n = static_cast<int>(std::ceil(dt * lambda));
   while ((dt / n) * lambda > 1.0) ++n;

@@ -85,8 +85,10 @@ class ReactionDiffusion {
   // std::invalid_argument if dt is unstable under kError.
   void advance(double dt, int steps);
 
-  // Sub-steps per step of length dt (1 when stable, or for the implicit scheme).
+  // Sub-steps per step of length dt (1 when stable, or for the implicit scheme);
+  // std::invalid_argument beyond kMaxSubsteps.
   int substeps_for(double dt) const;
+  static constexpr double kMaxSubsteps = 1e6;
   // Largest stable forward-Euler dt: 1 / (4D/h² + k_max).
   double stable_dt() const;
 

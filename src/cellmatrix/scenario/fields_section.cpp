@@ -10,7 +10,8 @@ const ObjectSpec& field_spec() {
   static const ObjectSpec s{
       "fields",
       "a chemical field: ∂c/∂t = D∇²c + α·1[σ>0] − ε·c·1[region] (eq. 6.4/6.10)",
-      {make_param("diffusion", ParamType::kReal, "m²/s", 0.0, std::nullopt, "1.5e-12",
+      // At most 1e-3 m²/s: far above any molecule's in water or air (≈1e-9, ≈1e-5).
+      {make_param("diffusion", ParamType::kReal, "m²/s", 0.0, 1e-3, "1.5e-12",
                   "D (table 6.1: 1.5e-12 m²/s)"),
        make_param("secretion", ParamType::kRealPerKind, "concentration/s", 0.0, std::nullopt, "0",
                   "α, secretion by cells of each kind (table 6.1: 5e-4)"),
@@ -62,9 +63,10 @@ std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValu
     sources.emplace(std::move(cell_params));
     p.max_rate = sources->max_rate();
     rd = std::make_unique<ReactionDiffusion>(p, state.lattice(), field);
-    // Refuse an unstable explicit step at load time, naming the key.
-    if (p.scheme == TimeScheme::kExplicit && p.on_unstable == UnstablePolicy::kError &&
-        rd->substeps_for(v.real("time_step")) > 1) {
+    // Refuse an unstable explicit step at load time, naming the key (substeps_for also
+    // refuses one that would need more than ReactionDiffusion::kMaxSubsteps sub-steps).
+    if (p.scheme == TimeScheme::kExplicit && rd->substeps_for(v.real("time_step")) > 1 &&
+        p.on_unstable == UnstablePolicy::kError) {
       throw v.error("time_step", "'" + v.path() +
                                      ".time_step' = " + std::to_string(v.real("time_step")) +
                                      " s is beyond the explicit stability limit " +

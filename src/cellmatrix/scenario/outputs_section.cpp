@@ -39,7 +39,7 @@ ParamValues shorthand_values(const Scenario& s, const Shorthand& shorthand) {
   const std::vector<ParamSpec> options = output_options(shorthand.type);
   std::vector<std::string> others;
   for (const auto& [key, value] : table) {
-    const auto is_option = [&](const ParamSpec& o) { return o.key == key.str(); };
+    const auto is_option = [&key = key](const ParamSpec& o) { return o.key == key.str(); };
     if (std::none_of(options.begin(), options.end(), is_option)) others.emplace_back(key.str());
   }
   for (const std::string& key : others) table.erase(key);
