@@ -104,6 +104,19 @@ TEST(Movie, AGifOnRequest) {
   EXPECT_EQ(probe(gif, dir).frames, 5);
 }
 
+// ffmpeg writes through links, so a link left at the partial name is removed, not followed.
+TEST(Movie, ALinkAtThePartialNameIsNotWrittenThrough) {
+  const fs::path dir = test_dir();
+  run_ok(small_run(dir / "run"), dir);
+  write_file(dir / "precious.txt", "precious");
+  fs::create_symlink(dir / "precious.txt", dir / "run" / "movie.gif.partial");
+  const Result r = run_cli({"movie", (dir / "run").string(), "--format", "gif"}, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_file(dir / "precious.txt"), "precious");
+  EXPECT_EQ(read_file(dir / "run" / "movie.gif").substr(0, 6), "GIF89a");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "run" / "movie.gif.partial")));
+}
+
 TEST(Movie, ASweepGivesAMoviePerRunOrOneTiledMovie) {
   const fs::path dir = test_dir();
   const std::vector<std::string> sweep{"sweep",

@@ -476,11 +476,12 @@ TEST(CheckpointResume, ResumeNeedsACheckpointAndNoOtherOptions) {
   EXPECT_NE(r.err.find("--resume RUN_DIR takes no"), std::string::npos) << r.err;
 }
 
-TEST(CheckpointResume, KilledSweepResumesItsRunFromTheCheckpoint) {
-  const fs::path dir = test_dir();
+// A sweep over `scenario` killed once its run has checkpointed, then run again: the run
+// resumes from the checkpoint and the folder ends identical to an uninterrupted sweep's.
+void expect_killed_sweep_resumes(const std::string& scenario, const fs::path& dir) {
   auto sweep = [&](const fs::path& out) {
     std::vector<std::string> args = {"sweep",
-                                     CELLMATRIX_SOURCE_DIR "/scenarios/ch4/m2_elongation.toml",
+                                     scenario,
                                      "--vary",
                                      "substrate.youngs_modulus=5000",
                                      "--replicates",
@@ -508,6 +509,39 @@ TEST(CheckpointResume, KilledSweepResumesItsRunFromTheCheckpoint) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(fs::last_write_time(run / "scenario.toml"), scenario_written);
   expect_same_folders(dir / "reference", dir / "s");
+}
+
+TEST(CheckpointResume, KilledSweepResumesItsRunFromTheCheckpoint) {
+  expect_killed_sweep_resumes(CELLMATRIX_SOURCE_DIR "/scenarios/ch4/m2_elongation.toml",
+                              test_dir());
+}
+
+// Each run of a sweep keeps its own copy of the scenario's input files (RUN/inputs/, named in
+// its scenario.toml), and its resume recognises the run from that scenario.toml.
+TEST(CheckpointResume, ASweepRunHoldsItsInputFilesAndResumesWithThem) {
+  const fs::path dir = test_dir();
+  // fig. 4.2's M2 cell, its disc (r² <= 100 about the centre of 60², id 1) drawn in a CSV.
+  std::string layout;
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 60; ++x) {
+      const int dx = x - 30;
+      const int dy = y - 30;
+      layout += (x > 0 ? "," : "") + std::string(dx * dx + dy * dy <= 100 ? "1" : "0");
+    }
+    layout += "\n";
+  }
+  write_file(dir / "disc.csv", layout);
+  std::string text = read_file(CELLMATRIX_SOURCE_DIR "/scenarios/ch4/m2_elongation.toml");
+  const std::string disc = "type = \"disc\"\nkind = \"cell\"\narea = 317";
+  const std::size_t at = text.find(disc);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, disc.size(), "type = \"image\"\nkind = \"cell\"\nfile = \"disc.csv\"");
+  write_file(dir / "m2_image.toml", text);
+  expect_killed_sweep_resumes((dir / "m2_image.toml").string(), dir);
+  const fs::path run = dir / "s/runs/run_000000";
+  EXPECT_EQ(read_file(run / "inputs" / "00_disc.csv"), layout);
+  EXPECT_NE(read_file(run / "scenario.toml").find("file = 'inputs/00_disc.csv'"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -164,6 +164,9 @@ void encode(const fs::path& ffmpeg, const std::vector<std::string>& patterns,
               ":fill=white:shortest=1," + kFitFilter + "[fit]";
   }
   const fs::path partial = out.string() + ".partial";
+  // ffmpeg follows links: whatever a killed attempt (or anyone) left at the partial name,
+  // a link included, is removed (not followed) so that ffmpeg creates a new file.
+  fs::remove(partial);
   if (is_gif(options, out)) {
     filter += ";[fit]split[a][b];[a]palettegen[palette];[b][palette]paletteuse[movie]";
     args.insert(args.end(),

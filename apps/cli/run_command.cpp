@@ -136,7 +136,6 @@ int run_command(const RunOptions& options) {
   }
   RunFolderOptions folder{options.quiet, setup_start};
   folder.checkpoint_every = options.checkpoint_every;
-  folder.bundle_inputs = true;
   return run_and_report(*scenario, *simulation, out, folder);
 }
 

@@ -49,35 +49,18 @@ void check_and_clean_folder(const fs::path& out) {
   for (const fs::path& path : stale) fs::remove(path);
 }
 
-// Copies `key`'s file (relative to the scenario's folder) to out/inputs/NN_NAME and points
-// the table at the copy, relative to the run folder.
-void bundle_file(toml::table& table, const std::string& key, const Scenario& s, const fs::path& out,
-                 int& number) {
+// Points `key` of `table` at inputs/NN_NAME, the copy the run folder keeps of the file it
+// names (relative to the scenario's folder), and lists the copy.
+void bundle_file(toml::table& table, const std::string& key, const Scenario& s,
+                 std::vector<BundledInput>& inputs) {
   const std::string named = table[key].value_or(std::string());
   if (named.empty()) return;
   fs::path source = named;
   if (source.is_relative()) source = fs::path(s.directory) / source;
-  const std::string copy_name = fmt::format("{:02d}_{}", number++, source.filename().string());
-  fs::create_directories(out / "inputs");
-  fs::copy_file(source, out / "inputs" / copy_name, fs::copy_options::overwrite_existing);
-  table.insert_or_assign(key, (fs::path("inputs") / copy_name).string());
-}
-
-void bundle_input_files(toml::table& resolved, const Scenario& s, const fs::path& out) {
-  int number = 0;
-  if (toml::array* init = resolved["init"].as_array()) {
-    for (toml::node& node : *init) {
-      toml::table* t = node.as_table();
-      if (t != nullptr && (*t)["type"].value_or(std::string()) == "image") {
-        bundle_file(*t, "file", s, out, number);
-      }
-    }
-  }
-  if (toml::table* substrate = resolved["substrate"].as_table()) {
-    if ((*substrate)["modulus"].value_or(std::string()) == "file") {
-      bundle_file(*substrate, "modulus_file", s, out, number);
-    }
-  }
+  const fs::path copy =
+      fs::path("inputs") / fmt::format("{:02d}_{}", inputs.size(), source.filename().string());
+  table.insert_or_assign(key, copy.string());
+  inputs.push_back({source, copy});
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -88,6 +71,15 @@ std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path.string());
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Writes each listed input's copy into `out` (as every output: temp file, rename, no links).
+void copy_inputs(const std::vector<BundledInput>& inputs, const fs::path& out) {
+  if (inputs.empty()) return;
+  fs::create_directories(out / "inputs");
+  for (const BundledInput& input : inputs) {
+    write_file_atomically(out / input.copy, read_text(input.source));
+  }
 }
 
 toml::table provenance(const Simulation& simulation, const Scenario& s) {
@@ -187,6 +179,26 @@ void install_interrupt_handlers() {
   ::sigaction(SIGTERM, &action, nullptr);
 }
 
+toml::table run_folder_scenario(const Scenario& scenario, std::vector<BundledInput>* inputs) {
+  toml::table resolved = scenario.resolved();
+  std::vector<BundledInput> listed;
+  if (toml::array* init = resolved["init"].as_array()) {
+    for (toml::node& node : *init) {
+      toml::table* t = node.as_table();
+      if (t != nullptr && (*t)["type"].value_or(std::string()) == "image") {
+        bundle_file(*t, "file", scenario, listed);
+      }
+    }
+  }
+  if (toml::table* substrate = resolved["substrate"].as_table()) {
+    if ((*substrate)["modulus"].value_or(std::string()) == "file") {
+      bundle_file(*substrate, "modulus_file", scenario, listed);
+    }
+  }
+  if (inputs != nullptr) *inputs = std::move(listed);
+  return resolved;
+}
+
 RunLock::RunLock(const fs::path& dir) : path_(dir / "run.lock") {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd_ < 0) {
@@ -223,8 +235,9 @@ nlohmann::json run_into_folder(const Scenario& scenario, Simulation& simulation,
     simulation.set_scenario_hash(content_hash(scenario_text));
     simulation.verify_checkpoint(checkpoint);
   } else {
-    toml::table resolved = scenario.resolved();
-    if (options.bundle_inputs) bundle_input_files(resolved, scenario, out);
+    std::vector<BundledInput> inputs;
+    toml::table resolved = run_folder_scenario(scenario, &inputs);
+    copy_inputs(inputs, out);
     resolved.insert("provenance", provenance(simulation, scenario));
     scenario_text = format_toml(resolved);
     write_file_atomically(out / "scenario.toml", scenario_text);

@@ -28,11 +28,6 @@ struct RunFolderOptions {
   // checkpoint records, and the files end bit-identical to an uninterrupted run's (except the
   // wall times in summary.json).
   bool resume = false;
-  // Copy the input files the scenario names (init images and CSV layouts, the modulus file)
-  // into out/inputs/ and name the copies in out/scenario.toml, so that the run folder reruns,
-  // resumes and analyses from anywhere (`cellmatrix run`; a sweep's runs keep the paths, which
-  // its resume compares with the plan).
-  bool bundle_inputs = false;
 };
 
 // Set from SIGINT/SIGTERM handlers (install_interrupt_handlers): a run stops after the MCS it
@@ -58,6 +53,19 @@ class RunLock {
   std::filesystem::path path_;
   int fd_ = -1;
 };
+
+// An input file a scenario names (an init image or CSV layout, the modulus file) and the copy
+// of it a run folder keeps, relative to the folder (inputs/NN_NAME).
+struct BundledInput {
+  std::filesystem::path source;
+  std::filesystem::path copy;
+};
+
+// The run folder's scenario.toml without [provenance]: the resolved scenario with every input
+// file named by its copy, so that the folder reruns, resumes and analyses from anywhere (and a
+// sweep's resume compares a run's scenario.toml with it). Lists the copies in `inputs`.
+toml::table run_folder_scenario(const Scenario& scenario,
+                                std::vector<BundledInput>* inputs = nullptr);
 
 // Runs the built `simulation` of `scenario` for scenario.mcs() MCS, writing the run folder
 // `out` (created if missing). Returns the summary.json contents. Throws InputError for

@@ -46,13 +46,13 @@ int default_jobs() {
 namespace {
 
 // The folder holds a checkpoint of a run of `scenario` (its scenario.toml less provenance is
-// the scenario's resolved table; the checkpoint's own scenario hash guards the rest).
+// the scenario's run-folder table; the checkpoint's own scenario hash guards the rest).
 bool resumable(const fs::path& folder, const Scenario& scenario) {
   if (!fs::is_regular_file(folder / "checkpoint.bin")) return false;
   try {
     toml::table written = toml::parse_file((folder / "scenario.toml").string());
     written.erase("provenance");
-    return written == scenario.resolved();
+    return written == run_folder_scenario(scenario);
   } catch (const std::exception&) {
     return false;
   }

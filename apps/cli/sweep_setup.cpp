@@ -12,6 +12,7 @@
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/ensemble/run_measures.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
+#include "run_folder.hpp"
 
 namespace cellmatrix::cli {
 namespace {
@@ -91,7 +92,8 @@ Scenario check_values(const SweepOptions& o, const SweepPlan& plan) {
 }
 
 // Every combination, loaded and built as its runs will be (the build finds semantic errors,
-// e.g. an unknown kind). Returns the resolved scenario of each point (with the base seed).
+// e.g. an unknown kind). Returns each point's run-folder scenario.toml table (with the base
+// seed, without provenance).
 std::vector<toml::table> check_points(const SweepOptions& o, const SweepPlan& plan) {
   std::vector<toml::table> resolved;
   for (std::size_t p = 0; p < plan.point_count(); ++p) {
@@ -99,7 +101,7 @@ std::vector<toml::table> check_points(const SweepOptions& o, const SweepPlan& pl
     try {
       const Scenario scenario = load_with(o, overrides);
       build_simulation(scenario);
-      resolved.push_back(scenario.resolved());
+      resolved.push_back(run_folder_scenario(scenario));
     } catch (const InputError& e) {
       if (overrides.empty()) throw SweepError(2, e.located_message());
       throw SweepError(2, "--vary " + joined(overrides, " ") + ": " + described(e));
@@ -205,6 +207,11 @@ std::optional<RunRecord> finished_run(const SweepSpec& spec, std::size_t run,
     toml::table written = toml::parse_file((folder / "scenario.toml").string());
     written.erase("provenance");
     if (written != with_seed(point_resolved, spec.seed(run))) return std::nullopt;
+    // A run killed between its summary.json and its end left its lock file: take the lock
+    // (free, as the sweep's own lock keeps other sweeps out) and so remove the file.
+    if (fs::exists(folder / "run.lock")) {
+      const RunLock stale(folder);
+    }
     return RunRecord{run, RunStatus::kDone, outputs.summary.value("wall_time_s", 0.0),
                      measure_fields(outputs)};
   } catch (const std::exception&) {
@@ -216,7 +223,7 @@ std::optional<RunRecord> finished_run(const SweepSpec& spec, std::size_t run,
 
 SweepLock::SweepLock(const fs::path& dir) {
   const fs::path path = dir / "sweep.lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd_ < 0) throw SweepError(1, "cannot create " + path.string());
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);

@@ -53,7 +53,8 @@ class FdCloser {
 
 void write_bytes_atomically(const std::filesystem::path& path, const char* data, std::size_t size) {
   const std::filesystem::path temp = temp_path_for(path);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  // O_NOFOLLOW: a link planted at the temp name is refused (ELOOP), not written through.
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) throw_io_error("cannot create", temp, errno);
   FdCloser closer(fd);
   try {
@@ -90,7 +91,7 @@ void durable_rename(const std::filesystem::path& from, const std::filesystem::pa
   {
     // fsync does not need write access; a fresh descriptor flushes the pages written through
     // any other descriptor of the same file.
-    const int fd = ::open(from.c_str(), O_RDONLY | O_CLOEXEC);
+    const int fd = ::open(from.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
     if (fd < 0) throw_io_error("cannot open", from, errno);
     FdCloser closer(fd);
     if (::fsync(fd) != 0) throw_io_error("cannot fsync", from, errno);
@@ -108,32 +109,6 @@ void durable_rename(const std::filesystem::path& from, const std::filesystem::pa
     ::fsync(dir_fd);
     ::close(dir_fd);
   }
-}
-
-AtomicFile::AtomicFile(std::filesystem::path path)
-    : path_(std::move(path)), temp_path_(temp_path_for(path_)) {
-  errno = 0;
-  stream_.open(temp_path_, std::ios::out | std::ios::binary | std::ios::trunc);
-  if (!stream_.is_open()) throw_io_error("cannot create", temp_path_, errno != 0 ? errno : EIO);
-}
-
-AtomicFile::~AtomicFile() {
-  if (committed_) return;
-  stream_.close();
-  std::error_code ignored;
-  std::filesystem::remove(temp_path_, ignored);
-}
-
-void AtomicFile::commit() {
-  if (committed_) throw std::logic_error("AtomicFile::commit called twice for " + path_.string());
-  errno = 0;
-  stream_.flush();
-  // A failed write earlier sets badbit and keeps it, so this catches every lost byte.
-  if (!stream_) throw_io_error("cannot write", temp_path_, errno != 0 ? errno : EIO);
-  stream_.close();
-  if (stream_.fail()) throw_io_error("cannot close", temp_path_, errno != 0 ? errno : EIO);
-  durable_rename(temp_path_, path_);
-  committed_ = true;
 }
 
 }  // namespace cellmatrix

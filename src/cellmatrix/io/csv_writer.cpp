@@ -72,7 +72,7 @@ CsvWriter::CsvWriter(std::filesystem::path path, std::vector<std::string> header
   }
   partial_path_ = path_;
   partial_path_ += ".partial";
-  fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
+  fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd_ < 0) throw_io_error("cannot create", partial_path_, errno);
   buffer_.reserve(kWriteChunkBytes + 4096);
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -164,7 +164,7 @@ void CsvWriter::resume_at(std::uint64_t bytes, std::size_t rows) {
   }
   const std::string header(buffer_.data(), buffer_.size());
   std::string start(header.size(), '\0');
-  const int in = ::open(partial_path_.c_str(), O_RDONLY | O_CLOEXEC);
+  const int in = ::open(partial_path_.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   const ssize_t got = in < 0 ? -1 : ::read(in, start.data(), start.size());
   struct stat info {};
   const bool sized = in >= 0 && ::fstat(in, &info) == 0;

@@ -95,43 +95,32 @@ TEST_F(IoTest, WriteFileAtomicallyNamesThePathOnError) {
   }
 }
 
-TEST_F(IoTest, AtomicFileCommit) {
+// A link planted at the temp name (a run folder's checks found none, then one appeared) is not
+// written through: the write fails naming the temp file, and the link's target is untouched.
+TEST_F(IoTest, AtomicWriteDoesNotFollowALinkAtTheTempName) {
+  const fs::path target = dir_ / "elsewhere.txt";
+  write_file_atomically(target, "precious");
   const fs::path path = dir_ / "a.txt";
-  AtomicFile file(path);
-  file.stream() << "hello " << 42;
-  EXPECT_FALSE(fs::exists(path));
-  EXPECT_TRUE(fs::exists(file.temp_path()));
-  EXPECT_EQ(file.temp_path().filename().string(), fmt::format("a.txt.tmp.{}", ::getpid()));
-  file.commit();
-  EXPECT_TRUE(file.committed());
-  EXPECT_EQ(read_text(path), "hello 42");
-  EXPECT_EQ(files_in_dir(), std::vector<std::string>{"a.txt"});
-  EXPECT_THROW(file.commit(), std::logic_error);
-}
-
-TEST_F(IoTest, AtomicFileWithoutCommitLeavesOldFileAndNoTemp) {
-  const fs::path path = dir_ / "a.txt";
-  write_file_atomically(path, "old");
-  {
-    AtomicFile file(path);
-    file.stream() << "half-written new content";
-    file.stream().flush();
-    EXPECT_TRUE(fs::exists(file.temp_path()));
-  }
-  EXPECT_EQ(read_text(path), "old");
-  EXPECT_EQ(files_in_dir(), std::vector<std::string>{"a.txt"});
-}
-
-TEST_F(IoTest, AtomicFileOpenErrorNamesThePath) {
+  fs::create_symlink(target, fmt::format("{}.tmp.{}", path.string(), ::getpid()));
   try {
-    AtomicFile file(dir_ / "nope" / "b.txt");
+    write_file_atomically(path, "new");
     FAIL() << "expected an error";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("b.txt"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("a.txt.tmp."), std::string::npos) << error.what();
   }
+  EXPECT_EQ(read_text(target), "precious");
+  EXPECT_FALSE(fs::exists(path));
 }
 
 // ---- CSV ----
+
+TEST_F(IoTest, CsvWriterDoesNotFollowALinkAtThePartialFile) {
+  const fs::path target = dir_ / "elsewhere.txt";
+  write_file_atomically(target, "precious");
+  fs::create_symlink(target, dir_ / "cells.csv.partial");
+  EXPECT_THROW(CsvWriter(dir_ / "cells.csv", {"a"}), std::runtime_error);
+  EXPECT_EQ(read_text(target), "precious");
+}
 
 TEST_F(IoTest, CsvWriterWritesHeaderAndRowsOnFinalize) {
   const fs::path path = dir_ / "cells.csv";
