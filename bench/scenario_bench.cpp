@@ -4,20 +4,26 @@
 //    scenarios/cpm/network_layout.toml — 300×300, ≈450 cells of 50 sites, Moore copies,
 //    order-2 adhesion, relative area constraint, T = 1. Copy attempts per second.
 //  * coupled_network300: one coupled MCS of scenarios/ch2/network.toml at 10 kPa (traction →
-//    solve → strain → CPM), direct solver (and with multigrid); and coupled_network1000: the
-//    same density on 1000×1000 (multigrid solver). Milliseconds per MCS, split by phase.
+//    solve → strain → CPM), default solver (and the direct one); and coupled_network1000: the
+//    same density on 1000×1000. Milliseconds per MCS, split by phase, the strain error of the
+//    last solve against the exact solution, and for 1000² the peak resident memory.
 //
 // The cells first grow from one-pixel seeds (warm-up, not timed); then blocks of MCS are timed
 // and the median block is reported.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/substrate/linear_solver.hpp"
 
 using namespace cellmatrix;
 
@@ -68,13 +74,38 @@ std::string tolerance_text(double tolerance) {
   return text;
 }
 
-void coupled(const char* name, int size, const char* solver, double tolerance, int warmup,
+// The strain error of the simulation's last solve (a warm-started one at the solver's own
+// tolerance) relative to the largest strain, against the exact solution of the same load: the
+// direct solver's up to 300² (≈ 180 000 DOFs), beyond that multigrid at tolerance 1e-11 from
+// zero (within ~1e-9 of exact, and a direct factor of 1000² would take gigabytes).
+double strain_error(const Simulation& simulation) {
+  const Substrate& substrate = *simulation.substrate();
+  const ElasticProblem& problem = substrate.problem();
+  const bool small = problem.mesh.dof_count() <= 400000;
+  std::unique_ptr<LinearSolver> exact =
+      small ? make_direct_solver() : make_multigrid_solver({1e-11, 10000});
+  exact->setup(problem);
+  std::vector<double> reference(substrate.total_load().size(), 0.0);
+  exact->solve(substrate.total_load(), reference);
+  return strain_difference(problem.mesh, reference, substrate.displacement()).relative();
+}
+
+// The largest resident set of this process so far, in MB (getrusage's ru_maxrss is in KiB).
+double peak_rss_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024.0 / 1e6;
+}
+
+// The coupled network (scenarios/ch2/network.toml) on size² sites with `solver` (empty: the
+// scenario's default) and `tolerance` (0: the default).
+void coupled(const char* name, int size, const std::string& solver, double tolerance, int warmup,
              int block, int repeats) {
   ScenarioOptions options;
   options.overrides = {"lattice.width=" + std::to_string(size),
-                       "lattice.height=" + std::to_string(size),
-                       std::string("substrate.solver=") + solver};
-  if (std::string(solver) != "direct") {
+                       "lattice.height=" + std::to_string(size)};
+  if (!solver.empty()) options.overrides.push_back("substrate.solver=" + solver);
+  if (tolerance > 0) {
     options.overrides.push_back("substrate.tolerance=" + tolerance_text(tolerance));
   }
   const auto setup_start = std::chrono::steady_clock::now();
@@ -83,17 +114,21 @@ void coupled(const char* name, int size, const char* solver, double tolerance, i
   const double setup =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   const BlockTiming t = time_blocks(simulation, warmup, block, repeats);
-  std::fprintf(stderr,
-               "%s: %u cells, %s solver, setup %.2f s, median of %d × %d MCS after %d:", name,
-               simulation.state().cells().cell_count() - 1, solver, setup, repeats, block, warmup);
+  std::fprintf(
+      stderr, "%s: %u cells, %s solver, setup %.2f s, median of %d × %d MCS after %d:", name,
+      simulation.state().cells().cell_count() - 1,
+      std::string(simulation.substrate()->solver().name()).c_str(), setup, repeats, block, warmup);
   for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
     std::fprintf(stderr, " %s %.2f ms", phase.c_str(), 1e3 * seconds);
   }
-  std::fprintf(stderr, "\n");
+  const Substrate& substrate = *simulation.substrate();
+  std::fprintf(stderr, " (%.2f iterations per solve)\n",
+               static_cast<double>(substrate.total_iterations()) / std::max(substrate.solves(), 1));
   std::printf("bench: %s_ms_per_mcs %.4g ms\n", name, 1e3 * t.seconds_per_mcs);
   for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
     std::printf("bench: %s_%s_ms %.4g ms\n", name, phase.c_str(), 1e3 * seconds);
   }
+  std::printf("bench: %s_strain_error %.2g 1\n", name, strain_error(simulation));
 }
 
 // One MCS of the chapter 4 Figure 2 set-up: 200×200, one spreading cell, 50 kPa, model M2
@@ -113,6 +148,7 @@ void fa_figure2() {
   for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
     std::printf("bench: fa_figure2_%s_ms %.4g ms\n", phase.c_str(), 1e3 * seconds);
   }
+  std::printf("bench: fa_figure2_strain_error %.2g 1\n", strain_error(simulation));
 }
 
 // The fig. 4.5 durotaxis set-up (500×200, gradient 20 Pa/µm, multigrid): ms per MCS once the
@@ -130,6 +166,7 @@ void durotaxis() {
   std::fprintf(stderr, "\n");
   std::printf("bench: durotaxis_ms_per_mcs %.4g ms\n", 1e3 * t.seconds_per_mcs);
   std::printf("bench: durotaxis10000_projected_min %.3g min\n", 1e4 * t.seconds_per_mcs / 60);
+  std::printf("bench: durotaxis_strain_error %.2g 1\n", strain_error(simulation));
 }
 
 // One MCS of the chapter 6 branching set-up: 450×450, ≈1000 cells, 15 field steps of 0.2 s and
@@ -151,21 +188,37 @@ void branching450() {
 int main(int argc, char** argv) {
   // Optional argument: run only the benchmarks whose name contains it.
   const std::string only = argc > 1 ? argv[1] : "";
-  auto wanted = [&](const char* name) { return only.empty() || std::strstr(name, only.c_str()); };
-  if (wanted("cpm_network300")) cpm_network300();
-  // Direct (exact) at 300 × 300; multigrid at 1000 × 1000 with tolerance 1e-5, which keeps the
-  // strain error below 1e-3 of the largest strain (tests/solver_agreement_test.cpp).
-  if (wanted("coupled_network300")) {
-    coupled("coupled_network300", 300, "direct", 1e-8, 100, 20, 5);
+  // `cost_curve SIZE`: only the coupled network on SIZE² with the default solver, in a process
+  // of its own so that its peak RSS is its own (scripts/cost_curve.py).
+  if (only == "cost_curve" && argc > 2) {
+    const int size = std::atoi(argv[2]);
+    const std::string name = "cost_curve_" + std::to_string(size);
+    coupled(name.c_str(), size, "", 0.0, 60, size >= 1000 ? 3 : 10, 3);
+    std::printf("bench: %s_peak_rss_mb %.0f MB\n", name.c_str(), peak_rss_mb());
+    return 0;
   }
-  if (wanted("coupled_network300_multigrid")) {
-    coupled("coupled_network300_multigrid", 300, "multigrid", 1e-5, 100, 20, 5);
+  auto wanted = [&](const char* name) { return only.empty() || std::strstr(name, only.c_str()); };
+  // First, so that the process's peak resident memory is this run's own.
+  if (wanted("coupled_network1000")) {
+    coupled("coupled_network1000", 1000, "", 0.0, 20, 5, 3);
+    std::printf("bench: coupled_network1000_peak_rss_mb %.0f MB\n", peak_rss_mb());
+  }
+  if (wanted("cpm_network300")) cpm_network300();
+  // The default solver (multigrid at its default tolerance), and the direct one beside it.
+  if (wanted("coupled_network300")) coupled("coupled_network300", 300, "", 0.0, 100, 20, 5);
+  if (wanted("coupled_network300_direct")) {
+    coupled("coupled_network300_direct", 300, "direct", 0.0, 100, 20, 5);
   }
   if (wanted("fa_figure2")) fa_figure2();
   if (wanted("durotaxis")) durotaxis();
   if (wanted("branching450")) branching450();
-  if (wanted("coupled_network1000")) {
-    coupled("coupled_network1000", 1000, "multigrid", 1e-5, 20, 5, 3);
+  // Not in `make bench`: the coupled 300² network with multigrid over a range of tolerances,
+  // for choosing the default (ms/MCS against the strain error).
+  if (only == "tolerance_scan") {
+    for (const double tolerance : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5}) {
+      coupled(("scan_" + tolerance_text(tolerance)).c_str(), 300, "multigrid", tolerance, 100, 20,
+              3);
+    }
   }
   return 0;
 }

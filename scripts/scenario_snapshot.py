@@ -49,8 +49,8 @@ GOLDEN = REPO / "tests" / "golden" / "scenario_outputs.json"
 # Code paths no shipped scenario takes, run by `record`/`check` as extra runs under
 # variants/NAME: the other substrate solvers and the implicit reaction–diffusion scheme.
 VARIANTS = {
-    "network_jacobi_pcg": ("ch2/network", ["substrate.solver=jacobi_pcg"]),
-    "m1_spreading_multigrid": ("ch4/m1_spreading", ["substrate.solver=multigrid"]),
+    "network_jacobi_pcg": ("ch2/network", ["substrate.solver=jacobi_pcg", "substrate.tolerance=1e-8"]),
+    "m1_spreading_direct": ("ch4/m1_spreading", ["substrate.solver=direct"]),
     "branching_implicit": ("ch6/branching", ["fields.inhibitor.scheme=implicit",
                                              "fields.inhibitor.start_mcs=0"]),
 }

@@ -199,11 +199,17 @@ TEST(Hardening, RunsThatDoNotFitInMemoryAreRefusedBeforeAllocating) {
             std::string::npos)
       << frames.err;
   // The budget is --max-memory's: the 300² network with the direct solver needs ≈ 370 MB.
-  const Result small = run_cli({"validate", kNetwork.string(), "--max-memory", "100M"}, dir);
+  const Result small = run_cli(
+      {"validate", kNetwork.string(), "--max-memory", "100M", "--set", "substrate.solver=direct"},
+      dir);
   EXPECT_EQ(small.status, 2);
   EXPECT_NE(small.err.find("'substrate.solver' is the largest part"), std::string::npos)
       << small.err;
-  EXPECT_EQ(run_cli({"validate", kNetwork.string(), "--max-memory", "1G"}, dir).status, 0);
+  EXPECT_EQ(run_cli({"validate", kNetwork.string(), "--max-memory", "1G", "--set",
+                     "substrate.solver=direct"},
+                    dir)
+                .status,
+            0);
   const Result bad = run_cli({"validate", kNetwork.string(), "--max-memory", "1X"}, dir);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--max-memory: must be a size such as 8G"), std::string::npos) << bad.err;

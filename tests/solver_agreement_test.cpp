@@ -17,25 +17,9 @@
 namespace cellmatrix {
 namespace {
 
-double max_strain_difference(const ElasticProblem& problem, const std::vector<double>& a,
-                             const std::vector<double>& b, double& max_strain) {
-  double diff = 0.0;
-  max_strain = 0.0;
-  for (int j = 0; j < problem.mesh.ny; ++j) {
-    for (int i = 0; i < problem.mesh.nx; ++i) {
-      const SymTensor2 ea = element_strain(problem.mesh, a, i, j);
-      const SymTensor2 eb = element_strain(problem.mesh, b, i, j);
-      max_strain = std::max({max_strain, std::abs(ea.xx), std::abs(ea.yy), std::abs(ea.xy)});
-      diff = std::max(
-          {diff, std::abs(ea.xx - eb.xx), std::abs(ea.yy - eb.yy), std::abs(ea.xy - eb.xy)});
-    }
-  }
-  return diff;
-}
-
 TEST(SolverAgreement, MultigridMatchesDirectOnANetworkLoad) {
   ScenarioOptions options;
-  options.overrides = {"lattice.width=150", "lattice.height=150"};
+  options.overrides = {"lattice.width=150", "lattice.height=150", "substrate.solver=direct"};
   Simulation simulation =
       build_simulation(load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch2/network.toml", options));
   simulation.run(40);
@@ -50,20 +34,20 @@ TEST(SolverAgreement, MultigridMatchesDirectOnANetworkLoad) {
     solver->solve(load, u);
     return u;
   };
-  double max_strain = 0;
-  const double mg_default = max_strain_difference(
-      problem, exact, solve_with(make_multigrid_solver({1e-8, 1000})), max_strain);
-  const double mg_loose = max_strain_difference(
-      problem, exact, solve_with(make_multigrid_solver({1e-5, 1000})), max_strain);
-  const double original = max_strain_difference(
-      problem, exact, solve_with(make_jacobi_pcg_solver({1e-5, 100000})), max_strain);
+  const StrainDifference mg_default =
+      strain_difference(problem.mesh, exact, solve_with(make_multigrid_solver({1e-8, 1000})));
+  const StrainDifference mg_loose =
+      strain_difference(problem.mesh, exact, solve_with(make_multigrid_solver({1e-5, 1000})));
+  const StrainDifference original =
+      strain_difference(problem.mesh, exact, solve_with(make_jacobi_pcg_solver({1e-5, 100000})));
+  const double max_strain = mg_default.max_strain;
   std::printf(
       "max strain %.3g; relative strain error: multigrid 1e-8 %.2g, multigrid 1e-5 %.2g, "
       "original Jacobi PCG %.2g\n",
-      max_strain, mg_default / max_strain, mg_loose / max_strain, original / max_strain);
+      max_strain, mg_default.relative(), mg_loose.relative(), original.relative());
   ASSERT_GT(max_strain, 0.0);
-  EXPECT_LE(mg_default, 1e-6 * max_strain);
-  EXPECT_LE(mg_loose, 1e-3 * max_strain);
+  EXPECT_LE(mg_default.relative(), 1e-6);
+  EXPECT_LE(mg_loose.relative(), 1e-3);
 }
 
 }  // namespace

@@ -228,7 +228,9 @@ def test_a_parameter_set_between_mcs_acts_as_if_it_had_been_there(tmp_path):
 
 def test_a_stretch_set_between_mcs_is_solved_at_once():
     static = SOURCE / "scenarios" / "ch2" / "static_strain.toml"
-    small = {"lattice.width": 30, "lattice.height": 30}
+    # The direct solver: exact, so the re-solve after set() equals a fresh solve bit for bit
+    # (the default multigrid starts from the last displacement and stops at its tolerance).
+    small = {"lattice.width": 30, "lattice.height": 30, "substrate.solver": "direct"}
     sim = cm.Simulation.from_file(static, overrides=small, seed=1)
     before = sim.field("strain")[..., 0].copy()
     sim.set("substrate.stretch_stress", 1000)

@@ -139,10 +139,10 @@ TEST(Scenario, ExpectedRangesAreCheckedAndKept) {
 // line; the solvers that read it accept it.
 TEST(Scenario, SolverKeysMustBeReadByTheSolver) {
   const std::string base = "[lattice]\nwidth = 10\nheight = 10\n[substrate]\n";
-  expect_error(base + "tolerance = 1e-6\n",
-               "bad.toml:5: 'substrate.tolerance' is not read by solver 'direct' (only by "
+  expect_error(base + "solver = \"direct\"\ntolerance = 1e-6\n",
+               "bad.toml:6: 'substrate.tolerance' is not read by solver 'direct' (only by "
                "multigrid, jacobi_pcg)",
-               5);
+               6);
   expect_error(base + "solver = \"direct\"\nmax_iterations = 5\n",
                "'substrate.max_iterations' is not read by solver 'direct'", 6);
   for (const char* solver : {"multigrid", "jacobi_pcg"}) {
@@ -153,7 +153,8 @@ TEST(Scenario, SolverKeysMustBeReadByTheSolver) {
   }
   ScenarioOptions set;
   set.overrides = {"substrate.tolerance=1e-6"};
-  EXPECT_THROW(load_scenario_text(base, "set.toml", ".", set), InputError);
+  EXPECT_THROW(load_scenario_text(base + "solver = \"direct\"\n", "set.toml", ".", set),
+               InputError);
 }
 
 const char* kSubstrate = R"(

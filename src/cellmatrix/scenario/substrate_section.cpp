@@ -88,11 +88,15 @@ const ObjectSpec& substrate_spec() {
                   "uniaxial boundary stress σ of the stretch"),
        make_param("stretch_angle_deg", ParamType::kReal, "degrees", 0.0, 180.0, "0",
                   "stretch direction θ ∈ [0, 180): stress along (−sin θ, cos θ); 0° = along y"),
-       make_param("solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"direct\"",
+       // Multigrid at 1e-3 is the fastest at the accuracy bar of issue 16 (element strains
+       // within 1e-3 of the largest strain of the exact solution; it gives ≈ 1e-4 on the
+       // coupled network, `make bench` prints it) and has no factorisation stall.
+       make_param("solver", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"multigrid\"",
                   solver_doc(), solver_names()),
-       make_param(
-           "tolerance", ParamType::kReal, "1", 1e-16, 1.0, "1e-8",
-           "multigrid: relative residual; jacobi_pcg: ψ of rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (original 1e-5)"),
+       make_param("tolerance", ParamType::kReal, "1", 0.0, 1.0, "0",
+                  "multigrid: relative residual ‖f − Ku‖/‖f‖; jacobi_pcg: ψ of rᵀD⁻¹r ≤ "
+                  "ψ·fᵀD⁻¹f; 0 = the solver's own: 1e-3 for multigrid (strain error ≈ 1e-4 of "
+                  "the largest strain), 1e-5 for jacobi_pcg (the original's ψ)"),
        make_param("max_iterations", ParamType::kInteger, "1", 1.0, std::nullopt, "10000",
                   "iteration limit of the iterative solvers")}};
   return s;
@@ -138,9 +142,11 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   std::vector<double> boundary_load = boundary_load_from(v, problem.mesh);
   problem.fixed = v.text("boundary") == "stretch" ? pinned_rigid_modes(problem.mesh)
                                                   : fixed_border(problem.mesh);
-  const IterativeSolverParams iterative{v.real("tolerance"),
+  const SolverEntry& entry = *find_solver(v.text("solver"));
+  const double tolerance = v.real("tolerance");
+  const IterativeSolverParams iterative{tolerance > 0.0 ? tolerance : entry.default_tolerance,
                                         static_cast<int>(v.integer("max_iterations"))};
-  std::unique_ptr<LinearSolver> solver = find_solver(v.text("solver"))->make(iterative);
+  std::unique_ptr<LinearSolver> solver = entry.make(iterative);
   auto substrate = std::make_unique<Substrate>(std::move(problem), std::move(solver),
                                                substrate_fields, std::move(boundary_load));
   if (v.text("stress_modulus") == "uniform") substrate->set_uniform_stress_modulus(e0);

@@ -219,6 +219,21 @@ SymTensor2 element_strain(const StructuredMesh& mesh, std::span<const double> u,
   return {exx * scale, eyy * scale, 0.5 * gxy * scale};
 }
 
+StrainDifference strain_difference(const StructuredMesh& mesh, std::span<const double> reference,
+                                   std::span<const double> u) {
+  StrainDifference d;
+  for (int j = 0; j < mesh.ny; ++j) {
+    for (int i = 0; i < mesh.nx; ++i) {
+      const SymTensor2 r = element_strain(mesh, reference, i, j);
+      const SymTensor2 e = element_strain(mesh, u, i, j);
+      d.max_strain = std::max({d.max_strain, std::abs(r.xx), std::abs(r.yy), std::abs(r.xy)});
+      d.max_difference = std::max(
+          {d.max_difference, std::abs(r.xx - e.xx), std::abs(r.yy - e.yy), std::abs(r.xy - e.xy)});
+    }
+  }
+  return d;
+}
+
 SymTensor2 plane_stress(const SymTensor2& e, double youngs_modulus, double nu) {
   const double f = youngs_modulus / (1 - nu * nu);
   return {f * (e.xx + nu * e.yy), f * (nu * e.xx + e.yy), f * (1 - nu) * e.xy};

@@ -106,6 +106,16 @@ CsrMatrix assemble_stiffness(const ElasticProblem& problem);
 // Strain at the centre of element (i, j) from its corner displacements (eq. 3.3–3.5),
 // tensor shear (ε_xy = γ_xy/2).
 SymTensor2 element_strain(const StructuredMesh& mesh, std::span<const double> u, int i, int j);
+// How far displacement `u` is from `reference` in element strain: the largest difference of a
+// strain component (xx, yy, xy) over all elements, and the largest strain component of
+// `reference` (the solver accuracy bar of issue 16: difference ≤ 1e-3 · max strain).
+struct StrainDifference {
+  double max_difference = 0.0;
+  double max_strain = 0.0;
+  double relative() const { return max_strain > 0.0 ? max_difference / max_strain : 0.0; }
+};
+StrainDifference strain_difference(const StructuredMesh& mesh, std::span<const double> reference,
+                                   std::span<const double> u);
 // Plane-stress stress σ = D ε (Pa) for Young's modulus E.
 SymTensor2 plane_stress(const SymTensor2& strain, double youngs_modulus, double poisson_ratio);
 

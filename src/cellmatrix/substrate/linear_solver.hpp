@@ -1,9 +1,10 @@
 // Solvers for K u = f of an ElasticProblem, behind one interface. All work on the full DOF
 // vector; fixed DOFs keep u = 0 (their load entries are ignored).
 //
-//   direct     sparse Cholesky (CHOLMOD, supernodal), factorised once: the default
+//   direct     sparse Cholesky (CHOLMOD, supernodal), factorised once: exact to rounding
 //   multigrid  CG preconditioned by matrix-free geometric multigrid on the structured grid,
-//              warm-started: for lattices whose factor does not fit in memory
+//              warm-started: the scenarios' default (faster at the accuracy the model needs,
+//              no factorisation stall, memory linear in the lattice)
 //   jacobi_pcg Jacobi-preconditioned CG with the original code's stopping rule
 //              rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f, warm-started: only to reproduce the original numbers
 #pragma once

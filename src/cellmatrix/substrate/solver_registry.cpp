@@ -7,19 +7,23 @@ namespace cellmatrix {
 const std::vector<SolverEntry>& solver_registry() {
   static const std::vector<SolverEntry> registry = {
       {"direct",
-       "sparse Cholesky (CHOLMOD, supernodal), factorised once: exact to rounding (default)",
+       "sparse Cholesky (CHOLMOD, supernodal), factorised once: exact to rounding",
        {},
        [](const IterativeSolverParams&) { return make_direct_solver(); }},
       {"multigrid",
        "CG preconditioned by matrix-free geometric multigrid, warm-started; stops at the "
-       "relative residual `tolerance`",
+       "relative residual `tolerance` (default)",
        {"tolerance", "max_iterations"},
-       [](const IterativeSolverParams& p) { return make_multigrid_solver(p); }},
+       [](const IterativeSolverParams& p) { return make_multigrid_solver(p); },
+       // Element strains within ≈ 1e-4 of the largest strain of the exact solution on the
+       // coupled network (the accuracy bar is 1e-3; `make bench` prints the error).
+       1e-3},
       {"jacobi_pcg",
        "Jacobi-preconditioned CG with the original code's rule rᵀD⁻¹r ≤ ψ·fᵀD⁻¹f (ψ = "
        "`tolerance`, original 1e-5), warm-started: to reproduce the original numbers",
        {"tolerance", "max_iterations"},
-       [](const IterativeSolverParams& p) { return make_jacobi_pcg_solver(p); }},
+       [](const IterativeSolverParams& p) { return make_jacobi_pcg_solver(p); },
+       1e-5},  // the original's ψ (model-spec: ch. 2–3)
   };
   return registry;
 }

@@ -19,6 +19,8 @@ struct SolverEntry {
   std::string doc;
   std::vector<std::string> keys;  // the [substrate] keys it reads (tolerance, max_iterations)
   std::function<std::unique_ptr<LinearSolver>(const IterativeSolverParams&)> make;
+  // `tolerance` when the scenario leaves it at 0 (iterative solvers only).
+  double default_tolerance = 0.0;
 
   bool reads(std::string_view key) const;
 };
