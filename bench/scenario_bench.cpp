@@ -99,8 +99,10 @@ double peak_rss_mb() {
 
 // The coupled network (scenarios/ch2/network.toml) on size² sites with `solver` (empty: the
 // scenario's default) and `tolerance` (0: the default).
+// With report_peak_rss, the process's peak resident memory before the strain-error check (whose
+// exact reference solve would count otherwise): the run's own when it is the process's first.
 void coupled(const char* name, int size, const std::string& solver, double tolerance, int warmup,
-             int block, int repeats) {
+             int block, int repeats, bool report_peak_rss = false) {
   ScenarioOptions options;
   options.overrides = {"lattice.width=" + std::to_string(size),
                        "lattice.height=" + std::to_string(size)};
@@ -128,6 +130,7 @@ void coupled(const char* name, int size, const std::string& solver, double toler
   for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
     std::printf("bench: %s_%s_ms %.4g ms\n", name, phase.c_str(), 1e3 * seconds);
   }
+  if (report_peak_rss) std::printf("bench: %s_peak_rss_mb %.0f MB\n", name, peak_rss_mb());
   std::printf("bench: %s_strain_error %.2g 1\n", name, strain_error(simulation));
 }
 
@@ -193,15 +196,13 @@ int main(int argc, char** argv) {
   if (only == "cost_curve" && argc > 2) {
     const int size = std::atoi(argv[2]);
     const std::string name = "cost_curve_" + std::to_string(size);
-    coupled(name.c_str(), size, "", 0.0, 60, size >= 1000 ? 3 : 10, 3);
-    std::printf("bench: %s_peak_rss_mb %.0f MB\n", name.c_str(), peak_rss_mb());
+    coupled(name.c_str(), size, "", 0.0, 60, size >= 1000 ? 3 : 10, 3, true);
     return 0;
   }
   auto wanted = [&](const char* name) { return only.empty() || std::strstr(name, only.c_str()); };
   // First, so that the process's peak resident memory is this run's own.
   if (wanted("coupled_network1000")) {
-    coupled("coupled_network1000", 1000, "", 0.0, 20, 5, 3);
-    std::printf("bench: coupled_network1000_peak_rss_mb %.0f MB\n", peak_rss_mb());
+    coupled("coupled_network1000", 1000, "", 0.0, 20, 5, 3, true);
   }
   if (wanted("cpm_network300")) cpm_network300();
   // The default solver (multigrid at its default tolerance), and the direct one beside it.
