@@ -437,10 +437,11 @@ def fig_4_3(ctx: Context) -> Verdict:
                         {"eccentricity": lambda r: final_caption_eccentricity(r["dir"])})
     e = s["eccentricity"]
     labels = [m for m in moduli]
+    ticks = ["glass" if m == "1e11" else f"{float(m) / 1000:g}" for m in labels]
     plot_errorbars(ctx.out / "plot.png",
                    {"M2": (list(range(len(labels))), [e[m] for m in labels])},
-                   "E (index: " + ", ".join(labels) + " Pa)", "eccentricity",
-                   "Fig. 4.3B: eccentricity vs stiffness (M2)")
+                   "E (kPa; glass = 1e11 Pa)", "eccentricity",
+                   "Fig. 4.3B: eccentricity vs stiffness (M2)", xticklabels=ticks)
     mid = max((m for m in moduli if m not in ("1000", "1e11")), key=lambda m: e[m].mean)
     passed = welch_greater(e[mid], e["1000"]) and welch_greater(e[mid], e["1e11"])
     return Verdict(passed, f"eccentricity 1 kPa {e['1000'].text()}, {mid} Pa {e[mid].text()}, "

@@ -311,7 +311,9 @@ def save_figure(fig, path: Path) -> None:
 
 
 def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]], xlabel: str,
-                   ylabel: str, title: str, logx: bool = False) -> None:
+                   ylabel: str, title: str, logx: bool = False,
+                   xticklabels: list[str] | None = None) -> None:
+    """Mean ± SD bands per series; `xticklabels` names categorical x positions 0, 1, ..."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(4.5, 3.4), dpi=120)
     for label, (xs, stats) in series.items():
@@ -321,6 +323,8 @@ def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]]
         ax.fill_between(xs, m - sd, m + sd, alpha=0.25)
     if logx:
         ax.set_xscale("log")
+    if xticklabels is not None:
+        ax.set_xticks(range(len(xticklabels)), xticklabels)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
