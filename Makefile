@@ -117,6 +117,7 @@ fuzz:
 # with clang under ASan + UBSan in build-libfuzzer and run for LIBFUZZER_SECONDS (CI: 120);
 # findings are kept in runs/libfuzzer/crashes (scripts/libfuzzer.sh).
 LIBFUZZER_SECONDS ?= 600
+LIBFUZZER_SEED ?= 0
 .PHONY: libfuzzer
 libfuzzer:
 	@bash scripts/install-deps.sh fuzz
@@ -125,4 +126,4 @@ libfuzzer:
 	  -DCELLMATRIX_PYTHON=OFF -DCELLMATRIX_MPI=OFF $(CMAKE_FLAGS) > build-libfuzzer.configure.log 2>&1 \
 	  || (cat build-libfuzzer.configure.log; exit 1)
 	@cmake --build build-libfuzzer -j $(JOBS) --target scenario_fuzzer
-	scripts/libfuzzer.sh build-libfuzzer $(LIBFUZZER_SECONDS)
+	LIBFUZZER_SEED=$(LIBFUZZER_SEED) scripts/libfuzzer.sh build-libfuzzer $(LIBFUZZER_SECONDS)

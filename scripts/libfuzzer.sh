@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer target (fuzz/scenario_fuzzer.cpp) for SECONDS (make libfuzzer; CI: 120 s).
 #   scripts/libfuzzer.sh BUILD_DIR SECONDS [WORK_DIR]
+# LIBFUZZER_SEED (environment) fixes libFuzzer's random seed (CI: 1, so that its two minutes
+# walk the same inputs on every machine); unset or 0, libFuzzer draws one.
 # The corpus grows in WORK_DIR/corpus (default runs/libfuzzer) from the seeds fuzz/corpus and
 # every shipped scenario, with a dictionary of every key and section name the scenarios use.
 # A crash, a leak, a timeout (20 s per input) or an out-of-memory (2 GiB) is kept as
@@ -26,4 +28,4 @@ seeds=("$repo"/fuzz/corpus/*.toml $(find "$repo/scenarios" -name '*.toml'))
 # The run stops at the first finding (the input is kept; the exit status is non-zero).
 exec "$build/fuzz/scenario_fuzzer" "$work/corpus" -dict="$work/scenario.dict" \
   -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=16384 \
-  -artifact_prefix="$work/crashes/" -print_final_stats=1
+  -artifact_prefix="$work/crashes/" -print_final_stats=1 -seed="${LIBFUZZER_SEED:-0}"
