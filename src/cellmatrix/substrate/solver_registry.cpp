@@ -12,7 +12,7 @@ const std::vector<SolverEntry>& solver_registry() {
        [](const IterativeSolverParams&) { return make_direct_solver(); }},
       {"multigrid",
        "CG preconditioned by matrix-free geometric multigrid, warm-started; stops at the "
-       "relative residual `tolerance` (default)",
+       "relative residual `tolerance`; the default solver",
        {"tolerance", "max_iterations"},
        [](const IterativeSolverParams& p) { return make_multigrid_solver(p); },
        // Element strains within ≈ 1e-4 of the largest strain of the exact solution on the
