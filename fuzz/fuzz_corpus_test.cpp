@@ -5,26 +5,19 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../tests/cli_harness.hpp"
 #include "scenario_fuzz_check.hpp"
-
-namespace fs = std::filesystem;
 
 namespace {
 
+using cellmatrix::cli_harness::read_file;
+namespace fs = std::filesystem;
+
 const fs::path kSource = CELLMATRIX_SOURCE_DIR;
 const std::string kInputs = (kSource / "fuzz" / "inputs").string();
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<fs::path> files_under(const fs::path& folder, bool toml_only) {
   std::vector<fs::path> files;
@@ -40,8 +33,7 @@ std::vector<fs::path> files_under(const fs::path& folder, bool toml_only) {
 
 void expect_all_hold(const std::vector<fs::path>& files) {
   for (const fs::path& file : files) {
-    EXPECT_EQ(cellmatrix::fuzz::check_scenario_text(read_bytes(file), kInputs), "")
-        << file.string();
+    EXPECT_EQ(cellmatrix::fuzz::check_scenario_text(read_file(file), kInputs), "") << file.string();
   }
 }
 

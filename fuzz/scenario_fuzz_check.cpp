@@ -41,8 +41,14 @@ std::optional<toml::table> parse_quietly(std::string_view text) {
   try {
     return toml::parse(text, std::string_view(kFile));
   } catch (const toml::parse_error&) {
-    return std::nullopt;  // load_scenario_text reports it (checked below)
+    return std::nullopt;
   }
+}
+
+// Text that does not parse must be refused by the loader's own parse (an InputError at its line).
+std::string check_unparsable(std::string_view text, const std::string& directory) {
+  (void)load_scenario_text(std::string(text), kFile, directory);
+  return "text that TOML cannot parse was accepted";
 }
 
 std::string check_nodal(toml::table root) {
@@ -54,8 +60,8 @@ std::string check_nodal(toml::table root) {
                           load);
 }
 
-std::string check_cpm(std::string_view text, const std::string& directory) {
-  const Scenario scenario = load_scenario_text(std::string(text), kFile, directory);
+std::string check_cpm(toml::table root, const std::string& directory) {
+  const Scenario scenario = load_scenario_table(std::move(root), kFile, directory);
   const auto load = [&directory](const std::string& resolved) {
     return load_scenario_text(resolved, kResolvedFile, directory);
   };
@@ -71,9 +77,12 @@ std::string check_cpm(std::string_view text, const std::string& directory) {
 
 std::string check_scenario_text(std::string_view text, const std::string& directory) {
   try {
+    // Parsed once: the loaders take the table (load_scenario_text is this parse and
+    // load_scenario_table).
     std::optional<toml::table> root = parse_quietly(text);
-    if (root && is_nodal_scenario(*root)) return check_nodal(std::move(*root));
-    return check_cpm(text, directory);
+    if (!root) return check_unparsable(text, directory);
+    if (is_nodal_scenario(*root)) return check_nodal(std::move(*root));
+    return check_cpm(std::move(*root), directory);
   } catch (const InputError& e) {
     return check_input_error(e);
   } catch (const std::exception& e) {
