@@ -271,6 +271,27 @@ TEST(MultigridSolver, WarmStartFromTheSolutionStopsAtOnce) {
   EXPECT_LE(relative_max_error(u, solution), 1e-9);
 }
 
+// The V-cycle runs in float: loads far outside float's range (1e-38 … 3e38) must converge as
+// well as ordinary ones, because the residual is scaled by a power of two before the cycle.
+// (Beyond ~1e±150 the double norms themselves under- or overflow; no load comes near.)
+TEST(MultigridSolver, LoadsOfAnyMagnitudeConvergeAlike) {
+  const ElasticProblem p = make_problem(45, 38, [](int i, int) { return i < 20 ? 1e3 : 1e5; });
+  const std::vector<double> f = random_loads(p, 10);
+  const Solved reference = solve_multigrid(p, f);
+  for (double scale : {1e-45, 1e-30, 1e30, 1e45}) {
+    SCOPED_TRACE(testing::Message() << "loads × " << scale);
+    std::vector<double> scaled = f;
+    for (double& v : scaled) v *= scale;
+    const Solved s = solve_multigrid(p, scaled);
+    EXPECT_LE(s.report.relative_residual, 1e-10);
+    // Scaling by a power of ten is not exact, so the iterates may differ by one iteration.
+    EXPECT_LE(std::abs(s.report.iterations - reference.report.iterations), 1);
+    std::vector<double> unscaled = s.u;
+    for (double& v : unscaled) v /= scale;
+    EXPECT_LE(relative_max_error(unscaled, reference.u), 1e-8);
+  }
+}
+
 TEST(MultigridSolver, IterationCountIndependentOfSize) {
   int iterations[2] = {0, 0};
   const int sizes[2] = {64, 256};

@@ -63,8 +63,10 @@ class BandedCholesky {
     }
   }
 
-  // x ← A⁻¹ b (padded vectors of the coarsest level).
-  void solve(const Level& level, const double* b, double* x) {
+  // x ← A⁻¹ b (padded vectors of the coarsest level, in its precision; the factor and the
+  // substitutions are in double).
+  template <class Real>
+  void solve(const LevelT<Real>& level, const Real* b, Real* x) {
     const std::size_t width = static_cast<std::size_t>(band_) + 1;
     double* y = work_.data();
     for (int j = 0; j <= ny_; ++j) {
@@ -88,7 +90,7 @@ class BandedCholesky {
       for (int i = 0; i <= nx_; ++i) {
         for (int r = 0; r < 2; ++r) {
           const std::size_t p = level.index(i, j, r);
-          x[p] = level.free_mask[p] * y[index(i, j, r)];
+          x[p] = static_cast<Real>(level.free_mask[p] * y[index(i, j, r)]);
         }
       }
     }

@@ -40,11 +40,12 @@ constexpr int forward_index(int dx, int dy) {
 // 1D coarsening of n elements (nodes 0..n): fine node i interpolates from coarse nodes lo[i]
 // and hi[i] with weights wlo[i] and whi[i] (hi = lo and whi = 0 where i is a coarse node).
 // Coarse node I sits at fine node at[I] and gathers from at[I] − 1 and at[I] + 1 with weights
-// left[I] and right[I].
+// left[I] and right[I]. The weights are 0, ½ and 1: exact in either precision.
+template <class Real>
 struct Coarsening1D {
   int coarse_elements = 0;
   std::vector<int> lo, hi, at;
-  std::vector<double> wlo, whi, left, right;
+  std::vector<Real> wlo, whi, left, right;
 
   explicit Coarsening1D(int n) : coarse_elements((n + 1) / 2) {
     const std::size_t nodes = static_cast<std::size_t>(n) + 1;
@@ -65,11 +66,12 @@ struct Coarsening1D {
     }
     const std::size_t coarse_nodes = static_cast<std::size_t>(coarse_elements) + 1;
     at.resize(coarse_nodes);
-    left.assign(coarse_nodes, 0.0);
-    right.assign(coarse_nodes, 0.0);
+    left.assign(coarse_nodes, Real(0));
+    right.assign(coarse_nodes, Real(0));
     auto weight = [&](int i, int coarse) {
-      if (i < 0 || i > n) return 0.0;
-      return (lo[i] == coarse ? wlo[i] : 0.0) + (hi[i] == coarse && hi[i] != lo[i] ? whi[i] : 0.0);
+      if (i < 0 || i > n) return Real(0);
+      return (lo[i] == coarse ? wlo[i] : Real(0)) +
+             (hi[i] == coarse && hi[i] != lo[i] ? whi[i] : Real(0));
     };
     for (int c = 0; c <= coarse_elements; ++c) {
       at[c] = std::min(2 * c, n);
@@ -81,31 +83,37 @@ struct Coarsening1D {
 
 // Element quantities of one element row of level 0, element i at index i + 1 (indices 0 and
 // nx + 1: ghosts at 0). See ElementOperator.
+template <class Real>
 struct ElementRow {
-  std::vector<double> a, b, t, hx, hy;
+  std::vector<Real> a, b, t, hx, hy;
   void resize(int nx) {
-    for (auto* v : {&a, &b, &t, &hx, &hy}) v->assign(static_cast<std::size_t>(nx) + 2, 0.0);
+    for (auto* v : {&a, &b, &t, &hx, &hy}) v->assign(static_cast<std::size_t>(nx) + 2, Real(0));
   }
 };
 
-struct Level {
+// A level with its vectors in `Real`: double for the conjugate-gradient iteration on level 0
+// and for the set-up (Galerkin products, interval estimates, the coarsest factor), float for
+// the V-cycle that preconditions it (LevelT<float> made by to_precision).
+template <class Real>
+struct LevelT {
+  using Scalar = Real;
   int nx = 0, ny = 0;               // elements
   int px = 0;                       // padded nodes per row (nx + 3)
   std::size_t plane = 0;            // padded nodes: px · (ny + 3)
   std::size_t padded_dofs = 0;      // 2 · plane: x plane, then y plane
   bool elementwise = false;         // level 0 of a multilevel hierarchy
-  ElementModuli moduli;             // elementwise: the problem's (a view of the substrate's E)
+  std::vector<Real> moduli;         // elementwise: E of element (i, j) at i + j·nx
   ElementMatrix unit{};             // elementwise: K_e for E = 1
   double poisson = 0.0;             // elementwise
-  std::vector<double> stencil;      // otherwise: kStencilPlanes padded planes
+  std::vector<Real> stencil;        // otherwise: kStencilPlanes padded planes
   std::vector<std::uint8_t> fixed;  // per DOF 2·(i + j·(nx+1)) + component
-  std::vector<double> free_mask;    // padded: 1 free, 0 fixed or ghost
-  std::vector<double> inv_diag;     // padded: 1/A_dd, 0 fixed or ghost
-  std::vector<double> b, x, d;      // right-hand side, iterate, Chebyshev direction (padded)
+  std::vector<Real> free_mask;      // padded: 1 free, 0 fixed or ghost
+  std::vector<Real> inv_diag;       // padded: 1/A_dd, 0 fixed or ghost
+  std::vector<Real> b, x, d;        // right-hand side, iterate, Chebyshev direction (padded)
   double theta = 1.0, delta = 0.5;  // Chebyshev interval [θ − δ, θ + δ]
   // Scratch: A u along one node row; element rows (elementwise; [2] stays 0).
-  std::vector<double> row_x, row_y;
-  ElementRow element_rows[3];
+  std::vector<Real> row_x, row_y;
+  ElementRow<Real> element_rows[3];
 
   int real_nodes() const { return (nx + 1) * (ny + 1); }
   int dof_count() const { return 2 * real_nodes(); }
@@ -117,26 +125,52 @@ struct Level {
   bool is_fixed(int i, int j, int component) const {
     return fixed[2 * static_cast<std::size_t>(node(i, j)) + component] != 0;
   }
-  double* stencil_plane(int k) { return &stencil[static_cast<std::size_t>(k) * plane]; }
-  const double* stencil_plane(int k) const { return &stencil[static_cast<std::size_t>(k) * plane]; }
+  Real* stencil_plane(int k) { return &stencil[static_cast<std::size_t>(k) * plane]; }
+  const Real* stencil_plane(int k) const { return &stencil[static_cast<std::size_t>(k) * plane]; }
+  const Real* modulus_row(int j) const { return moduli.data() + static_cast<std::size_t>(j) * nx; }
+  double modulus(int i, int j) const { return modulus_row(j)[i]; }
 };
 
-inline Level make_level(int nx, int ny) {
-  Level level;
+using Level = LevelT<double>;
+using FloatLevel = LevelT<float>;
+
+template <class Real = double>
+LevelT<Real> make_level(int nx, int ny) {
+  LevelT<Real> level;
   level.nx = nx;
   level.ny = ny;
   level.px = nx + 3;
   level.plane = static_cast<std::size_t>(nx + 3) * static_cast<std::size_t>(ny + 3);
   level.padded_dofs = 2 * level.plane;
   level.fixed.assign(static_cast<std::size_t>(level.dof_count()), 0);
-  level.free_mask.assign(level.padded_dofs, 0.0);
-  level.inv_diag.assign(level.padded_dofs, 0.0);
-  level.b.assign(level.padded_dofs, 0.0);
-  level.x.assign(level.padded_dofs, 0.0);
-  level.d.assign(level.padded_dofs, 0.0);
-  level.row_x.assign(static_cast<std::size_t>(nx) + 1, 0.0);
-  level.row_y.assign(static_cast<std::size_t>(nx) + 1, 0.0);
+  for (auto* v : {&level.free_mask, &level.inv_diag, &level.b, &level.x, &level.d}) {
+    v->assign(level.padded_dofs, Real(0));
+  }
+  level.row_x.assign(static_cast<std::size_t>(nx) + 1, Real(0));
+  level.row_y.assign(static_cast<std::size_t>(nx) + 1, Real(0));
   return level;
+}
+
+// The same level in another precision (the stencils, masks, inverse diagonal, moduli and
+// Chebyshev interval; the work vectors zero).
+template <class To, class From>
+LevelT<To> to_precision(const LevelT<From>& from) {
+  LevelT<To> to = make_level<To>(from.nx, from.ny);
+  auto convert = [](const std::vector<From>& in) { return std::vector<To>(in.begin(), in.end()); };
+  to.elementwise = from.elementwise;
+  to.moduli = convert(from.moduli);
+  to.unit = from.unit;
+  to.poisson = from.poisson;
+  to.stencil = convert(from.stencil);
+  to.fixed = from.fixed;
+  to.free_mask = convert(from.free_mask);
+  to.inv_diag = convert(from.inv_diag);
+  to.theta = from.theta;
+  to.delta = from.delta;
+  if (to.elementwise) {
+    for (ElementRow<To>& row : to.element_rows) row.resize(to.nx);
+  }
+  return to;
 }
 
 }  // namespace cellmatrix::multigrid

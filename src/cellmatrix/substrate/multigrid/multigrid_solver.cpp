@@ -6,7 +6,12 @@
 // elements leaves one coarse element of width 1 at the end (ceil(n/2) coarse elements; the
 // border stays the border). Coarsening stops once a level has ≤ 2000 DOFs.
 //
-// Operators. Level 0 applies K matrix-free from the per-element moduli (8 bytes per element,
+// Precision. CG runs in double on level 0; the V-cycle that preconditions it runs in float on
+// every level (half the memory traffic, twice the SIMD width; a preconditioner needs no more
+// than float's 7 digits, the CG recurrence and its stop test stay in double). The hierarchy is
+// built in double and then converted.
+//
+// Operators. Level 0 applies K matrix-free from the per-element moduli (a copy per precision,
 // no stored matrix), with the element matrix split exactly into its one-point part and its
 // hourglass part (ElementOperator). Coarse levels are Galerkin products A_c = Pᵀ A P, 9-node
 // stencils (the 18 couplings of each DOF row) because every fine node interpolates from
@@ -32,8 +37,7 @@
 //
 // Layout. Vectors hold an x plane and a y plane of nodes padded with a ring of ghost nodes
 // kept at 0 (coarse stencils one such plane per coefficient), so that the loops along a node
-// row have unit stride and need no bounds tests. Level 0 reads the problem's moduli in place,
-// row by row (the substrate's youngs_modulus field: E is stored once).
+// row have unit stride and need no bounds tests.
 //
 // The parts live beside this file: level.hpp (levels and layout), operators.hpp (level operators
 // and row kernels), smoother.hpp (Chebyshev), transfer.hpp (restriction, prolongation, Galerkin
@@ -71,30 +75,44 @@ class MultigridSolver final : public LinearSolver {
         problem.fixed.size() != static_cast<std::size_t>(mesh.dof_count())) {
       throw std::invalid_argument("multigrid: moduli or fixed DOFs do not match the mesh");
     }
-    levels_.clear();
-    transfers_.clear();
+    // The hierarchy is built in double (Galerkin products, intervals, the coarsest factor),
+    // then kept in float for the V-cycle; only level 0 stays in double, for CG.
+    std::vector<Level> hierarchy;
     {
       Level fine = make_level(mesh.nx, mesh.ny);
       fine.fixed = problem.fixed;
       fine.elementwise = true;
       fine.unit = unit_element_stiffness(problem.poisson_ratio);
       fine.poisson = problem.poisson_ratio;
-      for (ElementRow& row : fine.element_rows) row.resize(mesh.nx);
-      fine.moduli = problem.youngs_modulus;
+      for (ElementRow<double>& row : fine.element_rows) row.resize(mesh.nx);
+      fine.moduli.resize(static_cast<std::size_t>(mesh.nx) * mesh.ny);
+      for (int j = 0; j < mesh.ny; ++j) {
+        const double* row = problem.youngs_modulus.row(j);
+        std::copy(row, row + mesh.nx,
+                  fine.moduli.begin() + static_cast<std::ptrdiff_t>(j) * mesh.nx);
+      }
       finish_level(fine);
       check_element_operator(fine.poisson, fine.unit);
-      levels_.push_back(std::move(fine));
+      hierarchy.push_back(std::move(fine));
     }
-    while (levels_.back().dof_count() > kCoarsestMaxDofs &&
-           (levels_.back().nx > 1 || levels_.back().ny > 1)) {
-      transfers_.emplace_back(levels_.back().nx, levels_.back().ny);
-      Level coarse = coarsen(levels_.back(), transfers_.back().x, transfers_.back().y);
-      levels_.push_back(std::move(coarse));
+    levels_.clear();
+    transfers_.clear();
+    while (hierarchy.back().dof_count() > kCoarsestMaxDofs &&
+           (hierarchy.back().nx > 1 || hierarchy.back().ny > 1)) {
+      const Transfer<double> transfer(hierarchy.back().nx, hierarchy.back().ny);
+      transfers_.emplace_back(hierarchy.back().nx, hierarchy.back().ny);
+      Level coarse = coarsen(hierarchy.back(), transfer.x, transfer.y);
+      hierarchy.push_back(std::move(coarse));
     }
-    for (std::size_t l = 0; l + 1 < levels_.size(); ++l) estimate_smoothing_interval(levels_[l]);
-    coarsest_.factor(levels_.back());
-    deflation_.setup(levels_.front());
-    const std::size_t n = levels_.front().padded_dofs;
+    for (std::size_t l = 0; l + 1 < hierarchy.size(); ++l) {
+      estimate_smoothing_interval(hierarchy[l]);
+    }
+    coarsest_.factor(hierarchy.back());
+    deflation_.setup(hierarchy.front());
+    for (const Level& level : hierarchy) levels_.push_back(to_precision<float>(level));
+    fine_ = std::move(hierarchy.front());
+    hierarchy.clear();
+    const std::size_t n = fine_.padded_dofs;
     r_.assign(n, 0.0);
     z_.assign(n, 0.0);
     p_.assign(n, 0.0);
@@ -103,7 +121,7 @@ class MultigridSolver final : public LinearSolver {
   SolveReport solve(std::span<const double> load, std::span<double> displacement) override {
     const auto start = std::chrono::steady_clock::now();
     if (levels_.empty()) throw std::logic_error("multigrid: solve() before setup()");
-    Level& fine = levels_.front();
+    Level& fine = fine_;
     if (load.size() != static_cast<std::size_t>(fine.dof_count()) ||
         displacement.size() != load.size()) {
       throw std::invalid_argument("multigrid: load or displacement size does not match the mesh");
@@ -143,7 +161,7 @@ class MultigridSolver final : public LinearSolver {
  private:
   // r ← b − A x on level 0 (0 at fixed DOFs); returns ‖r‖₂.
   double true_residual() {
-    Level& fine = levels_.front();
+    Level& fine = fine_;
     apply(fine, fine.x.data(), r_.data());
     double norm2 = 0.0;
     for (std::size_t k = 0; k < fine.padded_dofs; ++k) {
@@ -169,26 +187,36 @@ class MultigridSolver final : public LinearSolver {
   friend CgOutcome cellmatrix::preconditioned_cg<>(MultigridSolver&, int);
   bool converged() const { return !(cg_residual_ > cg_tolerance_); }
   void precondition() {
-    Level& fine = levels_.front();
     if (deflation_.active()) {
-      deflation_.precondition(fine, r_.data(), z_.data(),
-                              [&](const double* rr, double* zz) { vcycle(0, rr, zz); });
+      deflation_.precondition(fine_, r_.data(), z_.data(),
+                              [&](const double* rr, double* zz) { float_vcycle(rr, zz); });
     } else {
-      vcycle(0, r_.data(), z_.data());
+      float_vcycle(r_.data(), z_.data());
     }
   }
+  // z ← V r with the V-cycle in float: r is scaled by a power of two near 1/‖r‖₂ (exact, and
+  // keeps residuals of any size away from float's underflow), z scaled back.
+  void float_vcycle(const double* r, double* z) {
+    FloatLevel& fine = levels_.front();
+    int exponent = 0;
+    std::frexp(cg_residual_, &exponent);
+    if (!std::isfinite(cg_residual_) || cg_residual_ == 0.0) exponent = 0;
+    const double down = std::ldexp(1.0, -exponent), up = std::ldexp(1.0, exponent);
+    for (std::size_t k = 0; k < fine.padded_dofs; ++k) fine.b[k] = static_cast<float>(r[k] * down);
+    vcycle(0, fine.b.data(), fine.x.data());
+    for (std::size_t k = 0; k < fine.padded_dofs; ++k) z[k] = static_cast<double>(fine.x[k]) * up;
+  }
   double residual_dot_preconditioned() const {
-    return dot(levels_.front().padded_dofs, r_.data(), z_.data());
+    return dot(fine_.padded_dofs, r_.data(), z_.data());
   }
   bool converged_at(double) const { return false; }
   // p ← z + βp (β = 0 on a restart) and q ← A p in one sweep; q is level 0's smoother
   // direction, free while CG runs.
   double direction_and_apply(double beta, bool) {
-    Level& fine = levels_.front();
-    return update_and_apply(fine, z_.data(), beta, p_.data(), fine.d.data());
+    return update_and_apply(fine_, z_.data(), beta, p_.data(), fine_.d.data());
   }
   void step(double alpha) {
-    Level& fine = levels_.front();
+    Level& fine = fine_;
     double* x = fine.x.data();
     const double* p = p_.data();
     const double* q = fine.d.data();
@@ -210,14 +238,14 @@ class MultigridSolver final : public LinearSolver {
   }
 
   // x ≈ A⁻¹ b on level l by one V-cycle from x = 0 (padded vectors of that level).
-  void vcycle(std::size_t l, const double* b, double* x) {
-    Level& level = levels_[l];
+  void vcycle(std::size_t l, const float* b, float* x) {
+    FloatLevel& level = levels_[l];
     if (l + 1 == levels_.size()) {
       coarsest_.solve(level, b, x);
       return;
     }
-    Level& coarse = levels_[l + 1];
-    Transfer& transfer = transfers_[l];
+    FloatLevel& coarse = levels_[l + 1];
+    Transfer<float>& transfer = transfers_[l];
     smooth(level, b, x, true);
     restrict_residual(level, transfer, b, x, coarse);
     vcycle(l + 1, coarse.b.data(), coarse.x.data());
@@ -226,8 +254,9 @@ class MultigridSolver final : public LinearSolver {
   }
 
   IterativeSolverParams params_;
-  std::vector<Level> levels_;
-  std::vector<Transfer> transfers_;
+  Level fine_;                      // level 0 in double: CG's operator and vectors
+  std::vector<FloatLevel> levels_;  // the V-cycle's levels, 0 = the mesh
+  std::vector<Transfer<float>> transfers_;
   BandedCholesky coarsest_;
   RigidModeDeflation deflation_;
   std::vector<double> r_, z_, p_;  // CG residual, preconditioned residual, direction

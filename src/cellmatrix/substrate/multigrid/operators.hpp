@@ -16,22 +16,23 @@ namespace cellmatrix::multigrid {
 // ---- Operators. row(j, u, out_x, out_y): A u at the nodes of row j, called for j = 0, 1, …,
 // ny in this order; u is 0 at fixed and ghost DOFs.
 
+template <class Real>
 struct StencilOperator {
-  const Level& level;
-  void row(int j, const double* u, double* out_x, double* out_y) const {
+  const LevelT<Real>& level;
+  void row(int j, const Real* u, Real* out_x, Real* out_y) const {
     const int n = level.nx + 1;
     const int p = level.padded(0, j);
-    const double* ux = u + p;
-    const double* uy = ux + level.plane;
+    const Real* ux = u + p;
+    const Real* uy = ux + level.plane;
     auto plane = [&](int k) { return level.stencil_plane(k) + p; };
-    std::fill(out_x, out_x + n, 0.0);
-    std::fill(out_y, out_y + n, 0.0);
+    std::fill(out_x, out_x + n, Real(0));
+    std::fill(out_y, out_y + n, Real(0));
     accumulate(n, plane(kSelfXX), plane(kSelfXY), plane(kSelfXY), plane(kSelfYY), ux, uy, out_x,
                out_y);
     for (int f = 0; f < 4; ++f) {
       const int offset = kForward[f][0] + kForward[f][1] * level.px;
-      const double *fxx = plane(forward_plane(f, 0, 0)), *fxy = plane(forward_plane(f, 0, 1));
-      const double *fyx = plane(forward_plane(f, 1, 0)), *fyy = plane(forward_plane(f, 1, 1));
+      const Real *fxx = plane(forward_plane(f, 0, 0)), *fxy = plane(forward_plane(f, 0, 1));
+      const Real *fyx = plane(forward_plane(f, 1, 0)), *fyy = plane(forward_plane(f, 1, 1));
       accumulate(n, fxx, fxy, fyx, fyy, ux + offset, uy + offset, out_x, out_y);
       // Backward neighbour: the transposed forward block stored at that neighbour.
       accumulate(n, fxx - offset, fyx - offset, fxy - offset, fyy - offset, ux - offset,
@@ -40,10 +41,10 @@ struct StencilOperator {
   }
   // (out_x, out_y) += [[a, b], [c, d]] · (ux, uy) along a row; restrict lets the loop
   // vectorise (too many pointers for run-time alias checks).
-  static void accumulate(int n, const double* __restrict a, const double* __restrict b,
-                         const double* __restrict c, const double* __restrict d,
-                         const double* __restrict ux, const double* __restrict uy,
-                         double* __restrict out_x, double* __restrict out_y) {
+  static void accumulate(int n, const Real* __restrict a, const Real* __restrict b,
+                         const Real* __restrict c, const Real* __restrict d,
+                         const Real* __restrict ux, const Real* __restrict uy,
+                         Real* __restrict out_x, Real* __restrict out_y) {
     for (int i = 0; i < n; ++i) {
       out_x[i] += a[i] * ux[i] + b[i] * uy[i];
       out_y[i] += c[i] * ux[i] + d[i] * uy[i];
@@ -63,18 +64,19 @@ struct StencilOperator {
 // are computed once, each node row gathers from the one below and its own. The rows of fixed
 // DOFs are not zeroed here (callers mask them). check_element_operator() verifies the split
 // against unit_element_stiffness at setup.
+template <class Real>
 class ElementOperator {
  public:
-  explicit ElementOperator(Level& level) : level_(level) {
+  explicit ElementOperator(LevelT<Real>& level) : level_(level) {
     const double nu = level.poisson, c = 1.0 / (1.0 - nu * nu);
-    nu_ = nu;
-    ca_ = 0.25 * c;
-    ct_ = 0.125 * c * (1.0 - nu);
-    ch_ = c * (3.0 - nu) / 24.0;
+    nu_ = static_cast<Real>(nu);
+    ca_ = static_cast<Real>(0.25 * c);
+    ct_ = static_cast<Real>(0.125 * c * (1.0 - nu));
+    ch_ = static_cast<Real>(c * (3.0 - nu) / 24.0);
   }
 
-  void row(int j, const double* u, double* out_x, double* out_y) {
-    ElementRow* rows = level_.element_rows;
+  void row(int j, const Real* u, Real* out_x, Real* out_y) {
+    ElementRow<Real>* rows = level_.element_rows;
     below_ = j == 0 ? &rows[2] : above_;
     above_ = j == level_.ny ? &rows[2] : (below_ == &rows[0] ? &rows[1] : &rows[0]);
     if (j < level_.ny) element_row(j, u, *above_);
@@ -82,27 +84,27 @@ class ElementOperator {
   }
 
  private:
-  void element_row(int j, const double* u, ElementRow& out) const {
-    const double* lower = u + level_.padded(0, j);      // corners 0 (i) and 1 (i + 1)
-    const double* upper = u + level_.padded(0, j + 1);  // corners 3 (i) and 2 (i + 1)
+  void element_row(int j, const Real* u, ElementRow<Real>& out) const {
+    const Real* lower = u + level_.padded(0, j);      // corners 0 (i) and 1 (i + 1)
+    const Real* upper = u + level_.padded(0, j + 1);  // corners 3 (i) and 2 (i + 1)
     element_kernel(level_.nx, lower, lower + level_.plane, upper, upper + level_.plane,
-                   level_.moduli.row(j), out.a.data() + 1, out.b.data() + 1, out.t.data() + 1,
+                   level_.modulus_row(j), out.a.data() + 1, out.b.data() + 1, out.t.data() + 1,
                    out.hx.data() + 1, out.hy.data() + 1);
   }
 
   // The kernels take restrict pointers so that they vectorise (too many pointers for run-time
   // alias checks).
-  void element_kernel(int n, const double* __restrict lx, const double* __restrict ly,
-                      const double* __restrict ux, const double* __restrict uy,
-                      const double* __restrict modulus, double* __restrict a, double* __restrict b,
-                      double* __restrict t, double* __restrict hx, double* __restrict hy) const {
-    const double nu = nu_, ca = ca_, ct = ct_, ch = ch_;
+  void element_kernel(int n, const Real* __restrict lx, const Real* __restrict ly,
+                      const Real* __restrict ux, const Real* __restrict uy,
+                      const Real* __restrict modulus, Real* __restrict a, Real* __restrict b,
+                      Real* __restrict t, Real* __restrict hx, Real* __restrict hy) const {
+    const Real nu = nu_, ca = ca_, ct = ct_, ch = ch_;
     for (int i = 0; i < n; ++i) {
-      const double u0x = lx[i], u1x = lx[i + 1], u2x = ux[i + 1], u3x = ux[i];
-      const double u0y = ly[i], u1y = ly[i + 1], u2y = uy[i + 1], u3y = uy[i];
-      const double ax = u2x - u0x, bx = u1x - u3x, ay = u2y - u0y, by = u3y - u1y;
-      const double exx = ax + bx, eyy = ay + by, gxy = (ax - bx) + (ay - by);  // 2ε, 2γ
-      const double e = modulus[i];
+      const Real u0x = lx[i], u1x = lx[i + 1], u2x = ux[i + 1], u3x = ux[i];
+      const Real u0y = ly[i], u1y = ly[i + 1], u2y = uy[i + 1], u3y = uy[i];
+      const Real ax = u2x - u0x, bx = u1x - u3x, ay = u2y - u0y, by = u3y - u1y;
+      const Real exx = ax + bx, eyy = ay + by, gxy = (ax - bx) + (ay - by);  // 2ε, 2γ
+      const Real e = modulus[i];
       a[i] = e * ca * (exx + nu * eyy);
       b[i] = e * ca * (nu * exx + eyy);
       t[i] = e * ct * gxy;
@@ -113,18 +115,18 @@ class ElementOperator {
 
   // Node i: south-west element i − 1 and south-east element i below (their corners 2, 3),
   // north-west i − 1 and north-east i above (corners 1, 0); element k sits at index k + 1.
-  static void gather(int n, const ElementRow& below, const ElementRow& above,
-                     double* __restrict out_x, double* __restrict out_y) {
-    const double* __restrict sa = below.a.data();
-    const double* __restrict sb = below.b.data();
-    const double* __restrict st = below.t.data();
-    const double* __restrict shx = below.hx.data();
-    const double* __restrict shy = below.hy.data();
-    const double* __restrict na = above.a.data();
-    const double* __restrict nb = above.b.data();
-    const double* __restrict nt = above.t.data();
-    const double* __restrict nhx = above.hx.data();
-    const double* __restrict nhy = above.hy.data();
+  static void gather(int n, const ElementRow<Real>& below, const ElementRow<Real>& above,
+                     Real* __restrict out_x, Real* __restrict out_y) {
+    const Real* __restrict sa = below.a.data();
+    const Real* __restrict sb = below.b.data();
+    const Real* __restrict st = below.t.data();
+    const Real* __restrict shx = below.hx.data();
+    const Real* __restrict shy = below.hy.data();
+    const Real* __restrict na = above.a.data();
+    const Real* __restrict nb = above.b.data();
+    const Real* __restrict nt = above.t.data();
+    const Real* __restrict nhx = above.hx.data();
+    const Real* __restrict nhy = above.hy.data();
     for (int i = 0; i < n; ++i) {
       const int w = i, e = i + 1;
       out_x[i] = (sa[w] - sa[e] - na[e] + na[w]) + (st[w] + st[e] - nt[e] - nt[w]) +
@@ -134,25 +136,26 @@ class ElementOperator {
     }
   }
 
-  Level& level_;
-  double nu_, ca_, ct_, ch_;
-  ElementRow* below_ = nullptr;
-  ElementRow* above_ = nullptr;
+  LevelT<Real>& level_;
+  Real nu_, ca_, ct_, ch_;
+  ElementRow<Real>* below_ = nullptr;
+  ElementRow<Real>* above_ = nullptr;
 };
 
-template <class F>
-void with_operator(Level& level, F&& f) {
+template <class Real, class F>
+void with_operator(LevelT<Real>& level, F&& f) {
   if (level.elementwise) {
-    ElementOperator op(level);
+    ElementOperator<Real> op(level);
     f(op);
   } else {
-    StencilOperator op{level};
+    StencilOperator<Real> op{level};
     f(op);
   }
 }
 
 // 2×2 block of A between node (i, j) and node (i+dx, j+dy), fixed rows and columns zeroed.
-inline void operator_block(const Level& level, int i, int j, int dx, int dy, double out[4]) {
+template <class Real>
+void operator_block(const LevelT<Real>& level, int i, int j, int dx, int dy, double out[4]) {
   out[0] = out[1] = out[2] = out[3] = 0.0;
   const int mi = i + dx, mj = j + dy;
   if (mi < 0 || mj < 0 || mi > level.nx || mj > level.ny) return;
@@ -161,7 +164,7 @@ inline void operator_block(const Level& level, int i, int j, int dx, int dy, dou
     for (int ej = std::max(j, mj) - 1; ej <= std::min(j, mj); ++ej) {
       for (int ei = std::max(i, mi) - 1; ei <= std::min(i, mi); ++ei) {
         if (ei < 0 || ej < 0 || ei >= level.nx || ej >= level.ny) continue;
-        const double e = level.moduli(ei, ej);
+        const double e = level.modulus(ei, ej);
         const int a = kCorner[i - ei][j - ej], b = kCorner[mi - ei][mj - ej];
         for (int r = 0; r < 2; ++r) {
           for (int c = 0; c < 2; ++c) out[2 * r + c] += e * level.unit[(2 * a + r) * 8 + 2 * b + c];
@@ -193,7 +196,8 @@ inline void operator_block(const Level& level, int i, int j, int dx, int dy, dou
 }
 
 // Masks and inverse diagonal from the fixed DOFs and the operator.
-inline void finish_level(Level& level) {
+template <class Real>
+void finish_level(LevelT<Real>& level) {
   for (int j = 0; j <= level.ny; ++j) {
     for (int i = 0; i <= level.nx; ++i) {
       double block[4];
@@ -204,8 +208,8 @@ inline void finish_level(Level& level) {
         if (!(diagonal > 0.0)) {
           throw std::invalid_argument("multigrid: a free DOF without stiffness (modulus ≤ 0?)");
         }
-        level.free_mask[level.index(i, j, r)] = 1.0;
-        level.inv_diag[level.index(i, j, r)] = 1.0 / diagonal;
+        level.free_mask[level.index(i, j, r)] = Real(1);
+        level.inv_diag[level.index(i, j, r)] = static_cast<Real>(1.0 / diagonal);
       }
     }
   }
@@ -214,16 +218,17 @@ inline void finish_level(Level& level) {
 // ---- Kernels over the node rows of a level.
 
 // y ← A u, 0 at fixed DOFs.
-inline void apply(Level& level, const double* u, double* y) {
+template <class Real>
+void apply(LevelT<Real>& level, const Real* u, Real* y) {
   with_operator(level, [&](auto& op) {
     const int n = level.nx + 1;
-    double* rx = level.row_x.data();
-    double* ry = level.row_y.data();
+    Real* rx = level.row_x.data();
+    Real* ry = level.row_y.data();
     for (int j = 0; j <= level.ny; ++j) {
       op.row(j, u, rx, ry);
       const std::size_t q = level.index(0, j, 0), qy = q + level.plane;
-      const double* mx = level.free_mask.data() + q;
-      const double* my = level.free_mask.data() + qy;
+      const Real* mx = level.free_mask.data() + q;
+      const Real* my = level.free_mask.data() + qy;
       for (int i = 0; i < n; ++i) {
         y[q + i] = mx[i] * rx[i];
         y[qy + i] = my[i] * ry[i];
@@ -272,8 +277,8 @@ inline void check_element_operator(double poisson, const ElementMatrix& unit) {
   level.elementwise = true;
   level.unit = unit;
   level.poisson = poisson;
-  level.moduli = ElementModuli(1, 1, 1.0);
-  for (ElementRow& row : level.element_rows) row.resize(1);
+  level.moduli = {1.0};
+  for (ElementRow<double>& row : level.element_rows) row.resize(1);
   const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   for (const auto& node : corner) {
     for (int r = 0; r < 2; ++r) level.free_mask[level.index(node[0], node[1], r)] = 1.0;

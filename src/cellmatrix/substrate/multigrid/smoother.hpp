@@ -11,29 +11,52 @@
 
 namespace cellmatrix::multigrid {
 
+// d ← α·previous + β·D⁻¹(b − Au) along a node row (Au in `applied`). Separate kernels for
+// previous = d and previous ≠ d, so that every pointer can be restrict (the loops vectorise).
+template <class Real>
+void chebyshev_row(int n, Real alpha, Real beta, const Real* __restrict previous,
+                   const Real* __restrict inv, const Real* __restrict b,
+                   const Real* __restrict applied, Real* __restrict d) {
+  for (int i = 0; i < n; ++i) d[i] = alpha * previous[i] + beta * inv[i] * (b[i] - applied[i]);
+}
+template <class Real>
+void chebyshev_row_in_place(int n, Real alpha, Real beta, const Real* __restrict inv,
+                            const Real* __restrict b, const Real* __restrict applied,
+                            Real* __restrict d) {
+  for (int i = 0; i < n; ++i) d[i] = alpha * d[i] + beta * inv[i] * (b[i] - applied[i]);
+}
+
 // One Chebyshev step: d ← α·d' + β·D⁻¹(b − A x), then x ← x + d, where d' (`previous`) is
 // level.d or, right after a zero start, x itself. x is updated one node row behind, once no
 // later row needs its old values.
-inline void chebyshev_step(Level& level, const double* b, double* x, const double* previous,
-                           double alpha, double beta) {
+template <class Real>
+void chebyshev_step(LevelT<Real>& level, const Real* b, Real* x, const Real* previous,
+                    double alpha_coefficient, double beta_coefficient) {
+  const Real alpha = static_cast<Real>(alpha_coefficient);
+  const Real beta = static_cast<Real>(beta_coefficient);
   with_operator(level, [&](auto& op) {
     const int n = level.nx + 1;
-    double* rx = level.row_x.data();
-    double* ry = level.row_y.data();
-    const double* inv = level.inv_diag.data();
-    double* d = level.d.data();
+    Real* rx = level.row_x.data();
+    Real* ry = level.row_y.data();
+    const Real* inv = level.inv_diag.data();
+    Real* d = level.d.data();
     auto update = [&](int j) {
       for (int c = 0; c < 2; ++c) {
         const std::size_t q = level.index(0, j, c);
         for (int i = 0; i < n; ++i) x[q + i] += d[q + i];
       }
     };
+    const bool in_place = previous == d;
     for (int j = 0; j <= level.ny; ++j) {
       op.row(j, x, rx, ry);
-      const std::size_t q = level.index(0, j, 0), qy = q + level.plane;
-      for (int i = 0; i < n; ++i) {
-        d[q + i] = alpha * previous[q + i] + beta * inv[q + i] * (b[q + i] - rx[i]);
-        d[qy + i] = alpha * previous[qy + i] + beta * inv[qy + i] * (b[qy + i] - ry[i]);
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t q = level.index(0, j, c);
+        const Real* residual_row = c == 0 ? rx : ry;
+        if (in_place) {
+          chebyshev_row_in_place(n, alpha, beta, inv + q, b + q, residual_row, d + q);
+        } else {
+          chebyshev_row(n, alpha, beta, previous + q, inv + q, b + q, residual_row, d + q);
+        }
       }
       if (j > 0) update(j - 1);
     }
@@ -42,12 +65,13 @@ inline void chebyshev_step(Level& level, const double* b, double* x, const doubl
 }
 
 // Chebyshev smoothing of A x = b (kSmoothingSteps steps); x = 0 on entry when `zero_start`.
-inline void smooth(Level& level, const double* b, double* x, bool zero_start) {
+template <class Real>
+void smooth(LevelT<Real>& level, const Real* b, Real* x, bool zero_start) {
   const double sigma = level.theta / level.delta;
-  const double* previous = level.d.data();
+  const Real* previous = level.d.data();
   if (zero_start) {  // the first direction is D⁻¹b/θ: x holds it
-    const double* inv = level.inv_diag.data();
-    const double scale = 1.0 / level.theta;
+    const Real* inv = level.inv_diag.data();
+    const Real scale = static_cast<Real>(1.0 / level.theta);
     for (std::size_t k = 0; k < level.padded_dofs; ++k) x[k] = scale * inv[k] * b[k];
     previous = x;
   } else {

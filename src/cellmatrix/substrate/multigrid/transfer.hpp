@@ -3,87 +3,144 @@
 // solver is one translation unit, so the kernels stay inlinable into the CG and V-cycle loops.
 #pragma once
 
+#include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include "cellmatrix/substrate/multigrid/operators.hpp"
 
 namespace cellmatrix::multigrid {
 
+// Along x the interpolation is regular away from the far end: fine node 2k is coarse node k,
+// fine node 2k + 1 lies midway between coarse nodes k and k + 1. The row loops use that
+// pattern for fine nodes i < regular_fine(n) and coarse nodes k < regular_coarse(m) (n fine,
+// m coarse nodes; the two last ones of each, where an odd element count leaves a coarse
+// element of width 1, go by the tables); check_regular() verifies it against the tables.
+inline int regular_fine(int n) {
+  return std::max(0, n - 2) & ~1;
+}
+inline int regular_coarse(int m) {
+  return std::max(0, m - 2);
+}
+
+template <class Real>
+void check_regular(const Coarsening1D<Real>& c) {
+  const int n = static_cast<int>(c.lo.size()), m = c.coarse_elements + 1;
+  bool regular = true;
+  for (int i = 0; i < regular_fine(n); ++i) {
+    const bool even = i % 2 == 0;
+    regular = regular && c.lo[i] == i / 2 && c.wlo[i] == (even ? Real(1) : Real(0.5)) &&
+              (even ? c.whi[i] == Real(0) : c.hi[i] == i / 2 + 1 && c.whi[i] == Real(0.5));
+  }
+  for (int k = 0; k < regular_coarse(m); ++k) {
+    regular = regular && c.at[k] == 2 * k && c.left[k] == (k == 0 ? Real(0) : Real(0.5)) &&
+              c.right[k] == Real(0.5);
+  }
+  if (!regular) throw std::logic_error("multigrid: coarsening is not regular where assumed");
+}
+
 // Interpolation between a level and the next coarser one, with scratch rows.
+template <class Real>
 struct Transfer {
-  Coarsening1D x, y;
-  std::vector<double> fine_row;    // one component of a fine node row, ghosts at both ends
-  std::vector<double> coarse_row;  // both components of a coarse node row
+  Coarsening1D<Real> x, y;
+  std::vector<Real> fine_row;    // one component of a fine node row, ghosts at both ends
+  std::vector<Real> coarse_row;  // both components of a coarse node row
   Transfer(int nx, int ny)
       : x(nx),
         y(ny),
-        fine_row(static_cast<std::size_t>(nx) + 3, 0.0),
-        coarse_row(2 * (static_cast<std::size_t>(x.coarse_elements) + 1), 0.0) {}
+        fine_row(static_cast<std::size_t>(nx) + 3, Real(0)),
+        coarse_row(2 * (static_cast<std::size_t>(x.coarse_elements) + 1), Real(0)) {
+    check_regular(x);
+  }
 };
+
+// rc[k] = Σ_i P_ik residual[i] along one row (residual[−1] = 0).
+template <class Real>
+void restrict_row(const Coarsening1D<Real>& cx, int m, const Real* __restrict residual,
+                  Real* __restrict rc) {
+  const Real half = Real(0.5);
+  int k = 0;
+  for (; k < regular_coarse(m); ++k) {
+    rc[k] = half * residual[2 * k - 1] + residual[2 * k] + half * residual[2 * k + 1];
+  }
+  for (; k < m; ++k) {
+    const int at = cx.at[k];
+    rc[k] = cx.left[k] * residual[at - 1] + residual[at] + cx.right[k] * residual[at + 1];
+  }
+}
+
+// row[i] += mask[i] · Σ_k P_ik rc[k] along one row.
+template <class Real>
+void prolongate_row(const Coarsening1D<Real>& cx, int n, const Real* __restrict rc,
+                    const Real* __restrict mask, Real* __restrict row) {
+  const Real half = Real(0.5);
+  int i = 0;
+  for (; i < regular_fine(n); i += 2) {
+    const int k = i / 2;
+    row[i] += mask[i] * rc[k];
+    row[i + 1] += mask[i + 1] * (half * rc[k] + half * rc[k + 1]);
+  }
+  for (; i < n; ++i) row[i] += mask[i] * (cx.wlo[i] * rc[cx.lo[i]] + cx.whi[i] * rc[cx.hi[i]]);
+}
 
 // coarse.b ← Pᵀ (b − A x) of the fine level: per fine row, the residual is restricted along x
 // and added to the one or two coarse rows the fine row interpolates from.
-inline void restrict_residual(Level& fine, Transfer& transfer, const double* b, const double* x,
-                              Level& coarse) {
-  std::fill(coarse.b.begin(), coarse.b.end(), 0.0);
-  double* bc = coarse.b.data();
-  const Coarsening1D& cx = transfer.x;
-  const Coarsening1D& cy = transfer.y;
+template <class Real>
+void restrict_residual(LevelT<Real>& fine, Transfer<Real>& transfer, const Real* b, const Real* x,
+                       LevelT<Real>& coarse) {
+  std::fill(coarse.b.begin(), coarse.b.end(), Real(0));
+  Real* bc = coarse.b.data();
+  const Coarsening1D<Real>& cx = transfer.x;
+  const Coarsening1D<Real>& cy = transfer.y;
   const int n = fine.nx + 1, m = coarse.nx + 1;
-  double* residual = transfer.fine_row.data() + 1;  // residual[−1] and residual[n] stay 0
-  double* restricted = transfer.coarse_row.data();
+  Real* residual = transfer.fine_row.data() + 1;  // residual[−1] and residual[n] stay 0
+  Real* restricted = transfer.coarse_row.data();
   with_operator(fine, [&](auto& op) {
-    double* rows[2] = {fine.row_x.data(), fine.row_y.data()};
+    Real* rows[2] = {fine.row_x.data(), fine.row_y.data()};
     for (int j = 0; j <= fine.ny; ++j) {
       op.row(j, x, rows[0], rows[1]);
       for (int c = 0; c < 2; ++c) {
         const std::size_t q = fine.index(0, j, c);
-        const double* mask = fine.free_mask.data() + q;
-        const double* row = rows[c];
+        const Real* mask = fine.free_mask.data() + q;
+        const Real* row = rows[c];
         for (int i = 0; i < n; ++i) residual[i] = mask[i] * (b[q + i] - row[i]);
-        double* rc = restricted + c * m;
-        for (int k = 0; k < m; ++k) {
-          const int at = cx.at[k];
-          rc[k] = cx.left[k] * residual[at - 1] + residual[at] + cx.right[k] * residual[at + 1];
-        }
+        restrict_row(cx, m, residual, restricted + c * m);
       }
       for (int c = 0; c < 2; ++c) {
-        const double* rc = restricted + c * m;
-        double* lo = bc + coarse.index(0, cy.lo[j], c);
-        const double wlo = cy.wlo[j];
+        const Real* rc = restricted + c * m;
+        Real* lo = bc + coarse.index(0, cy.lo[j], c);
+        const Real wlo = cy.wlo[j];
         for (int k = 0; k < m; ++k) lo[k] += wlo * rc[k];
-        if (cy.whi[j] != 0.0) {
-          double* hi = bc + coarse.index(0, cy.hi[j], c);
-          const double whi = cy.whi[j];
+        if (cy.whi[j] != Real(0)) {
+          Real* hi = bc + coarse.index(0, cy.hi[j], c);
+          const Real whi = cy.whi[j];
           for (int k = 0; k < m; ++k) hi[k] += whi * rc[k];
         }
       }
     }
   });
-  const double* cmask = coarse.free_mask.data();
+  const Real* cmask = coarse.free_mask.data();
   for (std::size_t k = 0; k < coarse.padded_dofs; ++k) bc[k] *= cmask[k];
 }
 
 // x ← x + P coarse.x on the fine level: per fine row, interpolate along y into the scratch
 // row, then along x.
-inline void prolongate_add(const Level& coarse, Transfer& transfer, const Level& fine, double* x) {
-  const double* xc = coarse.x.data();
-  const Coarsening1D& cx = transfer.x;
-  const Coarsening1D& cy = transfer.y;
+template <class Real>
+void prolongate_add(const LevelT<Real>& coarse, Transfer<Real>& transfer, const LevelT<Real>& fine,
+                    Real* x) {
+  const Real* xc = coarse.x.data();
+  const Coarsening1D<Real>& cx = transfer.x;
+  const Coarsening1D<Real>& cy = transfer.y;
   const int n = fine.nx + 1, m = coarse.nx + 1;
-  double* rc = transfer.coarse_row.data();
+  Real* rc = transfer.coarse_row.data();
   for (int j = 0; j <= fine.ny; ++j) {
-    const double wlo = cy.wlo[j], whi = cy.whi[j];
+    const Real wlo = cy.wlo[j], whi = cy.whi[j];
     for (int c = 0; c < 2; ++c) {
-      const double* lo = xc + coarse.index(0, cy.lo[j], c);
-      const double* hi = xc + coarse.index(0, cy.hi[j], c);
+      const Real* lo = xc + coarse.index(0, cy.lo[j], c);
+      const Real* hi = xc + coarse.index(0, cy.hi[j], c);
       for (int k = 0; k < m; ++k) rc[k] = wlo * lo[k] + whi * hi[k];
       const std::size_t q = fine.index(0, j, c);
-      const double* mask = fine.free_mask.data() + q;
-      double* row = x + q;
-      for (int i = 0; i < n; ++i) {
-        row[i] += mask[i] * (cx.wlo[i] * rc[cx.lo[i]] + cx.whi[i] * rc[cx.hi[i]]);
-      }
+      prolongate_row(cx, n, rc, fine.free_mask.data() + q, x + q);
     }
   }
 }
@@ -91,7 +148,8 @@ inline void prolongate_add(const Level& coarse, Transfer& transfer, const Level&
 // Galerkin coarse level: a coarse DOF is fixed where the fine DOF at its node is; A_c = Pᵀ A P.
 // Only the self and forward blocks are accumulated (the backward ones are their transposes,
 // up to rounding); the self block's xy and yx entries are averaged.
-inline Level coarsen(const Level& fine, const Coarsening1D& cx, const Coarsening1D& cy) {
+inline Level coarsen(const Level& fine, const Coarsening1D<double>& cx,
+                     const Coarsening1D<double>& cy) {
   Level coarse = make_level(cx.coarse_elements, cy.coarse_elements);
   for (int j = 0; j <= coarse.ny; ++j) {
     for (int i = 0; i <= coarse.nx; ++i) {
