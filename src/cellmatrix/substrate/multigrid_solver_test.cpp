@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -289,6 +290,37 @@ TEST(MultigridSolver, LoadsOfAnyMagnitudeConvergeAlike) {
     std::vector<double> unscaled = s.u;
     for (double& v : unscaled) v /= scale;
     EXPECT_LE(relative_max_error(unscaled, reference.u), 1e-8);
+  }
+}
+
+// Same inputs, the baseline and the AVX2 build of the kernels: the same bits (the guarantee
+// that a run's outputs do not depend on the CPU it ran on).
+TEST(MultigridSolver, Avx2KernelsAreBitIdenticalToBaseline) {
+  if (!multigrid_avx2_available()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
+  ElasticProblem pinned = uniform_problem(71, 57);
+  pin_rigid_modes(pinned);
+  ElasticProblem jump = make_problem(93, 61, [](int i, int) { return i < 27 ? 1e3 : 1e5; });
+  for (const ElasticProblem* p : {&jump, &pinned}) {
+    const std::vector<double> f0 = p == &pinned ? balanced_loads(*p, 11) : random_loads(*p, 11);
+    const std::vector<double> f1 = p == &pinned ? balanced_loads(*p, 12) : random_loads(*p, 12);
+    std::vector<double> u[2];
+    SolveReport reports[2][2];
+    const MultigridKernels kernels[2] = {MultigridKernels::baseline, MultigridKernels::avx2};
+    for (int k = 0; k < 2; ++k) {
+      force_multigrid_kernels(kernels[k]);
+      auto solver = make_multigrid_solver({1e-9, 200});
+      solver->setup(*p);
+      u[k].assign(f0.size(), 0.0);
+      reports[k][0] = solver->solve(f0, u[k]);
+      reports[k][1] = solver->solve(f1, u[k]);  // warm-started, as in a run
+    }
+    force_multigrid_kernels(MultigridKernels::automatic);
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_EQ(reports[0][s].iterations, reports[1][s].iterations);
+      EXPECT_EQ(reports[0][s].relative_residual, reports[1][s].relative_residual);
+    }
+    ASSERT_EQ(u[0].size(), u[1].size());
+    EXPECT_EQ(std::memcmp(u[0].data(), u[1].data(), u[0].size() * sizeof(double)), 0);
   }
 }
 

@@ -14,7 +14,7 @@
 namespace cellmatrix::multigrid {
 
 constexpr int kCoarsestMaxDofs = 2000;
-constexpr int kSmoothingSteps = 2;
+constexpr int kSmoothingSteps = 3;
 constexpr double kSmoothingRange = 8.0;
 constexpr double kEigenSafety = 1.1;
 constexpr int kPowerIterations = 20;

@@ -29,11 +29,14 @@
 // coarse grids through P). For such bodies (≤ 64 fixed DOFs) the preconditioner adds a
 // balancing correction with the three rigid-body modes (RigidModeDeflation below).
 //
-// Smoother: Chebyshev polynomial of degree 2 in D⁻¹A (D = diag A) on [λ/8, λ], λ = 1.1 × a
+// Smoother: Chebyshev polynomial of degree 3 in D⁻¹A (D = diag A) on [λ/8, λ], λ = 1.1 × a
 // Rayleigh-quotient estimate of λ_max(D⁻¹A) after 20 power iterations at setup; the same
-// polynomial before and after the coarse correction (2 + 2 steps), so the V-cycle is a
-// symmetric positive definite preconditioner. Coarsest level: banded Cholesky factor (DOFs
-// numbered along the shorter side first), computed at setup.
+// polynomial before and after the coarse correction (3 + 3 steps), so the V-cycle is a
+// symmetric positive definite preconditioner. Degree 3 rather than 2: on the coupled network
+// a warm-started solve starts at a relative residual of ≈ 0.4 (the traction of every cell
+// moves with its boundary each MCS), and 3 + 3 steps reach 1e-3 in 2 iterations where 2 + 2
+// need 3 (2.1e-3 after the second), which costs less in all. Coarsest level: banded Cholesky factor
+// (DOFs numbered along the shorter side first), computed at setup.
 //
 // Layout. Vectors hold an x plane and a y plane of nodes padded with a ring of ghost nodes
 // kept at 0 (coarse stencils one such plane per coefficient), so that the loops along a node
@@ -58,10 +61,33 @@
 #include "cellmatrix/substrate/multigrid/smoother.hpp"
 #include "cellmatrix/substrate/multigrid/transfer.hpp"
 
+// The AVX2 build of the kernels needs GCC or Clang on x86-64.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CELLMATRIX_MULTIGRID_AVX2 1
+#else
+#define CELLMATRIX_MULTIGRID_AVX2 0
+#endif
+
 namespace cellmatrix {
 namespace {
 
 using namespace multigrid;  // NOLINT(google-build-using-namespace): the solver's own parts
+
+class MultigridSolver;
+SolveReport conjugate_gradients_baseline(MultigridSolver& solver, double load_norm);
+#if CELLMATRIX_MULTIGRID_AVX2
+SolveReport conjugate_gradients_avx2(MultigridSolver& solver, double load_norm);
+#endif
+
+MultigridKernels forced_kernels = MultigridKernels::automatic;
+
+bool cpu_has_avx2() {
+#if CELLMATRIX_MULTIGRID_AVX2
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
 
 class MultigridSolver final : public LinearSolver {
  public:
@@ -112,6 +138,11 @@ class MultigridSolver final : public LinearSolver {
     for (const Level& level : hierarchy) levels_.push_back(to_precision<float>(level));
     fine_ = std::move(hierarchy.front());
     hierarchy.clear();
+    avx2_ = forced_kernels == MultigridKernels::avx2 ||
+            (forced_kernels == MultigridKernels::automatic && cpu_has_avx2());
+    if (avx2_ && !cpu_has_avx2()) {
+      throw std::logic_error("multigrid: AVX2 kernels asked for on a CPU or build without them");
+    }
     const std::size_t n = fine_.padded_dofs;
     r_.assign(n, 0.0);
     z_.assign(n, 0.0);
@@ -143,7 +174,15 @@ class MultigridSolver final : public LinearSolver {
     if (load_norm == 0.0) {
       std::fill(fine.x.begin(), fine.x.end(), 0.0);
     } else {
-      report = conjugate_gradients(load_norm);
+#if CELLMATRIX_MULTIGRID_AVX2
+      if (avx2_) {
+        report = conjugate_gradients_avx2(*this, load_norm);
+      } else {
+        report = conjugate_gradients_baseline(*this, load_norm);
+      }
+#else
+      report = conjugate_gradients_baseline(*this, load_norm);
+#endif
     }
     for (int j = 0; j <= fine.ny; ++j) {
       for (int c = 0; c < 2; ++c) {
@@ -171,6 +210,10 @@ class MultigridSolver final : public LinearSolver {
     return std::sqrt(norm2);
   }
 
+  friend SolveReport conjugate_gradients_baseline(MultigridSolver&, double);
+#if CELLMATRIX_MULTIGRID_AVX2
+  friend SolveReport conjugate_gradients_avx2(MultigridSolver&, double);
+#endif
   SolveReport conjugate_gradients(double load_norm) {
     cg_tolerance_ = params_.tolerance * load_norm;
     cg_residual_ = true_residual();
@@ -185,7 +228,9 @@ class MultigridSolver final : public LinearSolver {
   // The preconditioned_cg space (core/preconditioned_cg.hpp) on level 0: stop on ‖r‖₂ ≤
   // tolerance·‖f‖₂, confirmed with the true residual.
   friend CgOutcome cellmatrix::preconditioned_cg<>(MultigridSolver&, int);
-  bool converged() const { return !(cg_residual_ > cg_tolerance_); }
+  bool converged() const {
+    return !(cg_residual_ > cg_tolerance_);
+  }
   void precondition() {
     if (deflation_.active()) {
       deflation_.precondition(fine_, r_.data(), z_.data(),
@@ -203,13 +248,15 @@ class MultigridSolver final : public LinearSolver {
     if (!std::isfinite(cg_residual_) || cg_residual_ == 0.0) exponent = 0;
     const double down = std::ldexp(1.0, -exponent), up = std::ldexp(1.0, exponent);
     for (std::size_t k = 0; k < fine.padded_dofs; ++k) fine.b[k] = static_cast<float>(r[k] * down);
-    vcycle(0, fine.b.data(), fine.x.data());
+    vcycle();
     for (std::size_t k = 0; k < fine.padded_dofs; ++k) z[k] = static_cast<double>(fine.x[k]) * up;
   }
   double residual_dot_preconditioned() const {
     return dot(fine_.padded_dofs, r_.data(), z_.data());
   }
-  bool converged_at(double) const { return false; }
+  bool converged_at(double) const {
+    return false;
+  }
   // p ← z + βp (β = 0 on a restart) and q ← A p in one sweep; q is level 0's smoother
   // direction, free while CG runs.
   double direction_and_apply(double beta, bool) {
@@ -237,20 +284,23 @@ class MultigridSolver final : public LinearSolver {
     return true;
   }
 
-  // x ≈ A⁻¹ b on level l by one V-cycle from x = 0 (padded vectors of that level).
-  void vcycle(std::size_t l, const float* b, float* x) {
-    FloatLevel& level = levels_[l];
-    if (l + 1 == levels_.size()) {
-      coarsest_.solve(level, b, x);
-      return;
+  // levels_[0].x ≈ A⁻¹ levels_[0].b by one V-cycle from x = 0: down the levels (pre-smooth,
+  // restrict the residual into the next level's b), the coarsest solve, and up (prolongate
+  // the correction, post-smooth). A loop, not a recursion, so that it inlines into the
+  // kernel builds.
+  void vcycle() {
+    const std::size_t coarsest = levels_.size() - 1;
+    for (std::size_t l = 0; l < coarsest; ++l) {
+      FloatLevel& level = levels_[l];
+      smooth(level, level.b.data(), level.x.data(), true);
+      restrict_residual(level, transfers_[l], level.b.data(), level.x.data(), levels_[l + 1]);
     }
-    FloatLevel& coarse = levels_[l + 1];
-    Transfer<float>& transfer = transfers_[l];
-    smooth(level, b, x, true);
-    restrict_residual(level, transfer, b, x, coarse);
-    vcycle(l + 1, coarse.b.data(), coarse.x.data());
-    prolongate_add(coarse, transfer, level, x);
-    smooth(level, b, x, false);
+    coarsest_.solve(levels_[coarsest], levels_[coarsest].b.data(), levels_[coarsest].x.data());
+    for (std::size_t l = coarsest; l-- > 0;) {
+      FloatLevel& level = levels_[l];
+      prolongate_add(levels_[l + 1], transfers_[l], level, level.x.data());
+      smooth(level, level.b.data(), level.x.data(), false);
+    }
   }
 
   IterativeSolverParams params_;
@@ -262,9 +312,35 @@ class MultigridSolver final : public LinearSolver {
   std::vector<double> r_, z_, p_;  // CG residual, preconditioned residual, direction
   double cg_tolerance_ = 0.0;      // on ‖r‖₂
   double cg_residual_ = 0.0;       // ‖r‖₂ of the current r
+  bool avx2_ = false;              // which build of the kernels solve() runs
 };
 
+// The solve, CG and V-cycle with every kernel inlined (flatten), built twice: for the x86-64
+// baseline (SSE2) and for AVX2, chosen at set-up by the CPU. The results are bit-identical:
+// the loops are element-wise (the reductions stay scalar and in order, since no
+// -ffast-math lets the compiler reorder them) and no fused multiply-add is generated (the
+// AVX2 build does not enable FMA), so the wider registers only do the same operations on more
+// elements at once. tests: MultigridSolver.Avx2KernelsAreBitIdenticalToBaseline.
+__attribute__((flatten)) SolveReport conjugate_gradients_baseline(MultigridSolver& solver,
+                                                                  double load_norm) {
+  return solver.conjugate_gradients(load_norm);
+}
+#if CELLMATRIX_MULTIGRID_AVX2
+__attribute__((target("avx2"), flatten)) SolveReport conjugate_gradients_avx2(
+    MultigridSolver& solver, double load_norm) {
+  return solver.conjugate_gradients(load_norm);
+}
+#endif
+
 }  // namespace
+
+void force_multigrid_kernels(MultigridKernels kernels) {
+  forced_kernels = kernels;
+}
+
+bool multigrid_avx2_available() {
+  return cpu_has_avx2();
+}
 
 std::unique_ptr<LinearSolver> make_multigrid_solver(const IterativeSolverParams& params) {
   return std::make_unique<MultigridSolver>(params);
