@@ -324,6 +324,30 @@ TEST(MultigridSolver, Avx2KernelsAreBitIdenticalToBaseline) {
   }
 }
 
+// A solve warm-started from the displacement the previous solve returned reuses that solve's
+// A x; one from a changed displacement must not. Either way the result is bit for bit that of
+// a fresh solver given the same warm start.
+TEST(MultigridSolver, ReusedProductGivesTheBitsOfAFreshSolve) {
+  const ElasticProblem p = make_problem(45, 38, [](int i, int) { return i < 20 ? 1e3 : 1e5; });
+  const std::vector<double> f0 = random_loads(p, 13), f1 = random_loads(p, 14);
+  for (bool perturb : {false, true}) {
+    SCOPED_TRACE(perturb ? "displacement changed between solves" : "displacement as returned");
+    auto carried = make_multigrid_solver({1e-3, 200});
+    carried->setup(p);
+    std::vector<double> u(f0.size(), 0.0);
+    carried->solve(f0, u);
+    if (perturb) u[2 * p.mesh.node(20, 19)] *= 1.5;
+    std::vector<double> fresh_u = u;
+    const SolveReport with_carry = carried->solve(f1, u);
+    auto fresh = make_multigrid_solver({1e-3, 200});
+    fresh->setup(p);
+    const SolveReport without = fresh->solve(f1, fresh_u);
+    EXPECT_EQ(with_carry.iterations, without.iterations);
+    EXPECT_EQ(with_carry.relative_residual, without.relative_residual);
+    EXPECT_EQ(std::memcmp(u.data(), fresh_u.data(), u.size() * sizeof(double)), 0);
+  }
+}
+
 TEST(MultigridSolver, IterationCountIndependentOfSize) {
   int iterations[2] = {0, 0};
   const int sizes[2] = {64, 256};

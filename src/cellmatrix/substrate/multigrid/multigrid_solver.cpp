@@ -46,6 +46,7 @@
 // and row kernels), smoother.hpp (Chebyshev), transfer.hpp (restriction, prolongation, Galerkin
 // coarsening), coarse_solve.hpp (banded Cholesky), deflation.hpp (rigid-mode correction).
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -145,6 +146,8 @@ class MultigridSolver final : public LinearSolver {
     }
     const std::size_t n = fine_.padded_dofs;
     r_.assign(n, 0.0);
+    ax_.assign(n, 0.0);
+    ax_is_current_ = false;
     z_.assign(n, 0.0);
     p_.assign(n, 0.0);
   }
@@ -157,7 +160,9 @@ class MultigridSolver final : public LinearSolver {
         displacement.size() != load.size()) {
       throw std::invalid_argument("multigrid: load or displacement size does not match the mesh");
     }
-    // Level 0's b and x hold the load and the solution.
+    // Level 0's b and x hold the load and the solution; x is compared bit by bit with the
+    // previous solve's result, whose A x is kept.
+    bool same_x = true;
     for (int j = 0; j <= fine.ny; ++j) {
       for (int c = 0; c < 2; ++c) {
         const std::size_t q = fine.index(0, j, c);
@@ -165,14 +170,19 @@ class MultigridSolver final : public LinearSolver {
         for (int i = 0; i <= fine.nx; ++i) {
           const std::size_t d = 2 * static_cast<std::size_t>(fine.node(i, j)) + c;
           fine.b[q + i] = mask[i] * load[d];
-          fine.x[q + i] = mask[i] * displacement[d];
+          const double x = mask[i] * displacement[d];
+          same_x = same_x &&
+                   std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(fine.x[q + i]);
+          fine.x[q + i] = x;
         }
       }
     }
+    ax_is_current_ = ax_is_current_ && same_x;
     SolveReport report;
     const double load_norm = std::sqrt(dot(fine.padded_dofs, fine.b.data(), fine.b.data()));
     if (load_norm == 0.0) {
       std::fill(fine.x.begin(), fine.x.end(), 0.0);
+      ax_is_current_ = false;
     } else {
 #if CELLMATRIX_MULTIGRID_AVX2
       if (avx2_) {
@@ -198,13 +208,16 @@ class MultigridSolver final : public LinearSolver {
   }
 
  private:
-  // r ← b − A x on level 0 (0 at fixed DOFs); returns ‖r‖₂.
-  double true_residual() {
+  // r ← b − A x on level 0 (0 at fixed DOFs); returns ‖r‖₂. A x is kept (ax_): CG ends on a
+  // true residual of its last x, so a solve warm-started from the displacement it returned
+  // (the next MCS's) starts from b − ax_ without applying A: the same bits as applying it.
+  double true_residual(bool reuse_ax = false) {
     Level& fine = fine_;
-    apply(fine, fine.x.data(), r_.data());
+    if (!(reuse_ax && ax_is_current_)) apply(fine, fine.x.data(), ax_.data());
+    ax_is_current_ = true;
     double norm2 = 0.0;
     for (std::size_t k = 0; k < fine.padded_dofs; ++k) {
-      r_[k] = fine.free_mask[k] * fine.b[k] - r_[k];
+      r_[k] = fine.free_mask[k] * fine.b[k] - ax_[k];
       norm2 += r_[k] * r_[k];
     }
     return std::sqrt(norm2);
@@ -216,7 +229,7 @@ class MultigridSolver final : public LinearSolver {
 #endif
   SolveReport conjugate_gradients(double load_norm) {
     cg_tolerance_ = params_.tolerance * load_norm;
-    cg_residual_ = true_residual();
+    cg_residual_ = true_residual(/*reuse_ax=*/true);
     SolveReport report;
     const CgOutcome outcome = preconditioned_cg(*this, params_.max_iterations);
     report.iterations = outcome.iterations;
@@ -265,6 +278,7 @@ class MultigridSolver final : public LinearSolver {
   void step(double alpha) {
     Level& fine = fine_;
     double* x = fine.x.data();
+    ax_is_current_ = false;
     const double* p = p_.data();
     const double* q = fine.d.data();
     double* r = r_.data();
@@ -310,6 +324,8 @@ class MultigridSolver final : public LinearSolver {
   BandedCholesky coarsest_;
   RigidModeDeflation deflation_;
   std::vector<double> r_, z_, p_;  // CG residual, preconditioned residual, direction
+  std::vector<double> ax_;         // A x at the last true residual
+  bool ax_is_current_ = false;     // x has not changed since
   double cg_tolerance_ = 0.0;      // on ‖r‖₂
   double cg_residual_ = 0.0;       // ‖r‖₂ of the current r
   bool avx2_ = false;              // which build of the kernels solve() runs
