@@ -16,6 +16,34 @@ namespace {
 constexpr double kTolerance = 1e-12;
 constexpr int kMaxIterations = 100;
 
+// The constants of one adhesion sub-step of length dt, shared by both integrators.
+struct SubstepRates {
+  double dt = 0.0;
+  double slip = 0.0;
+  double catch_over_slip = 0.0;  // exp(φ_c − φ_s)
+  double max_size = 0.0;
+  double inverse_max_size = 0.0;
+  double quarter_tension = 0.0;  // a quarter of the tension factor: Φ of the corner-force sum
+
+  static SubstepRates of(const FocalAdhesionParams& params, double dt) {
+    SubstepRates rates;
+    rates.dt = dt;
+    rates.slip = params.slip();
+    rates.catch_over_slip = std::exp(params.catch_tension() - rates.slip);
+    rates.max_size = params.max_size;
+    rates.inverse_max_size = 1.0 / params.max_size;
+    rates.quarter_tension = 0.25 * params.tension_factor();
+    return rates;
+  }
+
+  // Φ of a site: the tension of the sum of the forces at its four corners c.
+  double site_tension(const std::int32_t* c, const double* fx, const double* fy) const {
+    const double mx = fx[c[0]] + fx[c[1]] + fx[c[2]] + fx[c[3]];
+    const double my = fy[c[0]] + fy[c[1]] + fy[c[2]] + fy[c[3]];
+    return std::sqrt(mx * mx + my * my) * quarter_tension;
+  }
+};
+
 // Backward Euler for one cluster over one sub-step (eq. 4.10–4.11), y = N_{k+1}:
 //   h(y) = y − n − dt·a·(1 − y/N_b)₊ + dt·D(y) = 0,   a = γ·N_a,  D(y) = y·k_off(φ/y).
 // h is convex on (0, N_b] and on [N_b, ∞) (y·exp(φ/y) and y·exp(−φ/y) are convex) and → +∞
@@ -23,13 +51,7 @@ constexpr int kMaxIterations = 100;
 // h(n) > 0 (it shrinks) the root continuing n is the largest one below n; Newton from the
 // right of it descends to it monotonically (convexity), and when there is none (h' ≤ 0 or a
 // step below 0) the cluster ruptures within the sub-step: y = 0.
-struct ClusterStep {
-  double dt = 0.0;
-  double slip = 0.0;
-  double catch_over_slip = 0.0;  // exp(φ_c − φ_s)
-  double max_size = 0.0;
-  double inverse_max_size = 0.0;
-
+struct ClusterStep : SubstepRates {
   struct Residual {
     double h = 0.0;
     double dh = 0.0;
@@ -418,18 +440,14 @@ namespace {
 // the sums are those of a single loop, so the results are the same bits. Sites with N ≤ 0 get
 // garbage in the first two passes, which the update discards (their size stays as it was, outside
 // the sums).
-struct ExplicitSites {
-  double dt, slip, catch_over_slip, max_size, inverse_max_size, quarter_tension, growth_rate;
+struct ExplicitSites : SubstepRates {
+  double growth_rate = 0.0;
 
   void exponents(std::int32_t count, const std::int32_t* __restrict corner,
                  const double* __restrict fx, const double* __restrict fy,
                  const double* __restrict sizes, double* __restrict exponent) const {
     for (std::int32_t s = 0; s < count; ++s) {
-      const std::int32_t* c = corner + 4 * s;
-      const double mx = fx[c[0]] + fx[c[1]] + fx[c[2]] + fx[c[3]];
-      const double my = fy[c[0]] + fy[c[1]] + fy[c[2]] + fy[c[3]];
-      const double phi = std::sqrt(mx * mx + my * my) * quarter_tension;
-      exponent[s] = phi / sizes[s] - slip;
+      exponent[s] = site_tension(corner + 4 * s, fx, fy) / sizes[s] - slip;
     }
   }
 
@@ -450,13 +468,7 @@ struct ExplicitSites {
 }  // namespace
 
 void FocalAdhesionModel::explicit_substep(double dt) {
-  ExplicitSites step;
-  step.dt = dt;
-  step.slip = params_.slip();
-  step.catch_over_slip = std::exp(params_.catch_tension() - step.slip);
-  step.max_size = params_.max_size;
-  step.inverse_max_size = 1.0 / step.max_size;
-  step.quarter_tension = 0.25 * params_.tension_factor();
+  ExplicitSites step{SubstepRates::of(params_, dt)};
   const double gamma = params_.growth_rate_per_s;
   double* sizes = n_.data();
   phi_.resize(n_.size());
@@ -487,15 +499,9 @@ void FocalAdhesionModel::explicit_substep(double dt) {
 }
 
 void FocalAdhesionModel::implicit_substep(double dt) {
-  ClusterStep step;
-  step.dt = dt;
-  step.slip = params_.slip();
-  step.catch_over_slip = std::exp(params_.catch_tension() - step.slip);
-  step.max_size = params_.max_size;
-  step.inverse_max_size = 1.0 / params_.max_size;
+  const ClusterStep step{SubstepRates::of(params_, dt)};
   const double gamma = params_.growth_rate_per_s;
   const double max_bound = params_.max_bound_per_cell;
-  const double quarter_tension = 0.25 * params_.tension_factor();
   const std::size_t sites = n_.size();
   phi_.resize(sites);
   trial_.resize(sites);
@@ -504,10 +510,7 @@ void FocalAdhesionModel::implicit_substep(double dt) {
   start_slope_.resize(sites);
   for (std::size_t s = 0; s < sites; ++s) {
     if (n_[s] <= 0.0) continue;
-    const std::int32_t* c = corner_.data() + 4 * s;
-    const double mx = fx_[c[0]] + fx_[c[1]] + fx_[c[2]] + fx_[c[3]];
-    const double my = fy_[c[0]] + fy_[c[1]] + fy_[c[2]] + fy_[c[3]];
-    phi_[s] = std::sqrt(mx * mx + my * my) * quarter_tension;
+    phi_[s] = step.site_tension(corner_.data() + 4 * s, fx_.data(), fy_.data());
     const ClusterStep::Start start = step.start(n_[s], phi_[s]);
     start_decay_[s] = start.decay;
     start_slope_[s] = start.decay_slope;
