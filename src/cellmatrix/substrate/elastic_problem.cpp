@@ -206,17 +206,9 @@ CsrMatrix assemble_stiffness(const ElasticProblem& problem) {
 }
 
 SymTensor2 element_strain(const StructuredMesh& mesh, std::span<const double> u, int i, int j) {
-  const auto dofs = mesh.element_dofs(i, j);
-  // At the centre dN_a/dx = ξ_a/(2h), dN_a/dy = η_a/(2h).
-  double exx = 0, eyy = 0, gxy = 0;
-  for (int a = 0; a < 4; ++a) {
-    const double ux = u[dofs[2 * a]], uy = u[dofs[2 * a + 1]];
-    exx += kXi[a] * ux;
-    eyy += kEta[a] * uy;
-    gxy += kEta[a] * ux + kXi[a] * uy;
-  }
-  const double scale = 1.0 / (2.0 * mesh.spacing_m);
-  return {exx * scale, eyy * scale, 0.5 * gxy * scale};
+  return corner_strain(u.data() + 2 * static_cast<std::size_t>(mesh.node(i, j)),
+                       u.data() + 2 * static_cast<std::size_t>(mesh.node(i, j + 1)),
+                       1.0 / (2.0 * mesh.spacing_m));
 }
 
 StrainDifference strain_difference(const StructuredMesh& mesh, std::span<const double> reference,

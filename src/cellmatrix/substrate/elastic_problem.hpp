@@ -106,6 +106,21 @@ CsrMatrix assemble_stiffness(const ElasticProblem& problem);
 // Strain at the centre of element (i, j) from its corner displacements (eq. 3.3–3.5),
 // tensor shear (ε_xy = γ_xy/2).
 SymTensor2 element_strain(const StructuredMesh& mesh, std::span<const double> u, int i, int j);
+
+// The same strain from the interleaved (x, y) displacements of the element's lower corners
+// (lower[0..3]: corners 0 and 1) and upper corners (upper[0..3]: corners 3 and 2), at
+// scale = 1/(2h): the one formula, inline for the loops over element rows.
+inline SymTensor2 corner_strain(const double* lower, const double* upper, double scale) {
+  const double u0x = lower[0], u0y = lower[1], u1x = lower[2], u1y = lower[3];
+  const double u3x = upper[0], u3y = upper[1], u2x = upper[2], u2y = upper[3];
+  // At the centre dN_a/dx = ξ_a/(2h), dN_a/dy = η_a/(2h), ξ = (−1, 1, 1, −1),
+  // η = (−1, −1, 1, 1): Σ ξ_a u_ax, Σ η_a u_ay, Σ (η_a u_ax + ξ_a u_ay), summed from 0.0 in
+  // corner order (0.0 + −0.0 is +0.0: the sign of a zero is part of the result).
+  const double exx = (((0.0 + -u0x) + u1x) + u2x) - u3x;
+  const double eyy = (((0.0 + -u0y) - u1y) + u2y) + u3y;
+  const double gxy = (((0.0 + (-u0x + -u0y)) + (-u1x + u1y)) + (u2x + u2y)) + (u3x + -u3y);
+  return {exx * scale, eyy * scale, 0.5 * gxy * scale};
+}
 // How far displacement `u` is from `reference` in element strain: the largest difference of a
 // strain component (xx, yy, xy) over all elements, and the largest strain component of
 // `reference` (the solver accuracy bar of issue 16: difference ≤ 1e-3 · max strain).

@@ -147,25 +147,13 @@ void Substrate::load_state(CheckpointReader& in) {
 
 namespace {
 
-// The strains of element row j, element i's at out[i]: element_strain() (elastic_problem.cpp)
-// over a row with the node rows read in place, the same operations in the same order (so the
-// same bits); a loop the compiler can keep in registers instead of a call per element.
+// The strains of element row j, element i's at out[i] (element_strain() over a row, with the
+// node rows read in place).
 void element_strain_row(const StructuredMesh& mesh, const double* u, int j, SymTensor2* out) {
-  const double* lower = u + 2 * static_cast<std::size_t>(mesh.node(0, j));      // corners 0, 1
-  const double* upper = u + 2 * static_cast<std::size_t>(mesh.node(0, j + 1));  // corners 3, 2
+  const double* lower = u + 2 * static_cast<std::size_t>(mesh.node(0, j));
+  const double* upper = u + 2 * static_cast<std::size_t>(mesh.node(0, j + 1));
   const double scale = 1.0 / (2.0 * mesh.spacing_m);
-  for (int i = 0; i < mesh.nx; ++i) {
-    const double u0x = lower[2 * i], u0y = lower[2 * i + 1];
-    const double u1x = lower[2 * i + 2], u1y = lower[2 * i + 3];
-    const double u2x = upper[2 * i + 2], u2y = upper[2 * i + 3];
-    const double u3x = upper[2 * i], u3y = upper[2 * i + 1];
-    // Σ_a ξ_a u_ax, Σ_a η_a u_ay, Σ_a (η_a u_ax + ξ_a u_ay), ξ = (−1, 1, 1, −1), η = (−1, −1, 1,
-    // 1), summed from 0.0 as element_strain() does (0.0 + −0.0 is +0.0: the sign of a zero too).
-    const double exx = (((0.0 + -u0x) + u1x) + u2x) - u3x;
-    const double eyy = (((0.0 + -u0y) - u1y) + u2y) + u3y;
-    const double gxy = ((((0.0 + (-u0x + -u0y)) + (-u1x + u1y)) + (u2x + u2y)) + (u3x + -u3y));
-    out[i] = {exx * scale, eyy * scale, 0.5 * gxy * scale};
-  }
+  for (int i = 0; i < mesh.nx; ++i) out[i] = corner_strain(lower + 2 * i, upper + 2 * i, scale);
 }
 
 }  // namespace
