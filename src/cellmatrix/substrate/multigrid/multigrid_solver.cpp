@@ -139,11 +139,15 @@ class MultigridSolver final : public LinearSolver {
     for (const Level& level : hierarchy) levels_.push_back(to_precision<float>(level));
     fine_ = std::move(hierarchy.front());
     hierarchy.clear();
-    avx2_ = forced_kernels == MultigridKernels::avx2 ||
-            (forced_kernels == MultigridKernels::automatic && cpu_has_avx2());
-    if (avx2_ && !cpu_has_avx2()) {
+    const bool avx2 = forced_kernels == MultigridKernels::avx2 ||
+                      (forced_kernels == MultigridKernels::automatic && cpu_has_avx2());
+    if (avx2 && !cpu_has_avx2()) {
       throw std::logic_error("multigrid: AVX2 kernels asked for on a CPU or build without them");
     }
+    conjugate_gradients_build_ = conjugate_gradients_baseline;
+#if CELLMATRIX_MULTIGRID_AVX2
+    if (avx2) conjugate_gradients_build_ = conjugate_gradients_avx2;
+#endif
     const std::size_t n = fine_.padded_dofs;
     r_.assign(n, 0.0);
     ax_.assign(n, 0.0);
@@ -184,15 +188,7 @@ class MultigridSolver final : public LinearSolver {
       std::fill(fine.x.begin(), fine.x.end(), 0.0);
       ax_is_current_ = false;
     } else {
-#if CELLMATRIX_MULTIGRID_AVX2
-      if (avx2_) {
-        report = conjugate_gradients_avx2(*this, load_norm);
-      } else {
-        report = conjugate_gradients_baseline(*this, load_norm);
-      }
-#else
-      report = conjugate_gradients_baseline(*this, load_norm);
-#endif
+      report = conjugate_gradients_build_(*this, load_norm);
     }
     for (int j = 0; j <= fine.ny; ++j) {
       for (int c = 0; c < 2; ++c) {
@@ -328,7 +324,8 @@ class MultigridSolver final : public LinearSolver {
   bool ax_is_current_ = false;     // x has not changed since
   double cg_tolerance_ = 0.0;      // on ‖r‖₂
   double cg_residual_ = 0.0;       // ‖r‖₂ of the current r
-  bool avx2_ = false;              // which build of the kernels solve() runs
+  // The build of the kernels solve() runs, chosen at set-up.
+  SolveReport (*conjugate_gradients_build_)(MultigridSolver&, double) = nullptr;
 };
 
 // The solve, CG and V-cycle with every kernel inlined (flatten), built twice: for the x86-64
