@@ -364,6 +364,23 @@ TEST(CliScenarios, EveryScenarioValidates) {
   }
 }
 
+// The time of an MCS a scenario implies without simulation.seconds_per_mcs: t_FA with focal
+// adhesions, the longest field's steps·dt with fields, 0 without a physical time scale.
+double implied_seconds_per_mcs(const toml::table& resolved) {
+  if (const auto* adhesions = resolved["adhesions"].as_table()) {
+    return (*adhesions)["fa_time"].value_or(-1.0);
+  }
+  double seconds = 0.0;
+  if (const auto* fields = resolved["fields"].as_table()) {
+    for (const auto& [name, field] : *fields) {
+      const toml::table& f = *field.as_table();
+      seconds =
+          std::max(seconds, f["time_step"].value_or(-1.0) * f["steps_per_mcs"].value_or(-1.0));
+    }
+  }
+  return seconds;
+}
+
 TEST(CliScenarios, EveryScenarioRunsThreeMcs) {
   const fs::path dir = test_dir();
   int index = 0;
@@ -420,18 +437,10 @@ TEST(CliScenarios, EveryScenarioRunsThreeMcs) {
     ASSERT_TRUE(fs::is_regular_file(run / "cells.csv"));
     const std::string cells = read_file(run / "cells.csv");
     EXPECT_EQ(first_line(cells), kCellsHeader);
-    // time_s of the last row (MCS 3): 3·t_FA with focal adhesions, 3·steps·dt with fields,
-    // empty without a physical time scale.
-    double seconds_per_mcs = 0.0;
-    if (const auto* adhesions = resolved["adhesions"].as_table()) {
-      seconds_per_mcs = (*adhesions)["fa_time"].value_or(-1.0);
-    } else if (const auto* fields = resolved["fields"].as_table()) {
-      for (const auto& [name, field] : *fields) {
-        const toml::table& f = *field.as_table();
-        seconds_per_mcs = std::max(
-            seconds_per_mcs, f["time_step"].value_or(-1.0) * f["steps_per_mcs"].value_or(-1.0));
-      }
-    }
+    // time_s of the last row (MCS 3): 3·simulation.seconds_per_mcs when given, else 3·t_FA
+    // with focal adhesions, 3·steps·dt with fields, empty without a physical time scale.
+    double seconds_per_mcs = resolved["simulation"]["seconds_per_mcs"].value_or(0.0);
+    if (seconds_per_mcs <= 0) seconds_per_mcs = implied_seconds_per_mcs(resolved);
     const std::string last_row = cells.substr(cells.rfind('\n', cells.size() - 2) + 1);
     const std::string time = last_row.substr(last_row.rfind(',') + 1);
     if (seconds_per_mcs > 0) {

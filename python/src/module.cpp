@@ -381,6 +381,15 @@ void set_parameter(PySimulation& self, const std::string& key, const py::object&
     sim.cpm_sweep()->set_temperature(next.cpm().real("temperature"));
   } else if ((key == "substrate.stretch_stress" || key == "substrate.stretch_angle_deg") &&
              next.substrate() != nullptr && next.substrate()->text("boundary") == "stretch") {
+    if (stretch_protocol(*next.substrate()).time_dependent() ||
+        sim.substrate()->viscoelasticity() != nullptr) {
+      // The stretch phase owns a cyclic protocol and would overwrite the new load next MCS; a
+      // substrate with memory would take an extra time step from the solve below.
+      throw InputError("<set>", 0, key,
+                       "'" + key +
+                           "' cannot change during a cyclic stretch or on a "
+                           "viscoelastic substrate: build a new Simulation");
+    }
     Substrate& substrate = *sim.substrate();
     std::vector<double> load = boundary_load_from(*next.substrate(), substrate.problem().mesh);
     std::vector<double> previous = substrate.boundary_load();

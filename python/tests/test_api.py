@@ -241,6 +241,22 @@ def test_a_stretch_set_between_mcs_is_solved_at_once():
     assert np.allclose(sim.field("strain")[..., 0], 2 * before, rtol=1e-9, atol=1e-15)
 
 
+def test_a_cyclic_stretch_runs_from_python_and_refuses_a_new_static_stress():
+    static = SOURCE / "scenarios" / "ch2" / "static_strain.toml"
+    cyclic = {"lattice.width": 30, "lattice.height": 30, "substrate.solver": "direct",
+              "substrate.stretch_cyclic_stress": 500, "substrate.stretch_period_mcs": 4}
+    sim = cm.Simulation.from_file(static, overrides=cyclic, seed=1)
+    sim.run(2)  # MCS 0 and 1: s = 500 + 500·(1 − cos(π/2))/2 = 750 Pa at MCS 1
+    static_750 = cm.Simulation.from_file(
+        static, overrides={"lattice.width": 30, "lattice.height": 30, "substrate.solver": "direct",
+                           "substrate.stretch_stress": 750}, seed=1)
+    # no traction: a uniform strain, s/E; rtol 1e-6 is far above the direct solver's round-off
+    # and far below the 1.5× between consecutive MCS
+    assert np.allclose(sim.field("strain")[2, 2], static_750.field("strain")[2, 2], rtol=1e-6)
+    with pytest.raises(cm.ScenarioError, match="cyclic stretch"):
+        sim.set("substrate.stretch_stress", 1000)
+
+
 def test_setting_what_cannot_change_or_a_bad_value_is_a_scenario_error():
     sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=1)
     with pytest.raises(cm.ScenarioError) as error:

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from catalogue_ch3 import FIGURES_CH3
+from catalogue_ch7 import FIGURES_CH7
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
                     cells_table, column, group, last_frame, last_metric, last_sample,
                     metrics_table, number, open_run, plot_errorbars, plot_frames, run_single,
@@ -711,10 +712,14 @@ FIGURES = [
 
 
 FIGURES += FIGURES_CH3
+FIGURES += FIGURES_CH7
 
 
-def _figure_number(fig: Figure) -> tuple[int, ...]:
-    return tuple(int(part) for part in fig.key.split("–")[0].split("."))
+def _figure_number(fig: Figure) -> tuple:
+    """Sort key: thesis figures by number; the named chapter-7 rows ("7.cyclic") after the
+    numbered ones of their chapter."""
+    return tuple((int(part), "") if part.isdigit() else (10**6, part)
+                 for part in fig.key.split("–")[0].split("."))
 
 
 FIGURES.sort(key=_figure_number)

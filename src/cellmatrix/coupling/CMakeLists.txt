@@ -1,5 +1,5 @@
 add_library(cellmatrix_coupling STATIC simulation.cpp mechanics_phases.cpp adhesion_phases.cpp
-                                       cell_sources.cpp)
+                                       cell_sources.cpp cell_division.cpp)
 target_link_libraries(cellmatrix_coupling PUBLIC cellmatrix_cpm cellmatrix_analysis
                                                  cellmatrix_substrate cellmatrix_traction
                                                  cellmatrix_adhesions cellmatrix_fields
@@ -8,3 +8,5 @@ cellmatrix_add_test(checkpoint_test LABEL fast SOURCES checkpoint_test.cpp
                     LIBS cellmatrix_coupling cellmatrix_scenario)
 cellmatrix_add_test(cell_sources_test LABEL fast SOURCES cell_sources_test.cpp
                     LIBS cellmatrix_coupling)
+cellmatrix_add_test(cell_division_test LABEL fast SOURCES cell_division_test.cpp
+                    LIBS cellmatrix_coupling cellmatrix_scenario)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cellmatrix/coupling/cell_division.hpp"
 #include "cellmatrix/coupling/field_phase.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/coupling/simulation.hpp"
@@ -204,6 +205,26 @@ Case branching() {
       8};
 }
 
+// Growth and division (issue 17): cells are born on both sides of the checkpoint.
+Case proliferation() {
+  return {
+      "proliferation",
+      "scenarios/ch7/branching_proliferation.toml",
+      {"lattice.width=50", "lattice.height=50", "init.0.count=20", "fields.inhibitor.start_mcs=4",
+       "proliferation.growth_rate=2", "proliferation.division_area=56"},
+      8,
+      8};
+}
+
+// A substrate with memory (issue 17): the viscoelastic history crosses the checkpoint.
+Case viscoelastic_network() {
+  return {"viscoelastic_network",
+          "scenarios/ch7/viscoelastic_network.toml",
+          {"lattice.width=48", "lattice.height=48"},
+          8,
+          8};
+}
+
 // Cells whose (unwrapped) moments a recount of the lattice would not reproduce.
 int cells_unlike_a_recount(const CpmState& state, const Neighbourhood& perimeter) {
   const std::vector<CellMoments> recount = count_moments(state.lattice(), state.cells(), perimeter);
@@ -246,6 +267,21 @@ TEST(Checkpoint, FocalAdhesionsContinueBitForBit) {
 TEST(Checkpoint, BranchingWithAFieldContinuesBitForBit) {
   const Simulation sim = expect_bit_identical_continuation(branching());
   EXPECT_GT(sim.phase<FieldPhase>()->field().ledger().secreted, 0.0);
+}
+
+TEST(Checkpoint, ViscoelasticSubstrateContinuesBitForBit) {
+  const Simulation sim = expect_bit_identical_continuation(viscoelastic_network());
+  ASSERT_NE(sim.substrate()->viscoelasticity(), nullptr);
+}
+
+TEST(Checkpoint, ProliferatingTissueContinuesBitForBit) {
+  const Case c = proliferation();
+  Simulation probe = build(c);
+  probe.run(c.before);
+  const std::int64_t before = probe.phase<ProliferationPhase>()->divisions();
+  const Simulation sim = expect_bit_identical_continuation(c);
+  EXPECT_GT(before, 0);
+  EXPECT_GT(sim.phase<ProliferationPhase>()->divisions(), before);
 }
 
 std::string error_of(const std::function<void()>& f) {

@@ -190,6 +190,81 @@ TEST(Scenario, AStaticSubstrateIsSolvedWhenTheRunStartsNotWhenBuilt) {
   EXPECT_EQ(sim.substrate()->solves(), 1);  // the load never changes
 }
 
+// A cyclic stretch is solved every MCS: after MCS m the strain field is the free plate's
+// uniaxial strain s(m)/E (uniform E, no traction), s(m) = σ_static + σ_cyclic·w(m/P); the
+// phase list leads with the stretch.
+TEST(Scenario, CyclicStretchIsSolvedEveryMcsAtItsStress) {
+  const std::string cyclic = R"(
+[lattice]
+width = 24
+height = 20
+spacing = 2.5
+[[kinds]]
+name = "cell"
+target_area = 20
+[energy.durotaxis]
+lambda = 10
+[substrate]
+youngs_modulus = 10000
+solver = "direct"
+boundary = "stretch"
+stretch_stress = 100
+stretch_cyclic_stress = 400
+stretch_waveform = "triangle"
+stretch_period_mcs = 4
+[[init]]
+type = "disc"
+kind = "cell"
+area = 12
+center = [12, 10]
+)";
+  Simulation sim = build_simulation(load_scenario_text(cyclic, "cyclic.toml", "."));
+  const std::vector<std::string> phases = sim.phase_names();
+  ASSERT_GE(phases.size(), 4u);
+  EXPECT_EQ(phases[0], "stretch");
+  EXPECT_EQ(phases[1], "solve");
+  EXPECT_EQ(phases[2], "strain");
+  const auto& strain = sim.fields().read<SymTensor2>("strain_tensor");
+  // Triangle of period 4 from 100 Pa: MCS 0 → 100, 1 → 300, 2 → 500, 3 → 300, 4 → 100.
+  for (double expected_pa : {100.0, 300.0, 500.0, 300.0, 100.0}) {
+    sim.run(1);
+    EXPECT_NEAR(strain.at(5, 5).yy, expected_pa / 10000.0, 1e-9) << sim.mcs();
+  }
+  EXPECT_EQ(sim.substrate()->solves(), 5);
+}
+
+// A viscoelastic substrate needs the time of an MCS; with τ = 0 it is the elastic one.
+TEST(Scenario, ViscoelasticSubstrateNeedsATimeScale) {
+  const std::string base = std::string(kSubstrate) + "rheology = \"zener\"\nrelaxation_time = 60\n";
+  try {
+    build_simulation(load_scenario_text(base, "visco.toml", "."));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.located_message().find("needs the time of one MCS"), std::string::npos)
+        << e.located_message();
+  }
+  const std::string timed = "[simulation]\nseconds_per_mcs = 10\n" + base;
+  Simulation sim = build_simulation(load_scenario_text(timed, "visco.toml", "."));
+  ASSERT_NE(sim.substrate()->viscoelasticity(), nullptr);
+  EXPECT_DOUBLE_EQ(sim.substrate()->viscoelasticity()->params().time_step_s, 10.0);
+  // No traction: a substrate with memory is solved every MCS (it would creep under a load).
+  sim.run(3);
+  EXPECT_EQ(sim.substrate()->solves(), 3);
+  ScenarioOptions elastic;
+  elastic.overrides = {"substrate.relaxation_time=0"};
+  Simulation none = build_simulation(load_scenario_text(timed, "visco.toml", ".", elastic));
+  EXPECT_EQ(none.substrate()->viscoelasticity(), nullptr);
+}
+
+TEST(Scenario, StretchKeysNeedAStretchBoundary) {
+  const std::string base = "[lattice]\nwidth = 10\nheight = 10\n[substrate]\n";
+  expect_error(base + "stretch_cyclic_stress = 100\n",
+               "bad.toml:5: 'substrate.stretch_cyclic_stress' needs boundary = \"stretch\"", 5);
+  EXPECT_NO_THROW(load_scenario_text(
+      base + "boundary = \"stretch\"\nstretch_cyclic_stress = 100\nstretch_biaxial_ratio = 1\n",
+      "ok.toml", "."));
+}
+
 // E(x) = max(1 Pa, E₀ + slope·(x − x₀)) per element, x = i·Δx (thesis §4.4.5).
 TEST(Scenario, StiffnessGradientPerElement) {
   Simulation sim = build_simulation(load_scenario_text(kSubstrate, "gradient.toml", "."));

@@ -11,6 +11,7 @@
 #include "cellmatrix/scenario/cpm_sections.hpp"
 #include "cellmatrix/scenario/expected_section.hpp"
 #include "cellmatrix/scenario/fields_section.hpp"
+#include "cellmatrix/scenario/proliferation_section.hpp"
 #include "cellmatrix/scenario/scenario_specs.hpp"
 #include "cellmatrix/scenario/substrate_section.hpp"
 #include "cellmatrix/scenario/traction_section.hpp"
@@ -125,6 +126,7 @@ std::vector<SectionEntry> make_registry() {
   substrate.check = [](const std::vector<const toml::table*>& tables,
                        const std::vector<NamedObject>& objects) {
     check_solver_keys(*tables.front(), objects.front().values);
+    check_stretch_keys(*tables.front(), objects.front().values);
   };
   substrate.resolve = [](const NamedObject& o) { return resolved_substrate(o.values); };
   substrate.build = add_substrate;
@@ -160,6 +162,12 @@ std::vector<SectionEntry> make_registry() {
   yield.build_stage = BuildStage::kHamiltonian;
   yield.build = set_yield_energy;
   entries.push_back(std::move(yield));
+
+  SectionEntry proliferation = section("proliferation");
+  proliferation.describe_note = "(growth and division, issue 17)";
+  proliferation.specs = one_spec(proliferation_spec);
+  proliferation.wire = add_proliferation;
+  entries.push_back(std::move(proliferation));
 
   entries.push_back(fixed_section("output"));
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/io/csv_grid.hpp"
 #include "cellmatrix/substrate/boundary_conditions.hpp"
 #include "cellmatrix/substrate/solver_registry.hpp"
@@ -51,10 +52,28 @@ void check_solver_keys(const toml::table& table, const ParamValues& values) {
   }
 }
 
+void check_stretch_keys(const toml::table& table, const ParamValues& values) {
+  if (values.text("boundary") == "stretch") return;
+  for (const auto& [key, value] : table) {
+    if (key.str().starts_with("stretch_")) {
+      throw values.error(std::string(key.str()),
+                         "'substrate." + std::string(key.str()) +
+                             "' needs boundary = \"stretch\" (a fixed border carries no stretch)");
+    }
+  }
+}
+
 toml::table resolved_substrate(const ParamValues& values) {
   toml::table table = values.table();
   for (const std::string& key : keys_unread_by(*find_solver(values.text("solver")))) {
     table.erase(key);
+  }
+  if (values.text("boundary") != "stretch") {
+    std::vector<std::string> stretch_keys;
+    for (const auto& [key, value] : table) {
+      if (key.str().starts_with("stretch_")) stretch_keys.emplace_back(key.str());
+    }
+    for (const std::string& key : stretch_keys) table.erase(key);
   }
   return table;
 }
@@ -88,6 +107,29 @@ const ObjectSpec& substrate_spec() {
                   "uniaxial boundary stress σ of the stretch"),
        make_param("stretch_angle_deg", ParamType::kReal, "degrees", 0.0, 180.0, "0",
                   "stretch direction θ ∈ [0, 180): stress along (−sin θ, cos θ); 0° = along y"),
+       make_param("stretch_biaxial_ratio", ParamType::kReal, "1", -1.0, 1.0, "0",
+                  "σ⊥/σ∥: the stress across the stretch direction as a fraction of the stress "
+                  "along it (0 uniaxial, 1 equibiaxial, < 0 compression across)"),
+       make_param("stretch_cyclic_stress", ParamType::kReal, "Pa", 0.0, std::nullopt, "0",
+                  "cyclic stretch: s(t) = stretch_stress + this · w(t/P), w ∈ [0, 1] starting "
+                  "at 0; 0 = a static stretch"),
+       make_param("stretch_waveform", ParamType::kChoice, "", std::nullopt, std::nullopt,
+                  "\"sine\"",
+                  "w of a cyclic stretch: sine (1 − cos 2πφ)/2, triangle 1 − |1 − 2φ|, or square "
+                  "(0 then 1 in each cycle)",
+                  {"sine", "triangle", "square"}),
+       make_param("stretch_period_mcs", ParamType::kReal, "MCS", 2.0, std::nullopt, "10",
+                  "period P of a cyclic stretch, ≥ 2: the stretch is sampled once per MCS, at its "
+                  "start (seconds = P · simulation.seconds_per_mcs, or adhesions.fa_time)"),
+       make_param("rheology", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"elastic\"",
+                  "elastic (undeformed again every MCS, the thesis), kelvin_voigt (σ = Eε + ηε̇) "
+                  "or zener (E in parallel with a Maxwell arm κE, τ): a substrate with memory, "
+                  "one implicit-Euler step of simulation.seconds_per_mcs per MCS",
+                  {"elastic", "kelvin_voigt", "zener"}),
+       make_param("relaxation_time", ParamType::kReal, "s", 0.0, 1e12, "0",
+                  "τ of the viscoelastic rheology (Kelvin–Voigt: η/E; Zener: the Maxwell arm's)"),
+       make_param("maxwell_modulus_ratio", ParamType::kReal, "1", 0.0, 1e6, "1",
+                  "κ = E₁/E of the Zener Maxwell arm (instantaneous modulus (1 + κ)E)"),
        // Multigrid at 1e-3 is the fastest at the accuracy bar of issue 16 (element strains
        // within 1e-3 of the largest strain of the exact solution; it gives ≈ 1e-4 on the
        // coupled network, `make bench` prints it) and has no factorisation stall.
@@ -102,11 +144,21 @@ const ObjectSpec& substrate_spec() {
   return s;
 }
 
+StretchProtocol stretch_protocol(const ParamValues& v) {
+  const std::string waveform = v.text("stretch_waveform");
+  return {v.real("stretch_stress"),
+          v.real("stretch_cyclic_stress"),
+          waveform == "triangle" ? StretchWaveform::kTriangle
+          : waveform == "square" ? StretchWaveform::kSquare
+                                 : StretchWaveform::kSine,
+          v.real("stretch_period_mcs"),
+          v.real("stretch_biaxial_ratio"),
+          v.real("stretch_angle_deg")};
+}
+
 std::vector<double> boundary_load_from(const ParamValues& v, const StructuredMesh& mesh) {
   std::vector<double> load(static_cast<std::size_t>(mesh.dof_count()), 0.0);
-  if (v.text("boundary") == "stretch") {
-    add_uniaxial_stretch_loads(mesh, v.real("stretch_stress"), v.real("stretch_angle_deg"), load);
-  }
+  if (v.text("boundary") == "stretch") add_stretch_loads(mesh, stretch_protocol(v), 0.0, load);
   return load;
 }
 
@@ -153,6 +205,23 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   return substrate;
 }
 
+ViscoelasticParams viscoelastic_params(const Scenario& s) {
+  const ParamValues& v = *s.substrate();
+  const std::string rheology = v.text("rheology");
+  ViscoelasticParams params;
+  params.rheology = rheology == "kelvin_voigt" ? Rheology::kKelvinVoigt
+                    : rheology == "zener"      ? Rheology::kZener
+                                               : Rheology::kElastic;
+  params.relaxation_time_s = v.real("relaxation_time");
+  params.maxwell_modulus_ratio = v.real("maxwell_modulus_ratio");
+  params.time_step_s = seconds_per_mcs(s);
+  if (params.rheology != Rheology::kElastic && !(params.time_step_s > 0.0)) {
+    throw v.error("rheology", "'substrate.rheology' = \"" + rheology +
+                                  "\" needs the time of one MCS: set simulation.seconds_per_mcs");
+  }
+  return params;
+}
+
 void add_substrate(const Scenario& s, SimulationParts& parts) {
   const bool periodic_x = s.lattice().text("boundary_x") == "periodic";
   if (periodic_x || s.lattice().text("boundary_y") == "periodic") {
@@ -161,10 +230,27 @@ void add_substrate(const Scenario& s, SimulationParts& parts) {
   }
   parts.substrate =
       build_substrate(*s.substrate(), parts.state->lattice(), s.directory, *parts.fields);
+  parts.substrate->set_viscoelasticity(viscoelastic_params(s));
 }
 
 void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& simulation) {
   Substrate& substrate = simulation.set_substrate(std::move(parts.substrate));
+  const StretchProtocol stretch = stretch_protocol(*s.substrate());
+  const bool cyclic = s.substrate()->text("boundary") == "stretch" && stretch.time_dependent();
+  if (cyclic || substrate.viscoelasticity() != nullptr) {
+    // A cyclic stretch sets the load first in each MCS (the substrate's wire runs before the
+    // traction's, so this phase leads the mechanics stage). Without traction the substrate is
+    // solved here every MCS: the load changes, or a substrate with memory creeps under it.
+    if (cyclic) {
+      parts.add_phase(PhaseStage::kMechanics,
+                      std::make_unique<BoundaryStretchPhase>(stretch, substrate));
+    }
+    if (!s.traction()) {
+      parts.add_phase(PhaseStage::kMechanics, std::make_unique<SubstrateSolvePhase>(substrate));
+      parts.add_phase(PhaseStage::kMechanics, std::make_unique<StrainPhase>(substrate));
+    }
+    return;
+  }
   if (!s.traction()) {
     // The boundary load alone (a static stretch): solved once, when the run starts. A run
     // resumed from a checkpoint has the solved displacement already (and re-solving it warm

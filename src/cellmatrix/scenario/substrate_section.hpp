@@ -10,6 +10,10 @@
 //   boundary = "fixed"          # fixed (u = 0 on the border) | stretch (uniaxial, ch. 3)
 //   stretch_stress = 0          # Pa
 //   stretch_angle_deg = 0       # θ: stress along (−sin θ, cos θ); 0° pulls along y
+//   stretch_biaxial_ratio = 0   # σ⊥/σ∥ (1 = equibiaxial)
+//   stretch_cyclic_stress = 0   # Pa: cyclic stretch s(t) = stretch_stress + this · w(t/P)
+//   stretch_waveform = "sine"   # sine | triangle | square (w ∈ [0, 1], from 0)
+//   stretch_period_mcs = 10     # P
 //   solver = "direct"           # direct | multigrid | jacobi_pcg
 //   tolerance = 1e-8            # multigrid: relative residual; jacobi_pcg: ψ (1e-5 original)
 //   max_iterations = 10000
@@ -26,6 +30,7 @@
 #include "cellmatrix/core/param_values.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/scenario/simulation_parts.hpp"
+#include "cellmatrix/substrate/boundary_conditions.hpp"
 #include "cellmatrix/substrate/substrate.hpp"
 
 namespace cellmatrix {
@@ -35,11 +40,17 @@ const ObjectSpec& substrate_spec();
 // A solver key (tolerance, max_iterations) written in the [substrate] table `table` for a
 // solver that does not read it is an error, not silently ignored.
 void check_solver_keys(const toml::table& table, const ParamValues& values);
+// A stretch key (stretch_*) written in a [substrate] table whose boundary is not "stretch" is
+// an error: it would be ignored.
+void check_stretch_keys(const toml::table& table, const ParamValues& values);
 // The [substrate] table of the resolved scenario: every key with its value, less the solver
-// keys the chosen solver does not read (so that the run folder's scenario.toml runs again).
+// keys the chosen solver does not read and the stretch keys of a fixed border (so that the run
+// folder's scenario.toml runs again).
 toml::table resolved_substrate(const ParamValues& values);
 
-// The [substrate] table's boundary load on `mesh` (N/m per DOF): the uniaxial stretch, or
+// The [substrate] table's stretch protocol (boundary_conditions.hpp).
+StretchProtocol stretch_protocol(const ParamValues& values);
+// The [substrate] table's boundary load on `mesh` (N/m per DOF): the stretch at t = 0, or
 // zero for a fixed border. build_substrate and a stretch changed between MCS use it.
 std::vector<double> boundary_load_from(const ParamValues& values, const StructuredMesh& mesh);
 

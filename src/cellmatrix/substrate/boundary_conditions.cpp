@@ -34,6 +34,35 @@ void add_uniaxial_stretch_loads(const StructuredMesh& mesh, double stress_pa, do
   }
 }
 
+double stretch_waveform_value(StretchWaveform waveform, double cycles) {
+  const double phase = cycles - std::floor(cycles);
+  switch (waveform) {
+    case StretchWaveform::kSine:
+      return 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * phase));
+    case StretchWaveform::kTriangle:
+      return 1.0 - std::abs(1.0 - 2.0 * phase);
+    case StretchWaveform::kSquare:
+      return phase < 0.5 ? 0.0 : 1.0;
+  }
+  return 0.0;
+}
+
+double StretchProtocol::stress_at(double t_mcs) const {
+  if (!time_dependent()) return static_stress;
+  return static_stress + cyclic_stress * stretch_waveform_value(waveform, t_mcs / period_mcs);
+}
+
+void add_stretch_loads(const StructuredMesh& mesh, const StretchProtocol& protocol, double t_mcs,
+                       std::vector<double>& load) {
+  const double along = protocol.stress_at(t_mcs);
+  add_uniaxial_stretch_loads(mesh, along, protocol.angle_deg, load);
+  // Skipped when there is none: adding zeros would turn −0 loads into +0 and change bits.
+  if (protocol.biaxial_ratio != 0.0) {
+    add_uniaxial_stretch_loads(mesh, protocol.biaxial_ratio * along, protocol.angle_deg + 90.0,
+                               load);
+  }
+}
+
 std::vector<std::uint8_t> pinned_rigid_modes(const StructuredMesh& mesh) {
   std::vector<std::uint8_t> fixed(static_cast<std::size_t>(mesh.dof_count()), 0);
   const int ci = mesh.nx / 2, cj = mesh.ny / 2;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "cellmatrix/substrate/boundary_conditions.hpp"
@@ -167,6 +168,89 @@ TEST(Substrate, UniaxialStretchGivesAnalyticStrain) {
       }
     }
   }
+}
+
+// Biaxial stretch σ∥ = σ along d, σ⊥ = r·σ across: plane-stress Hooke's law gives
+// ε∥ = (σ∥ − ν σ⊥)/E and ε⊥ = (σ⊥ − ν σ∥)/E in every element (exact for bilinear elements).
+// r = 1 is the equibiaxial ε = σ(1 − ν)/E in every direction.
+TEST(Substrate, BiaxialStretchGivesAnalyticStrain) {
+  const double e_modulus = 12e3, nu = 0.45, sigma = 800.0;
+  for (double ratio : {1.0, 0.5, -0.5}) {
+    for (double angle : {0.0, 30.0, 90.0}) {
+      ElasticProblem p = uniform_problem(20, 16, e_modulus, nu);
+      p.fixed = pinned_rigid_modes(p.mesh);
+      std::vector<double> f(static_cast<std::size_t>(p.mesh.dof_count()), 0.0);
+      StretchProtocol protocol;
+      protocol.static_stress = sigma;
+      protocol.biaxial_ratio = ratio;
+      protocol.angle_deg = angle;
+      add_stretch_loads(p.mesh, protocol, 0.0, f);
+      auto solver = make_direct_solver();
+      const auto u = solve(*solver, p, f);
+      const double along = (sigma - nu * ratio * sigma) / e_modulus;
+      const double across = (ratio * sigma - nu * sigma) / e_modulus;
+      const double t = angle * 3.14159265358979323846 / 180;
+      const Vec2 d{-std::sin(t), std::cos(t)};
+      for (int j = 0; j < p.mesh.ny; ++j) {
+        for (int i = 0; i < p.mesh.nx; ++i) {
+          const SymTensor2 e = element_strain(p.mesh, u, i, j);
+          // ε projected on d and on d⊥ = (cos θ, sin θ), and the shear between them.
+          const double e_dd = e.xx * d.x * d.x + 2 * e.xy * d.x * d.y + e.yy * d.y * d.y;
+          const double e_pp = e.xx * d.y * d.y - 2 * e.xy * d.x * d.y + e.yy * d.x * d.x;
+          const double e_dp = (e.yy - e.xx) * d.x * d.y + e.xy * (d.x * d.x - d.y * d.y);
+          ASSERT_NEAR(e_dd, along, 1e-9) << ratio << " " << angle;
+          ASSERT_NEAR(e_pp, across, 1e-9) << ratio << " " << angle;
+          ASSERT_NEAR(e_dp, 0.0, 1e-9) << ratio << " " << angle;
+        }
+      }
+    }
+  }
+}
+
+// A static uniaxial protocol gives the uniaxial stretch's loads bit for bit (the shipped
+// ch. 2–3 scenarios keep their outputs), and loads are linear in s(t).
+TEST(Substrate, StaticUniaxialProtocolIsTheUniaxialStretch) {
+  const StructuredMesh mesh{13, 9, 2.5e-6};
+  std::vector<double> direct(static_cast<std::size_t>(mesh.dof_count()), 0.0);
+  std::vector<double> protocol_loads = direct;
+  add_uniaxial_stretch_loads(mesh, 700.0, 35.0, direct);
+  StretchProtocol protocol;
+  protocol.static_stress = 700.0;
+  protocol.angle_deg = 35.0;
+  add_stretch_loads(mesh, protocol, 123.4, protocol_loads);
+  ASSERT_EQ(std::memcmp(direct.data(), protocol_loads.data(), direct.size() * sizeof(double)), 0);
+}
+
+// w ∈ [0, 1], starting at 0, with the stated shapes and period; s(t) = σ_static + σ_cyclic·w.
+TEST(StretchProtocol, WaveformsAndStress) {
+  using W = StretchWaveform;
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kSine, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kSine, 0.5), 1.0);
+  EXPECT_NEAR(stretch_waveform_value(W::kSine, 0.25), 0.5, 1e-15);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kTriangle, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kTriangle, 0.25), 0.5);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kTriangle, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kTriangle, 0.75), 0.5);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kSquare, 0.25), 0.0);
+  EXPECT_DOUBLE_EQ(stretch_waveform_value(W::kSquare, 0.75), 1.0);
+  for (W w : {W::kSine, W::kTriangle, W::kSquare}) {
+    for (double c = 0.0; c < 3.0; c += 0.07) {
+      const double v = stretch_waveform_value(w, c);
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, 1.0);
+      EXPECT_NEAR(v, stretch_waveform_value(w, c + 2.0), 1e-12);  // period 1 cycle
+    }
+  }
+  StretchProtocol p;
+  p.static_stress = 100.0;
+  EXPECT_FALSE(p.time_dependent());
+  EXPECT_DOUBLE_EQ(p.stress_at(7.0), 100.0);
+  p.cyclic_stress = 400.0;
+  p.period_mcs = 8.0;
+  EXPECT_TRUE(p.time_dependent());
+  EXPECT_DOUBLE_EQ(p.stress_at(0.0), 100.0);
+  EXPECT_DOUBLE_EQ(p.stress_at(4.0), 500.0);    // half a period: the peak
+  EXPECT_NEAR(p.stress_at(10.0), 300.0, 1e-9);  // a quarter into the second cycle
 }
 
 TEST(Substrate, StretchAxisIsNinetyDegreesFromTheStretchAngle) {

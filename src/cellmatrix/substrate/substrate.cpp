@@ -11,6 +11,19 @@
 
 namespace cellmatrix {
 
+namespace {
+
+// The strains of element row j, element i's at out[i] (element_strain() over a row, with the
+// node rows read in place).
+void element_strain_row(const StructuredMesh& mesh, const double* u, int j, SymTensor2* out) {
+  const double* lower = u + 2 * static_cast<std::size_t>(mesh.node(0, j));
+  const double* upper = u + 2 * static_cast<std::size_t>(mesh.node(0, j + 1));
+  const double scale = 1.0 / (2.0 * mesh.spacing_m);
+  for (int i = 0; i < mesh.nx; ++i) out[i] = corner_strain(lower + 2 * i, upper + 2 * i, scale);
+}
+
+}  // namespace
+
 SubstrateFields add_substrate_fields(FieldRegistry& registry, const LatticeGeometry& geometry) {
   return {&registry.add<Principal>("strain", geometry),
           &registry.add<SymTensor2>("strain_tensor", geometry),
@@ -91,11 +104,24 @@ const SolveReport& Substrate::solve() {
   for (std::size_t d = 0; d < total_load_.size(); ++d) {
     total_load_[d] = boundary_load_[d] + cell_load_[d];
   }
-  last_report_ = solver_->solve(total_load_, displacement_);
+  if (memory_) {
+    memory_->effective_load(total_load_, effective_load_);
+    last_report_ = solver_->solve(effective_load_, displacement_);
+  } else {
+    last_report_ = solver_->solve(total_load_, displacement_);
+  }
   total_iterations_ += last_report_.iterations;
   total_seconds_ += last_report_.seconds;
   max_residual_ = std::max(max_residual_, last_report_.relative_residual);
   ++solves_;
+  if (memory_) {
+    const StructuredMesh& mesh = problem_.mesh;
+    for (int j = 0; j < mesh.ny; ++j) {
+      element_strain_row(mesh, displacement_.data(), j,
+                         element_strain_.data() + static_cast<std::size_t>(j) * mesh.nx);
+    }
+    memory_->advance(problem_, displacement_, element_strain_);
+  }
   if (!(last_report_.relative_residual <= kUntrustedResidual)) {
     throw SolveFailed(fmt::format(
         "the substrate solve ({}) did not converge: relative residual {:.3g} after {} "
@@ -121,6 +147,7 @@ void Substrate::save_state(CheckpointWriter& out) const {
   out.write(static_cast<std::uint8_t>(stress_needed()));
   out.write(uniform_stress_modulus_);
   solver_->save_state(out);
+  if (memory_) memory_->save_state(out);  // only with memory: elastic checkpoints keep their bytes
 }
 
 void Substrate::load_state(CheckpointReader& in) {
@@ -143,20 +170,17 @@ void Substrate::load_state(CheckpointReader& in) {
   (void)in.read<std::uint8_t>();
   set_uniform_stress_modulus(in.read<double>());
   solver_->load_state(in);
+  if (memory_) memory_->load_state(in);
 }
 
-namespace {
-
-// The strains of element row j, element i's at out[i] (element_strain() over a row, with the
-// node rows read in place).
-void element_strain_row(const StructuredMesh& mesh, const double* u, int j, SymTensor2* out) {
-  const double* lower = u + 2 * static_cast<std::size_t>(mesh.node(0, j));
-  const double* upper = u + 2 * static_cast<std::size_t>(mesh.node(0, j + 1));
-  const double scale = 1.0 / (2.0 * mesh.spacing_m);
-  for (int i = 0; i < mesh.nx; ++i) out[i] = corner_strain(lower + 2 * i, upper + 2 * i, scale);
+void Substrate::set_viscoelasticity(const ViscoelasticParams& params) {
+  memory_.reset();
+  // τ = 0 has no memory: exactly the elastic substrate (same bits, no extra work).
+  if (params.rheology == Rheology::kElastic || params.relaxation_time_s == 0.0) return;
+  memory_ = std::make_unique<ViscoelasticMemory>(params, problem_);
+  effective_load_.assign(displacement_.size(), 0.0);
+  element_strain_.assign(static_cast<std::size_t>(problem_.mesh.nx) * problem_.mesh.ny, {});
 }
-
-}  // namespace
 
 void Substrate::update_fields() {
   const StructuredMesh& mesh = problem_.mesh;
@@ -174,7 +198,12 @@ void Substrate::update_fields() {
     if (!stress_needed) continue;
     for (int i = 0; i < mesh.nx; ++i) {
       const SiteIndex site = first + i;
-      const SymTensor2 stress = material.stress(row[i], i, j);
+      SymTensor2 stress = material.stress(row[i], i, j);
+      if (memory_) {
+        const SymTensor2& viscous = memory_->viscous_stress(static_cast<std::size_t>(i) +
+                                                            static_cast<std::size_t>(j) * mesh.nx);
+        stress = {stress.xx + viscous.xx, stress.yy + viscous.yy, stress.xy + viscous.xy};
+      }
       (*fields_.stress)[site] = stress;
       (*fields_.hydrostatic_stress)[site] = std::max(0.0, 0.5 * (stress.xx + stress.yy));
     }

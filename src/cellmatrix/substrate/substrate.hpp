@@ -2,7 +2,8 @@
 // and stresses out, as named lattice fields. It knows nothing about cells.
 //
 // Per MCS: set_loads() (nodal forces, N per metre of thickness), solve() (K is assembled and
-// factorised once, the substrate is taken undeformed each MCS; iterative solvers warm-start
+// factorised once; the substrate is taken undeformed each MCS unless it has memory, see
+// set_viscoelasticity; iterative solvers warm-start
 // from the previous solution), then update_fields() writes, for every site/element:
 //   strain            Principal     principal strains ε₁ ≥ ε₂ and directions (eq. 3.3–3.5)
 //   strain_tensor     SymTensor2    (ε_xx, ε_yy, ε_xy)
@@ -21,6 +22,7 @@
 #include "cellmatrix/lattice/site_field.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 #include "cellmatrix/substrate/material.hpp"
+#include "cellmatrix/substrate/viscoelasticity.hpp"
 
 namespace cellmatrix {
 
@@ -85,6 +87,12 @@ class Substrate {
     return stress_material_ ? *stress_material_ : *material_;
   }
 
+  // A substrate with memory (viscoelasticity.hpp): from the next solve on, each solve
+  // advances the viscoelastic law by one MCS, and the stress fields add the viscous stress.
+  // Elastic (the default) = the thesis's substrate, undeformed again every MCS.
+  void set_viscoelasticity(const ViscoelasticParams& params);
+  const ViscoelasticMemory* viscoelasticity() const { return memory_.get(); }
+
   const ElasticProblem& problem() const { return problem_; }
   const std::vector<double>& displacement() const { return displacement_; }
   const std::vector<double>& total_load() const { return total_load_; }
@@ -118,7 +126,10 @@ class Substrate {
   int solves_ = 0;
   double uniform_stress_modulus_ = 0.0;  // 0: stresses from material_
   std::unique_ptr<Material> material_;
-  std::unique_ptr<Material> stress_material_;  // the uniform-E material, if set
+  std::unique_ptr<Material> stress_material_;   // the uniform-E material, if set
+  std::unique_ptr<ViscoelasticMemory> memory_;  // null: elastic
+  std::vector<double> effective_load_;          // the load of the solve with memory
+  std::vector<SymTensor2> element_strain_;      // scratch of the memory's update
   bool solver_ready_ = false;
   double setup_seconds_ = 0.0;
 };

@@ -1,0 +1,215 @@
+"""Chapter 7 rows (issue 17): models the thesis's discussion asks for, run as predictions.
+
+These rows are not reproductions: the thesis has no figure to match. Each states what was
+measured (ensemble mean ± SD, n runs) and one check fixed before the runs, derived from the
+model's structure or from the thesis's own words, that the ensemble could fail:
+
+* 7.cyclic (scenarios/ch7/cyclic_stretch.toml): cell orientation under cyclic uniaxial stretch.
+  Model M2 of ch. 4 senses the matrix only through the hydrostatic stress (eq. 4.12-4.13),
+  which a uniform stretch shifts by the same σ/2 everywhere: it has no orientational cue, so
+  by the square lattice's symmetry its orientation order S = <cos 2(θ − θ_stretch)> has mean
+  0 under any stretch. Check: |S| ≤ 2.8 standard errors at every condition (Bonferroni over
+  up to 12 conditions at 5 %). The ch. 3 model (strain-stiffening durotaxis, eq. 3.2) feels
+  the instantaneous strain with no memory; static stretch aligns it along the stretch
+  (fig. 3.1), so under a cyclic one it should align along the stretch at every period. Check:
+  S > 0 by Welch z > 2 at every period. Experiments align perpendicular to cyclic stretch.
+* 7.viscous (scenarios/ch7/viscoelastic_network.toml): the fig. 2.5 network at E = 10 kPa on
+  a Zener substrate (relaxed modulus E, Maxwell arm κE = E) across the relaxation time τ. For
+  τ ≪ Δt it is the elastic 10 kPa substrate (networks, fig. 2.5); for τ ≫ the run the arm
+  never relaxes and the substrate is the elastic (1 + κ)E = 20 kPa one, where fig. 2.5 has
+  clusters. Check: the compactness at the longest τ exceeds that at τ = 0 (Welch z > 2), and
+  approaches that of the elastic 20 kPa control.
+* 7.growth (scenarios/ch7/branching_proliferation.toml): the fig. 6.2 tissue with growth and
+  division against the same tissue without (growth_rate = 0). The thesis (§6.5): "if we
+  allow cell proliferation, branch splitting does occur". Check: more skeleton branches with
+  proliferation than without, Welch z > 2.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from figlib import (Context, Figure, Stat, Sweep, Verdict, cells_table, column, last_frame,
+                    metrics_table, plot_errorbars, plot_frames, run_sweep, stat,
+                    stretch_axis_deg, welch_greater, write_table)
+
+# Bonferroni for up to 12 conditions at a 5 % family-wise rate: z = Φ⁻¹(1 − 0.05/24) ≈ 2.87;
+# 2.8 is the rounded bar (a slightly stricter family-wise rate of ≈ 6 %).
+NO_CUE_Z = 2.8
+
+
+def orientation_order(run_dir, from_mcs: int, axis_deg: float) -> float:
+    """S of one run: cos 2(θ − axis) of its cell's long axis, averaged over the samples of
+    cells.csv from `from_mcs` on (one cell per run)."""
+    cells = cells_table(run_dir)
+    late = cells[cells["mcs"] >= from_mcs]
+    theta = np.radians(column(late, "orientation_deg"))
+    return float(np.mean(np.cos(2.0 * (theta - math.radians(axis_deg)))))
+
+
+def late_mean(run_dir, name: str, from_mcs: int) -> float:
+    cells = cells_table(run_dir)
+    return float(np.mean(column(cells[cells["mcs"] >= from_mcs], name)))
+
+
+def per_condition(rows: list[dict], keys: list[str], value) -> dict[tuple, Stat]:
+    out: dict[tuple, list[float]] = {}
+    for r in rows:
+        out.setdefault(tuple(r[k] for k in keys), []).append(value(r))
+    return {k: stat(v) for k, v in out.items()}
+
+
+def fig_7_cyclic(ctx: Context) -> Verdict:
+    axis = stretch_axis_deg(0)  # both scenarios stretch along y (stretch_angle_deg = 0)
+    if ctx.quick:
+        periods, amplitudes, reps, mcs = ["2", "50"], ["3000"], 6, 1000
+        ch3_reps = 10
+    else:
+        periods, amplitudes, reps, mcs = ["2", "5", "10", "20", "50", "100"], ["1000", "3000"], \
+            20, 2000
+        ch3_reps = 40
+    from_mcs = mcs // 2  # the second half: the cell has spread (fig. 4.3 settles in ≈ 300 MCS)
+    sets = ["output.frame_every=0"]
+    fa = run_sweep(ctx, "fa_cyclic", Sweep("scenarios/ch7/cyclic_stretch.toml",
+                                           {"substrate.stretch_period_mcs": periods,
+                                            "substrate.stretch_cyclic_stress": amplitudes},
+                                           reps, mcs, sets))
+    control = run_sweep(ctx, "fa_control", Sweep("scenarios/ch7/cyclic_stretch.toml", {}, reps,
+                                                 mcs, sets + ["substrate.stretch_cyclic_stress=0"]))
+    keys = ["substrate.stretch_period_mcs", "substrate.stretch_cyclic_stress"]
+    s_fa = per_condition(fa, keys, lambda r: orientation_order(r["dir"], from_mcs, axis))
+    s_fa[("—", "0")] = stat([orientation_order(r["dir"], from_mcs, axis) for r in control])
+    area = per_condition(fa, keys, lambda r: late_mean(r["dir"], "area_px", from_mcs))
+    area[("—", "0")] = stat([late_mean(r["dir"], "area_px", from_mcs) for r in control])
+
+    # The ch. 3 model (fig. 3.1's contractile cell), cycling from 0 to its static 1000 Pa.
+    ch3 = run_sweep(ctx, "ch3_cyclic", Sweep("scenarios/ch3/single_cell_stretch.toml",
+                                             {"substrate.stretch_period_mcs": periods}, ch3_reps,
+                                             500, ["output.frame_every=0",
+                                                   "substrate.stretch_stress=0",
+                                                   "substrate.stretch_cyclic_stress=1000"]))
+    s_ch3 = per_condition(ch3, ["substrate.stretch_period_mcs"],
+                          lambda r: orientation_order(r["dir"], 250, axis))
+
+    table = [["M2", p, a, s.mean, s.sd, s.n, area[(p, a)].mean] for (p, a), s in s_fa.items()]
+    table += [["ch3", p, "1000", s.mean, s.sd, s.n, ""] for (p,), s in s_ch3.items()]
+    write_table(ctx.out / "figure.csv", ["model", "period_mcs", "cyclic_stress_pa", "S_mean",
+                                         "S_sd", "n", "area_sites"], table)
+    x = [float(p) for p in periods]
+    series = {f"M2, {a} Pa": (x, [s_fa[(p, a)] for p in periods]) for a in amplitudes}
+    series["ch. 3 model, 1000 Pa"] = (x, [s_ch3[(p,)] for p in periods])
+    plot_errorbars(ctx.out / "plot.png", series, "period (MCS)",
+                   "S = <cos 2(θ − θ_stretch)>", "Cyclic stretch: orientation order "
+                   "(+1 along, −1 across)", logx=True)
+
+    no_cue = all(abs(s.mean) <= NO_CUE_Z * s.sem for s in s_fa.values() if s.n > 1)
+    parallel = all(welch_greater(s, Stat(0.0, 0.0, s.n)) for s in s_ch3.values())
+    fa_text = "; ".join(f"P={p}, {a} Pa: S {s.text()}, area {area[(p, a)].mean:.0f} sites"
+                        for (p, a), s in s_fa.items())
+    ch3_text = "; ".join(f"P={p}: S {s.text()}" for (p,), s in s_ch3.items())
+    return Verdict(no_cue and parallel,
+                   f"M2 (no cue predicted, |S| ≤ {NO_CUE_Z} SE: {'yes' if no_cue else 'NO'}): "
+                   f"{fa_text}. Ch. 3 model (parallel predicted: {'yes' if parallel else 'NO'}): "
+                   f"{ch3_text}. Neither aligns across the stretch as cells do in experiments")
+
+
+def fig_7_viscous(ctx: Context) -> Verdict:
+    metrics = ['output.metrics=["compactness","branch_length_total"]']
+    if ctx.quick:
+        taus, reps, mcs = ["0", "300", "30000"], 3, 1000
+        sets = ["lattice.width=200", "lattice.height=200"]  # the 2.5 quick size
+    else:
+        taus, reps, mcs = ["0", "30", "100", "300", "1000", "3000", "30000"], 10, 3000
+        sets = []
+    sets += [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}"] + metrics
+    rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/viscoelastic_network.toml",
+                                         {"substrate.relaxation_time": taus}, reps, mcs, sets))
+    # The τ → ∞ limit: the elastic substrate of the instantaneous modulus (1 + κ)E = 20 kPa.
+    stiff = run_sweep(ctx, "elastic_20kPa", Sweep("scenarios/ch2/network.toml",
+                                                  {"substrate.youngs_modulus": ["20000"]}, reps,
+                                                  mcs, sets))
+    key = "substrate.relaxation_time"
+    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"]
+                                                   .iloc[-1]))
+    skeleton = per_condition(rows, [key], lambda r: float(
+        metrics_table(r["dir"])["branch_length_total"].iloc[-1]))
+    c_stiff = stat([float(metrics_table(r["dir"])["compactness"].iloc[-1]) for r in stiff])
+    write_table(ctx.out / "figure.csv", ["relaxation_time_s", "compactness_mean",
+                                         "compactness_sd", "skeleton_mean", "n"],
+                [[t, c[(t,)].mean, c[(t,)].sd, skeleton[(t,)].mean, c[(t,)].n] for t in taus]
+                + [["elastic 20 kPa", c_stiff.mean, c_stiff.sd, "", c_stiff.n]])
+    # τ = 0 drawn at a tenth of the smallest positive τ on the log axis.
+    x = [float(t) if float(t) > 0 else float(taus[1]) / 10 for t in taus]
+    plot_errorbars(ctx.out / "plot.png", {"Zener, E = 10 kPa, κ = 1": (x, [c[(t,)] for t in taus]),
+                                         "elastic 20 kPa": ([x[-1]], [c_stiff])},
+                   "relaxation time τ (s; leftmost: τ = 0)", "compactness",
+                   "Network on a viscoelastic substrate", logx=True)
+    frames = [(f"τ = {r[key]} s", last_frame(r["dir"])) for r in rows if r["replicate"] == "0"]
+    if all(f for _, f in frames):
+        plot_frames(ctx.out / "frames.png", frames, "Network patterns against τ")
+    longest, elastic = (taus[-1],), (taus[0],)
+    passed = welch_greater(c[longest], c[elastic])
+    return Verdict(passed, "compactness " + ", ".join(f"τ={t} s {c[(t,)].text()}" for t in taus)
+                   + f"; elastic 20 kPa {c_stiff.text()}; skeleton length "
+                   + ", ".join(f"τ={t} s {skeleton[(t,)].mean:.0f}" for t in taus) + " sites")
+
+
+def fig_7_growth(ctx: Context) -> Verdict:
+    metrics = '["compactness","branch_count","branch_length_mean","tissue_area","cell_count"]'
+    sets = ["output.metrics_every=250", "output.field_vti_every=0", f"output.metrics={metrics}"]
+    if ctx.quick:
+        # 200 cells on 200² for 2000 MCS (the 6.2 quick size); the rate scaled ×10 so that the
+        # tissue still about doubles in the shorter run (a cycle of ≈ 2000 MCS).
+        sets += ["lattice.width=200", "lattice.height=200", "init.0.count=200"]
+        rates, reps, mcs = ["0", "0.025"], 4, 2000
+    else:
+        rates, reps, mcs = ["0", "0.0025"], 10, 20000
+    rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/branching_proliferation.toml",
+                                         {"proliferation.growth_rate": rates}, reps, mcs,
+                                         sets + ["output.frame_every=" + str(mcs)]))
+    names = ["branch_count", "compactness", "cell_count", "tissue_area", "branch_length_mean"]
+    s = {n: per_condition(rows, ["proliferation.growth_rate"],
+                          lambda r, n=n: float(metrics_table(r["dir"])[n].iloc[-1]))
+         for n in names}
+    without, with_growth = (rates[0],), (rates[1],)
+    write_table(ctx.out / "figure.csv", ["growth_rate"] + [f"{n}_{q}" for n in names
+                                                            for q in ("mean", "sd")] + ["n"],
+                [[r[0]] + [v for n in names for v in (s[n][r].mean, s[n][r].sd)]
+                 + [s[names[0]][r].n] for r in (without, with_growth)])
+    frames = [(f"growth_rate {r['proliferation.growth_rate']}", last_frame(r["dir"]))
+              for r in rows if r["replicate"] == "0"]
+    if all(f for _, f in frames):
+        plot_frames(ctx.out / "frames.png", frames, "Branching without and with proliferation")
+    series = {}
+    for label, rate in (("no proliferation", without), ("proliferation", with_growth)):
+        runs = [r for r in rows if (r["proliferation.growth_rate"],) == rate]
+        table = [metrics_table(r["dir"]) for r in runs]
+        t = column(table[0], "mcs")
+        counts = np.array([column(m, "branch_count") for m in table])
+        series[label] = (list(t), [stat(counts[:, i]) for i in range(counts.shape[1])])
+    plot_errorbars(ctx.out / "plot.png", series, "MCS", "skeleton branches",
+                   "Branching with and without proliferation")
+    passed = welch_greater(s["branch_count"][with_growth], s["branch_count"][without])
+
+    def at(r):
+        return (f"branches {s['branch_count'][r].text()}, compactness "
+                f"{s['compactness'][r].text()}, cells {s['cell_count'][r].mean:.0f}, tissue "
+                f"{s['tissue_area'][r].mean:.0f} sites")
+
+    return Verdict(passed, f"at MCS {mcs}: without: {at(without)}; with g = {rates[1]} "
+                           f"sites/MCS: {at(with_growth)}")
+
+
+FIGURES_CH7 = [
+    Figure("7.cyclic", "cyclic stretch (prediction)",
+           "prediction: model M2 has no orientational cue under cyclic stretch (S = 0); the "
+           "ch. 3 model aligns along it at every period (experiments: across)", fig_7_cyclic),
+    Figure("7.viscous", "network on a viscoelastic substrate (prediction)",
+           "prediction: long relaxation times act as the instantaneous modulus (1 + κ)E = "
+           "20 kPa: the network gives way to clusters (compactness up)", fig_7_viscous),
+    Figure("7.growth", "branching with proliferation (prediction)",
+           "§6.5: with proliferation, branch splitting occurs: more branches than without",
+           fig_7_growth),
+]
