@@ -19,6 +19,18 @@ model's structure or from the thesis's own words, that the ensemble could fail:
   never relaxes and the substrate is the elastic (1 + κ)E = 20 kPa one, where fig. 2.5 has
   clusters. Check: the compactness at the longest τ exceeds that at τ = 0 (Welch z > 2), and
   approaches that of the elastic 20 kPa control.
+* 7.remodel (scenarios/ch7/remodelling_network.toml): the fig. 2.5 network on a matrix that
+  flows with a fraction r of the displacement (continuity equation, E = E₀ρ²). The cells
+  contract the matrix under them and stretch it between them (fig. 2.5's strain fields).
+  Check: at the end the mean density under the cells exceeds that of the free matrix (Welch
+  z > 2 over runs), with the mean density 1 (Σρ kept; 1e-6).
+* 7.tgfb (scenarios/ch7/tgfb_branching.toml): the ch. 6 tissue on a substrate, its inhibitor
+  replaced by TGF-β released from the matrix by hydrostatic stress. The cells' traction is a
+  prescribed force (eq. 2.7) and the plate is homogeneous and linear: its stresses, and so the
+  release, do not depend on E (u ∝ 1/E, σ = E·ε independent of E), and nothing else in this
+  model reads E. Check: on 1 and 30 kPa the released amount and the compactness agree (|Welch
+  z| < 2 for each), and release drives branching like the ch. 6 inhibitor (compactness with
+  release below that without, release_rate = 0, Welch z > 2).
 * 7.growth (scenarios/ch7/branching_proliferation.toml): the fig. 6.2 tissue with growth and
   division against the same tissue without (growth_rate = 0). The thesis (§6.5): "if we
   allow cell proliferation, branch splitting does occur". Check: more skeleton branches with
@@ -27,7 +39,9 @@ model's structure or from the thesis's own words, that the ensemble could fail:
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -156,6 +170,109 @@ def fig_7_viscous(ctx: Context) -> Verdict:
                    + ", ".join(f"τ={t} s {skeleton[(t,)].mean:.0f}" for t in taus) + " sites")
 
 
+def released(run_dir) -> float:
+    """TGF-β released from the matrix over the run (summary.json: fields.tgfb.secreted)."""
+    return float(json.loads((Path(run_dir) / "summary.json").read_text())["fields"]["tgfb"]
+                 ["secreted"])
+
+
+def welch_z(a: Stat, b: Stat) -> float:
+    se = math.sqrt(a.sd**2 / max(a.n, 1) + b.sd**2 / max(b.n, 1))
+    return (a.mean - b.mean) / se if se > 0 else (0.0 if a.mean == b.mean else math.inf)
+
+
+def summary_of(run_dir) -> dict:
+    return json.loads((Path(run_dir) / "summary.json").read_text())
+
+
+def fig_7_remodel(ctx: Context) -> Verdict:
+    metrics = ['output.metrics=["compactness","branch_length_total"]']
+    if ctx.quick:
+        rates, reps, mcs = ["0", "0.05"], 3, 1000
+        sets = ["lattice.width=200", "lattice.height=200"]
+    else:
+        rates, reps, mcs = ["0", "0.01", "0.02", "0.05", "0.1"], 10, 3000
+        sets = []
+    sets += [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}"] + metrics
+    rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/remodelling_network.toml",
+                                         {"substrate.remodelling_rate": rates}, reps, mcs, sets))
+    key = "substrate.remodelling_rate"
+    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"].iloc[-1]))
+    remodelled = [r for r in rows if float(r[key]) > 0]
+    under = per_condition(remodelled, [key],
+                          lambda r: summary_of(r["dir"])["matrix_density"]["under_cells_mean"])
+    free = per_condition(remodelled, [key],
+                         lambda r: summary_of(r["dir"])["matrix_density"]["medium_mean"])
+    mean = per_condition(remodelled, [key],
+                         lambda r: summary_of(r["dir"])["matrix_density"]["mean"])
+    write_table(ctx.out / "figure.csv", ["remodelling_rate", "compactness_mean", "compactness_sd",
+                                         "density_under_cells", "density_free", "n"],
+                [[r, c[(r,)].mean, c[(r,)].sd,
+                  under[(r,)].mean if (r,) in under else 1.0,
+                  free[(r,)].mean if (r,) in free else 1.0, c[(r,)].n] for r in rates])
+    plot_errorbars(ctx.out / "plot.png", {"compactness": (list(range(len(rates))),
+                                                          [c[(r,)] for r in rates])},
+                   "remodelling rate r (per MCS)", "compactness at the end",
+                   "Network on a remodelled matrix", xticklabels=rates)
+    frames = [(f"r = {r[key]}", last_frame(r["dir"])) for r in rows if r["replicate"] == "0"]
+    if all(f for _, f in frames):
+        plot_frames(ctx.out / "frames.png", frames, "Network on a remodelled matrix (E shown)")
+    compacted = all(welch_greater(under[k], free[k]) for k in under)
+    kept = all(abs(m.mean - 1.0) <= 1e-6 for m in mean.values())
+    return Verdict(compacted and kept,
+                   "compactness " + ", ".join(f"r={r} {c[(r,)].text()}" for r in rates)
+                   + "; density under cells " + ", ".join(f"r={k[0]} {v.text()}"
+                                                          for k, v in under.items())
+                   + ", free matrix " + ", ".join(f"r={k[0]} {v.text()}" for k, v in free.items())
+                   + ", mean " + ", ".join(f"{v.mean:.6f}" for v in mean.values()))
+
+
+def fig_7_tgfb(ctx: Context) -> Verdict:
+    sets = ["output.metrics_every=250", "output.field_vti_every=0",
+            'output.metrics=["compactness","branch_count"]']
+    if ctx.quick:
+        sets += ["lattice.width=200", "lattice.height=200", "init.0.count=200"]
+        reps, mcs = 4, 2000
+    else:
+        reps, mcs = 10, 20000
+    sets.append(f"output.frame_every={mcs}")
+    scenario = "scenarios/ch7/tgfb_branching.toml"
+    rows = run_sweep(ctx, "sweep", Sweep(scenario, {"substrate.youngs_modulus": ["1000", "30000"]},
+                                         reps, mcs, sets))
+    control = run_sweep(ctx, "no_release", Sweep(scenario, {}, reps, mcs,
+                                                 sets + ["fields.tgfb.release_rate=0"]))
+    key = "substrate.youngs_modulus"
+    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"].iloc[-1]))
+    amount = per_condition(rows, [key], lambda r: released(r["dir"]))
+    c_none = stat([float(metrics_table(r["dir"])["compactness"].iloc[-1]) for r in control])
+    soft, stiff = ("1000",), ("30000",)
+    write_table(ctx.out / "figure.csv", ["condition", "compactness_mean", "compactness_sd",
+                                         "released_mean", "released_sd", "n"],
+                [["1 kPa", c[soft].mean, c[soft].sd, amount[soft].mean, amount[soft].sd,
+                  c[soft].n],
+                 ["30 kPa", c[stiff].mean, c[stiff].sd, amount[stiff].mean, amount[stiff].sd,
+                  c[stiff].n],
+                 ["no release", c_none.mean, c_none.sd, 0.0, 0.0, c_none.n]])
+    plot_errorbars(ctx.out / "plot.png", {"compactness": ([0, 1, 2], [c[soft], c[stiff], c_none])},
+                   "", "compactness at the end", "Stress-released TGF-β: soft, stiff, none",
+                   xticklabels=["1 kPa", "30 kPa", "no release"])
+    frames = [(f"{float(r[key]) / 1e3:g} kPa", last_frame(r["dir"])) for r in rows
+              if r["replicate"] == "0"]
+    frames += [("no release", last_frame(r["dir"])) for r in control if r["replicate"] == "0"]
+    if all(f for _, f in frames):
+        plot_frames(ctx.out / "frames.png", frames, "Branching with stress-released TGF-β")
+    same_release = abs(welch_z(amount[soft], amount[stiff])) < 2
+    same_shape = abs(welch_z(c[soft], c[stiff])) < 2
+    drives = welch_greater(c_none, c[soft]) and welch_greater(c_none, c[stiff])
+    return Verdict(same_release and same_shape and drives,
+                   f"at MCS {mcs}: 1 kPa: compactness {c[soft].text()}, released "
+                   f"{amount[soft].text('{:.4g}')}; 30 kPa: compactness {c[stiff].text()}, "
+                   f"released {amount[stiff].text('{:.4g}')}; no release: compactness "
+                   f"{c_none.text()} (E-independent release: "
+                   f"{'yes' if same_release and same_shape else 'NO'}; release drives "
+                   f"branching: {'yes' if drives else 'NO'})")
+
+
 def fig_7_growth(ctx: Context) -> Verdict:
     metrics = '["compactness","branch_count","branch_length_mean","tissue_area","cell_count"]'
     sets = ["output.metrics_every=250", "output.field_vti_every=0", f"output.metrics={metrics}"]
@@ -209,6 +326,12 @@ FIGURES_CH7 = [
     Figure("7.viscous", "network on a viscoelastic substrate (prediction)",
            "prediction: long relaxation times act as the instantaneous modulus (1 + κ)E = "
            "20 kPa: the network gives way to clusters (compactness up)", fig_7_viscous),
+    Figure("7.remodel", "network on a remodelled matrix (prediction)",
+           "the cells compact the matrix under them (denser than the free matrix), Σρ kept; "
+           "compactness reported against the rate", fig_7_remodel),
+    Figure("7.tgfb", "stress-released TGF-β and branching (prediction)",
+           "prediction: under prescribed traction the release does not depend on E: soft and "
+           "stiff branch alike; release drives branching (against none)", fig_7_tgfb),
     Figure("7.growth", "branching with proliferation (prediction)",
            "§6.5: with proliferation, branch splitting occurs: more branches than without",
            fig_7_growth),

@@ -36,8 +36,8 @@ double CellSources::max_rate() const {
   return params_.decay + max_uptake;
 }
 
-void CellSources::update(const CpmState& state, ReactionDiffusion& field) {
-  if (state_ == &state && version_ == state.version()) return;
+bool CellSources::update(const CpmState& state, ReactionDiffusion& field) {
+  if (state_ == &state && version_ == state.version()) return false;
   const Lattice& lattice = state.lattice();
   const LatticeGeometry& geometry = field.field().geometry();
   if (lattice.width() != geometry.width || lattice.height() != geometry.height ||
@@ -69,6 +69,7 @@ void CellSources::update(const CpmState& state, ReactionDiffusion& field) {
   field.rates_changed();
   state_ = &state;
   version_ = state.version();
+  return true;
 }
 
 }  // namespace cellmatrix

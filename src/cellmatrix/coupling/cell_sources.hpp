@@ -35,7 +35,8 @@ class CellSources {
   double max_rate() const;
   // Writes the sources and rates of `state` into `field` if the configuration changed since
   // the last call (CpmState::version()); `state`'s lattice must have the field's geometry.
-  void update(const CpmState& state, ReactionDiffusion& field);
+  // Returns whether it wrote them.
+  bool update(const CpmState& state, ReactionDiffusion& field);
   const CellSourceParams& params() const { return params_; }
 
  private:

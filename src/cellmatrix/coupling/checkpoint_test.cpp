@@ -225,6 +225,25 @@ Case viscoelastic_network() {
           8};
 }
 
+// Stress-released TGF-β (issue 17): the latent pool is a field and crosses the checkpoint.
+Case tgfb_branching() {
+  return {"tgfb_branching",
+          "scenarios/ch7/tgfb_branching.toml",
+          {"lattice.width=50", "lattice.height=50", "init.0.count=20", "fields.tgfb.start_mcs=4"},
+          8,
+          8};
+}
+
+// Matrix remodelling (issue 17): the density and the remodelled E cross the checkpoint, and
+// the restored substrate sets its solver up on the remodelled E.
+Case remodelling_network() {
+  return {"remodelling_network",
+          "scenarios/ch7/remodelling_network.toml",
+          {"lattice.width=48", "lattice.height=48", "substrate.remodelling_every=3"},
+          8,
+          8};
+}
+
 // Cells whose (unwrapped) moments a recount of the lattice would not reproduce.
 int cells_unlike_a_recount(const CpmState& state, const Neighbourhood& perimeter) {
   const std::vector<CellMoments> recount = count_moments(state.lattice(), state.cells(), perimeter);
@@ -272,6 +291,16 @@ TEST(Checkpoint, BranchingWithAFieldContinuesBitForBit) {
 TEST(Checkpoint, ViscoelasticSubstrateContinuesBitForBit) {
   const Simulation sim = expect_bit_identical_continuation(viscoelastic_network());
   ASSERT_NE(sim.substrate()->viscoelasticity(), nullptr);
+}
+
+TEST(Checkpoint, StressReleasedFieldContinuesBitForBit) {
+  const Simulation sim = expect_bit_identical_continuation(tgfb_branching());
+  EXPECT_GT(sim.phase<FieldPhase>()->field().ledger().secreted, 0.0);
+}
+
+TEST(Checkpoint, RemodelledMatrixContinuesBitForBit) {
+  const Simulation sim = expect_bit_identical_continuation(remodelling_network());
+  EXPECT_NE(sim.fields().get<double>("youngs_modulus").at(24, 24), 10000.0);
 }
 
 TEST(Checkpoint, ProliferatingTissueContinuesBitForBit) {

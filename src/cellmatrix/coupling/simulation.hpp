@@ -147,6 +147,15 @@ class Simulation {
     }
     return nullptr;
   }
+  // Every phase of type T, in phase order.
+  template <class T>
+  std::vector<const T*> phases_of() const {
+    std::vector<const T*> found;
+    for (const auto& p : phases_) {
+      if (const auto* typed = dynamic_cast<const T*>(p.get())) found.push_back(typed);
+    }
+    return found;
+  }
   // Work done once, when the simulation first runs (before its first observation), not when
   // it is built: a static substrate solve, so that `validate` (which only builds) never pays
   // for a factorisation (a 400² direct solve took a minute on a loaded machine).

@@ -33,11 +33,43 @@ const ObjectSpec& field_spec() {
                   "field steps per MCS (table 6.1: 15)"),
        make_param("start_mcs", ParamType::kInteger, "MCS", 0.0, std::nullopt, "0",
                   "the field runs from this MCS on (ch. 6: 100)"),
+       make_param("latent", ParamType::kReal, "concentration", 0.0, std::nullopt, "0",
+                  "a latent pool L bound to the matrix on every site at t = 0, released by the "
+                  "substrate's hydrostatic stress into the field (ch. 7, TGF-β; needs "
+                  "[substrate])"),
+       make_param("release_rate", ParamType::kReal, "1/s", 0.0, std::nullopt, "0",
+                  "k_r: dL/dt = −k_r σ_h/(σ_h + σ_r) L, the release rate at high stress"),
+       make_param("release_stress", ParamType::kReal, "Pa", 1e-9, std::nullopt, "1000",
+                  "σ_r: the hydrostatic stress of half the release rate"),
        make_param("unit", ParamType::kString, "", std::nullopt, std::nullopt, "\"a.u.\"",
                   "the unit of c, shown in frame legends (ch. 6 concentrations are "
                   "dimensionless: arbitrary units)")}};
   return s;
 }
+
+namespace {
+
+// The latent pool NAME_latent (a field, so frames, VTI output and checkpoints carry it) and its
+// release by the substrate's hydrostatic stress.
+std::unique_ptr<StressRelease> stress_release_of(const std::string& name, const ParamValues& v,
+                                                 FieldRegistry& fields) {
+  if (!fields.has("hydrostatic_stress")) {
+    throw v.error("latent",
+                  "'" + v.path() + ".latent' is released by matrix stress and needs a [substrate]");
+  }
+  const std::string pool = name + "_latent";
+  if (fields.has(pool)) throw v.error("latent", "a field named '" + pool + "' exists already");
+  const LatticeGeometry geometry = fields.get<double>(name).geometry();
+  SiteField<double>& latent = fields.add<double>(pool, geometry, 0.0);
+  for (int y = 0; y < geometry.height; ++y) {
+    for (int x = 0; x < geometry.width; ++x) latent.at(x, y) = v.real("latent");
+  }
+  return std::make_unique<StressRelease>(
+      StressReleaseParams{v.real("release_rate"), v.real("release_stress")}, latent,
+      fields.read<double>("hydrostatic_stress"));
+}
+
+}  // namespace
 
 std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValues& v,
                                         const CpmState& state, FieldRegistry& fields) {
@@ -76,9 +108,13 @@ std::unique_ptr<FieldPhase> build_field(const std::string& name, const ParamValu
   } catch (const std::invalid_argument& e) {
     throw v.error("diffusion", e.what());
   }
-  return std::make_unique<FieldPhase>(name, std::move(rd), std::move(*sources), v.real("time_step"),
-                                      static_cast<int>(v.integer("steps_per_mcs")),
-                                      v.integer("start_mcs"));
+  auto phase = std::make_unique<FieldPhase>(
+      name, std::move(rd), std::move(*sources), v.real("time_step"),
+      static_cast<int>(v.integer("steps_per_mcs")), v.integer("start_mcs"));
+  if (v.real("latent") > 0.0 && v.real("release_rate") > 0.0) {
+    phase->set_stress_release(stress_release_of(name, v, fields));
+  }
+  return phase;
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "cellmatrix/coupling/matrix_remodelling.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
 #include "cellmatrix/io/csv_grid.hpp"
 #include "cellmatrix/substrate/boundary_conditions.hpp"
@@ -130,6 +131,16 @@ const ObjectSpec& substrate_spec() {
                   "τ of the viscoelastic rheology (Kelvin–Voigt: η/E; Zener: the Maxwell arm's)"),
        make_param("maxwell_modulus_ratio", ParamType::kReal, "1", 0.0, 1e6, "1",
                   "κ = E₁/E of the Zener Maxwell arm (instantaneous modulus (1 + κ)E)"),
+       make_param("remodelling_rate", ParamType::kReal, "1/MCS", 0.0, 1.0, "0",
+                  "r: the fraction of each MCS's displacement that becomes a permanent flow of "
+                  "the matrix density ρ (continuity equation; E = E₀ρ^m; 0: off; "
+                  "coupling/matrix_remodelling.hpp)"),
+       make_param("remodelling_exponent", ParamType::kReal, "1", 0.0, 10.0, "2",
+                  "m of E = E₀ρ^m (collagen gels: 2–3)"),
+       make_param("remodelling_every", ParamType::kInteger, "MCS", 1.0, std::nullopt, "10",
+                  "MCS between stiffness updates (each sets the solver up again)"),
+       make_param("density_min", ParamType::kReal, "1", 1e-6, 1.0, "0.1",
+                  "floor of ρ in E = E₀ρ^m (thinned matrix keeps E ≥ E₀ρ_min^m)"),
        // Multigrid at 1e-3 is the fastest at the accuracy bar of issue 16 (element strains
        // within 1e-3 of the largest strain of the exact solution; it gives ≈ 1e-4 on the
        // coupled network, `make bench` prints it) and has no factorisation stall.
@@ -231,16 +242,36 @@ void add_substrate(const Scenario& s, SimulationParts& parts) {
   parts.substrate =
       build_substrate(*s.substrate(), parts.state->lattice(), s.directory, *parts.fields);
   parts.substrate->set_viscoelasticity(viscoelastic_params(s));
+  if (s.substrate()->real("remodelling_rate") > 0.0) {
+    if (parts.substrate->viscoelasticity() != nullptr) {
+      throw s.substrate()->error("remodelling_rate",
+                                 "'substrate.remodelling_rate' with a viscoelastic rheology: the "
+                                 "history K·uⁿ would belong to the old stiffness (not built)");
+    }
+    parts.fields->add<double>("matrix_density", LatticeGeometry(parts.state->lattice()), 1.0);
+  }
 }
 
 void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& simulation) {
   Substrate& substrate = simulation.set_substrate(std::move(parts.substrate));
+  if (const ParamValues& v = *s.substrate(); v.real("remodelling_rate") > 0.0) {
+    FieldRegistry& fields = simulation.fields();
+    const RemodellingParams params{v.real("remodelling_rate"), v.real("remodelling_exponent"),
+                                   static_cast<int>(v.integer("remodelling_every")),
+                                   v.real("density_min")};
+    parts.add_phase(PhaseStage::kAfterSweep,
+                    std::make_unique<MatrixRemodellingPhase>(params, substrate,
+                                                             fields.get<double>("matrix_density"),
+                                                             fields.get<double>("youngs_modulus")));
+  }
   const StretchProtocol stretch = stretch_protocol(*s.substrate());
   const bool cyclic = s.substrate()->text("boundary") == "stretch" && stretch.time_dependent();
-  if (cyclic || substrate.viscoelasticity() != nullptr) {
+  const bool remodelled = s.substrate()->real("remodelling_rate") > 0.0;
+  if (cyclic || substrate.viscoelasticity() != nullptr || remodelled) {
     // A cyclic stretch sets the load first in each MCS (the substrate's wire runs before the
     // traction's, so this phase leads the mechanics stage). Without traction the substrate is
-    // solved here every MCS: the load changes, or a substrate with memory creeps under it.
+    // solved here every MCS: the load changes, a substrate with memory creeps under it, or a
+    // remodelled one changes its stiffness.
     if (cyclic) {
       parts.add_phase(PhaseStage::kMechanics,
                       std::make_unique<BoundaryStretchPhase>(stretch, substrate));

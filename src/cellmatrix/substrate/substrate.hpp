@@ -9,7 +9,8 @@
 //   strain_tensor     SymTensor2    (ε_xx, ε_yy, ε_xy)
 //   stress            SymTensor2    σ = D ε with the element's own E (Pa), if read
 //   hydrostatic_stress double       max(0, (σ_xx + σ_yy)/2) (eq. 4.12), Pa, if read
-//   youngs_modulus    double        E of the element, Pa (constant; the one storage of E: the
+//   youngs_modulus    double        E of the element, Pa (constant unless remodelled; the one
+//   storage of E: the
 //                                   problem and the solvers view it, ElementModuli)
 #pragma once
 
@@ -92,6 +93,9 @@ class Substrate {
   // Elastic (the default) = the thesis's substrate, undeformed again every MCS.
   void set_viscoelasticity(const ViscoelasticParams& params);
   const ViscoelasticMemory* viscoelasticity() const { return memory_.get(); }
+  // The youngs_modulus field was changed (matrix remodelling): the solver is set up again
+  // (assembly, hierarchy or factor) at the next solve, warm-started from the last displacement.
+  void moduli_changed() { solver_ready_ = false; }
 
   const ElasticProblem& problem() const { return problem_; }
   const std::vector<double>& displacement() const { return displacement_; }
