@@ -12,6 +12,7 @@
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/substrate/boundary_conditions.hpp"
 #include "cellmatrix/substrate/solver_registry.hpp"
+#include "cellmatrix/substrate/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -22,17 +23,7 @@ struct Plate {
   FieldRegistry fields;
   std::unique_ptr<Substrate> substrate;
   SiteField<double>* density;
-  Plate() {
-    ElasticProblem problem;
-    problem.mesh = {8, 6, 2.5e-6};
-    problem.poisson_ratio = 0.45;
-    problem.youngs_modulus = ElementModuli(8, 6, 10000.0);
-    problem.fixed = pinned_rigid_modes(problem.mesh);
-    std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
-    add_uniaxial_stretch_loads(problem.mesh, 100.0, 0.0, load);
-    substrate = std::make_unique<Substrate>(std::move(problem), find_solver("direct")->make({}),
-                                            add_substrate_fields(fields, LatticeGeometry(lattice)),
-                                            std::move(load));
+  Plate() : substrate(stretched_plate(lattice, fields, 10000.0, 0.45, 100.0)) {
     density = &fields.add<double>("matrix_density", LatticeGeometry(lattice), 1.0);
   }
   double total_density() const {

@@ -236,13 +236,7 @@ center = [12, 10]
 // A viscoelastic substrate needs the time of an MCS; with τ = 0 it is the elastic one.
 TEST(Scenario, ViscoelasticSubstrateNeedsATimeScale) {
   const std::string base = std::string(kSubstrate) + "rheology = \"zener\"\nrelaxation_time = 60\n";
-  try {
-    build_simulation(load_scenario_text(base, "visco.toml", "."));
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(e.located_message().find("needs the time of one MCS"), std::string::npos)
-        << e.located_message();
-  }
+  expect_error(base, "bad.toml:16: 'substrate.rheology' = \"zener\" needs the time of one MCS", 16);
   const std::string timed = "[simulation]\nseconds_per_mcs = 10\n" + base;
   Simulation sim = build_simulation(load_scenario_text(timed, "visco.toml", "."));
   ASSERT_NE(sim.substrate()->viscoelasticity(), nullptr);

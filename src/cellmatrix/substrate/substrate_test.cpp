@@ -6,6 +6,7 @@
 
 #include "cellmatrix/substrate/boundary_conditions.hpp"
 #include "cellmatrix/substrate/solver_registry.hpp"
+#include "cellmatrix/substrate/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -17,18 +18,7 @@ struct StretchedPlate {
   FieldRegistry fields;
   std::unique_ptr<Substrate> substrate;
 
-  StretchedPlate() {
-    ElasticProblem problem;
-    problem.mesh = {lattice.width(), lattice.height(), 2.5e-6};
-    problem.poisson_ratio = 0.45;
-    problem.youngs_modulus = ElementModuli(lattice.width(), lattice.height(), 10000.0);
-    problem.fixed = pinned_rigid_modes(problem.mesh);
-    std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
-    add_uniaxial_stretch_loads(problem.mesh, 100.0, 0.0, load);
-    substrate = std::make_unique<Substrate>(std::move(problem), find_solver("direct")->make({}),
-                                            add_substrate_fields(fields, LatticeGeometry(lattice)),
-                                            std::move(load));
-  }
+  StretchedPlate() : substrate(stretched_plate(lattice, fields, 10000.0, 0.45, 100.0)) {}
   void solve() {
     substrate->solve();
     substrate->update_fields();

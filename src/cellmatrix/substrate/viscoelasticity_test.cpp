@@ -12,6 +12,7 @@
 #include "cellmatrix/substrate/boundary_conditions.hpp"
 #include "cellmatrix/substrate/solver_registry.hpp"
 #include "cellmatrix/substrate/substrate.hpp"
+#include "cellmatrix/substrate/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -26,17 +27,8 @@ struct Plate {
   FieldRegistry fields;
   std::unique_ptr<Substrate> substrate;
 
-  explicit Plate(const ViscoelasticParams& params) {
-    ElasticProblem problem;
-    problem.mesh = {lattice.width(), lattice.height(), 2.5e-6};
-    problem.poisson_ratio = kNu;
-    problem.youngs_modulus = ElementModuli(lattice.width(), lattice.height(), kModulus);
-    problem.fixed = pinned_rigid_modes(problem.mesh);
-    std::vector<double> load(static_cast<std::size_t>(problem.mesh.dof_count()), 0.0);
-    add_uniaxial_stretch_loads(problem.mesh, kSigma, 0.0, load);
-    substrate = std::make_unique<Substrate>(std::move(problem), find_solver("direct")->make({}),
-                                            add_substrate_fields(fields, LatticeGeometry(lattice)),
-                                            std::move(load));
+  explicit Plate(const ViscoelasticParams& params)
+      : substrate(stretched_plate(lattice, fields, kModulus, kNu, kSigma)) {
     substrate->set_viscoelasticity(params);
     fields.read<SymTensor2>("stress");  // a reader: the stresses are computed
   }
