@@ -257,6 +257,31 @@ def test_a_cyclic_stretch_runs_from_python_and_refuses_a_new_static_stress():
         sim.set("substrate.stretch_stress", 1000)
 
 
+def test_chapter7_models_from_python_growth_memory_remodelling_release():
+    ch7 = SOURCE / "scenarios" / "ch7"
+    small = {"lattice.width": 60, "lattice.height": 60, "init.0.count": 12,
+             "output.frame_every": 0, "output.field_vti_every": 0}
+    # Growth and division: new cells appear in the cell table and on the lattice.
+    growing = cm.Simulation.from_file(ch7 / "branching_proliferation.toml", seed=2, overrides={
+        **small, "proliferation.growth_rate": 2, "proliferation.division_area": 60})
+    before = len(growing.cells())
+    growing.run(40)
+    assert len(growing.cells()) > before
+    assert growing.lattice.max() == len(growing.cells())
+    # Stress-released TGF-β: the latent pool is a field that the matrix stress drains.
+    released = cm.Simulation.from_file(ch7 / "tgfb_branching.toml", seed=2, overrides={
+        **small, "fields.tgfb.start_mcs": 0})
+    released.run(10)
+    assert "tgfb_latent" in released.field_names()
+    assert released.field("tgfb_latent").min() < 1.0 and released.field("tgfb").max() > 0.0
+    # Remodelling: the matrix density is a field, its mean kept.
+    remodelled = cm.Simulation.from_file(ch7 / "remodelling_network.toml", seed=2, overrides={
+        "lattice.width": 48, "lattice.height": 48, "output.frame_every": 0})
+    remodelled.run(20)
+    density = remodelled.field("matrix_density")
+    assert abs(density.mean() - 1.0) < 1e-9 and density.max() > 1.0
+
+
 def test_setting_what_cannot_change_or_a_bad_value_is_a_scenario_error():
     sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=1)
     with pytest.raises(cm.ScenarioError) as error:
