@@ -4,6 +4,10 @@ These rows are not reproductions: the thesis has no figure to match. Each states
 measured (ensemble mean ± SD, n runs) and one check fixed before the runs, derived from the
 model's structure or from the thesis's own words, that the ensemble could fail:
 
+* 7.1 (scenarios/ch7/fa_network.toml): the ch. 4 model M2 with many cells (fig. 7.1: "our
+  focal adhesion model can already reproduce vascular network formation"). Measured as fig.
+  2.5 is, against stiffness. Check (fig. 2.5's criterion): an intermediate stiffness has a
+  lower compactness and a longer skeleton than both ends, each by Welch z > 2.
 * 7.cyclic (scenarios/ch7/cyclic_stretch.toml): cell orientation under cyclic uniaxial stretch.
   Model M2 of ch. 4 senses the matrix only through the hydrostatic stress (eq. 4.12-4.13),
   which a uniform stretch shifts by the same σ/2 everywhere: it has no orientational cue, so
@@ -73,6 +77,44 @@ def per_condition(rows: list[dict], keys: list[str], value) -> dict[tuple, Stat]
     for r in rows:
         out.setdefault(tuple(r[k] for k in keys), []).append(value(r))
     return {k: stat(v) for k, v in out.items()}
+
+
+def fig_7_1(ctx: Context) -> Verdict:
+    if ctx.quick:
+        # 200² at the scenario's density (60 cells on 300² → 27), 1000 MCS.
+        moduli, reps, mcs = ["1000", "10000", "50000"], 2, 1000
+        sets = ["lattice.width=200", "lattice.height=200", "init.0.count=27"]
+    else:
+        moduli, reps, mcs = ["1000", "5000", "10000", "20000", "50000", "100000"], 10, 2000
+        sets = []
+    sets += [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}",
+             'output.metrics=["compactness","branch_length_total"]']
+    rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/fa_network.toml",
+                                         {"substrate.youngs_modulus": moduli}, reps, mcs, sets))
+    key = "substrate.youngs_modulus"
+    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"].iloc[-1]))
+    skeleton = per_condition(rows, [key], lambda r: float(
+        metrics_table(r["dir"])["branch_length_total"].iloc[-1]))
+    write_table(ctx.out / "figure.csv", ["youngs_modulus_pa", "compactness_mean", "compactness_sd",
+                                         "skeleton_mean", "skeleton_sd", "n"],
+                [[m, c[(m,)].mean, c[(m,)].sd, skeleton[(m,)].mean, skeleton[(m,)].sd,
+                  c[(m,)].n] for m in moduli])
+    kpa = [float(m) / 1e3 for m in moduli]
+    plot_errorbars(ctx.out / "plot.png", {"compactness": (kpa, [c[(m,)] for m in moduli])},
+                   "E (kPa)", "compactness", "Fig. 7.1: FA model, many cells", logx=True)
+    frames = [(f"{float(r[key]) / 1e3:g} kPa", last_frame(r["dir"])) for r in rows
+              if r["replicate"] == "0"]
+    if all(f for _, f in frames):
+        plot_frames(ctx.out / "frames.png", frames, "Fig. 7.1: patterns after the run")
+    inner = min(moduli[1:-1], key=lambda m: c[(m,)].mean)
+    ends = (moduli[0], moduli[-1])
+    passed = all(welch_greater(c[(e,)], c[(inner,)]) and
+                 welch_greater(skeleton[(inner,)], skeleton[(e,)]) for e in ends)
+    return Verdict(passed, "compactness " + ", ".join(f"{float(m) / 1e3:g} kPa {c[(m,)].text()}"
+                                                        for m in moduli)
+                   + "; skeleton length " + ", ".join(
+                       f"{float(m) / 1e3:g} kPa {skeleton[(m,)].text('{:.0f}')}" for m in moduli)
+                   + " sites")
 
 
 def fig_7_cyclic(ctx: Context) -> Verdict:
@@ -320,6 +362,9 @@ def fig_7_growth(ctx: Context) -> Verdict:
 
 
 FIGURES_CH7 = [
+    Figure("7.1", "FA model with many cells: networks? (fig. 7.1)",
+           "fig. 7.1: the FA model forms networks; as fig. 2.5: an intermediate stiffness has "
+           "the lowest compactness and the longest skeleton", fig_7_1),
     Figure("7.cyclic", "cyclic stretch (prediction)",
            "prediction: model M2 has no orientational cue under cyclic stretch (S = 0); the "
            "ch. 3 model aligns along it at every period (experiments: across)", fig_7_cyclic),

@@ -77,6 +77,9 @@ class DirectSolver final : public LinearSolver {
       }
     }
     col_start[k.rows] = static_cast<int>(n);
+    // A second set-up (the moduli changed: matrix remodelling) replaces the factor.
+    if (factor_) cholmod_free_factor(&factor_, &common_);
+    if (rhs_) cholmod_free_dense(&rhs_, &common_);
     {
       const std::lock_guard<std::mutex> lock(ordering_mutex());
       factor_ = cholmod_analyze(a, &common_);
