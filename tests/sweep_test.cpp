@@ -290,6 +290,17 @@ TEST(SweepRefusal, FolderOfAnotherSweepIsRefused) {
   EXPECT_NE(r.err.find("a different --replicates"), std::string::npos) << r.err;
   EXPECT_EQ(read_file(dir / "s/runs.csv"), runs_csv);
 
+  // Runs made by another binary are not mixed with this one's (sweep.json records its hash).
+  std::string manifest = read_file(dir / "s/sweep.json");
+  const std::size_t at = manifest.find("\"binary\": \"");
+  ASSERT_NE(at, std::string::npos) << manifest;
+  manifest.replace(at + 11, 16, "0123456789abcdef");
+  std::ofstream(dir / "s/sweep.json") << manifest;
+  r = run_cli(tiny_sweep(dir / "s", "2"), dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("runs made by another cellmatrix binary"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(dir / "s/runs.csv"), runs_csv);
+
   fs::create_directories(dir / "busy");
   std::ofstream(dir / "busy/notes.txt") << "not a sweep\n";
   r = run_cli(tiny_sweep(dir / "busy", "1"), dir);

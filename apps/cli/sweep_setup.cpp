@@ -9,6 +9,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/ensemble/run_measures.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
@@ -110,6 +111,17 @@ std::vector<toml::table> check_points(const SweepOptions& o, const SweepPlan& pl
   return resolved;
 }
 
+// A hash of this very executable: runs of one sweep must come from one binary (same seed,
+// scenario and binary give the same bits; another build may not). Empty where the executable
+// cannot be read.
+std::string binary_hash() {
+  static const std::string hash = [] {
+    const std::string bytes = file_text("/proc/self/exe");
+    return bytes.empty() ? std::string() : content_hash(bytes);
+  }();
+  return hash;
+}
+
 nlohmann::json manifest(const SweepOptions& o, const SweepPlan& plan) {
   nlohmann::json vary = nlohmann::json::array();
   for (const VariedKey& v : plan.varied()) vary.push_back({{"key", v.key}, {"values", v.values}});
@@ -120,7 +132,8 @@ nlohmann::json manifest(const SweepOptions& o, const SweepPlan& plan) {
           {"mcs", o.mcs < 0 ? nlohmann::json() : nlohmann::json(o.mcs)},
           {"vary", vary},
           {"replicates", plan.replicates()},
-          {"runs", plan.run_count()}};
+          {"runs", plan.run_count()},
+          {"binary", binary_hash()}};
 }
 
 // What of the sweep in DIR differs from the one asked for, or "" if nothing.
@@ -134,6 +147,15 @@ std::string manifest_difference(const nlohmann::json& found, const nlohmann::jso
   if (found.value("vary", nlohmann::json()) != wanted["vary"]) return "a different --vary set";
   if (found.value("replicates", nlohmann::json()) != wanted["replicates"]) {
     return "a different --replicates";
+  }
+  // Folders written before the binary was recorded have no "binary" and are taken as they are.
+  const std::string binary = found.value("binary", std::string());
+  if (!binary.empty() && !wanted["binary"].get<std::string>().empty() &&
+      binary != wanted["binary"]) {
+    return "runs made by another cellmatrix binary (hash " + binary + ", this one " +
+           wanted["binary"].get<std::string>() +
+           "): resume it with the binary that started it (a frozen copy of its build), or "
+           "start again (figures: reproduce.py --fresh)";
   }
   return "";
 }
