@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "cellmatrix/coupling/matrix_remodelling.hpp"
 #include "cellmatrix/coupling/mechanics_phases.hpp"
@@ -53,14 +55,25 @@ void check_solver_keys(const toml::table& table, const ParamValues& values) {
   }
 }
 
+namespace {
+
+// The stretch_* keys written in a [substrate] table, in table order.
+std::vector<std::string> stretch_keys(const toml::table& table) {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : table) {
+    if (key.str().starts_with("stretch_")) keys.emplace_back(key.str());
+  }
+  return keys;
+}
+
+}  // namespace
+
 void check_stretch_keys(const toml::table& table, const ParamValues& values) {
   if (values.text("boundary") == "stretch") return;
-  for (const auto& [key, value] : table) {
-    if (key.str().starts_with("stretch_")) {
-      throw values.error(std::string(key.str()),
-                         "'substrate." + std::string(key.str()) +
-                             "' needs boundary = \"stretch\" (a fixed border carries no stretch)");
-    }
+  if (const std::vector<std::string> keys = stretch_keys(table); !keys.empty()) {
+    throw values.error(keys.front(),
+                       "'substrate." + keys.front() +
+                           "' needs boundary = \"stretch\" (a fixed border carries no stretch)");
   }
 }
 
@@ -70,11 +83,7 @@ toml::table resolved_substrate(const ParamValues& values) {
     table.erase(key);
   }
   if (values.text("boundary") != "stretch") {
-    std::vector<std::string> stretch_keys;
-    for (const auto& [key, value] : table) {
-      if (key.str().starts_with("stretch_")) stretch_keys.emplace_back(key.str());
-    }
-    for (const std::string& key : stretch_keys) table.erase(key);
+    for (const std::string& key : stretch_keys(table)) table.erase(key);
   }
   return table;
 }
@@ -254,7 +263,9 @@ void add_substrate(const Scenario& s, SimulationParts& parts) {
 
 void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& simulation) {
   Substrate& substrate = simulation.set_substrate(std::move(parts.substrate));
-  if (const ParamValues& v = *s.substrate(); v.real("remodelling_rate") > 0.0) {
+  const ParamValues& v = *s.substrate();
+  const bool remodelled = v.real("remodelling_rate") > 0.0;
+  if (remodelled) {
     FieldRegistry& fields = simulation.fields();
     const RemodellingParams params{v.real("remodelling_rate"), v.real("remodelling_exponent"),
                                    static_cast<int>(v.integer("remodelling_every")),
@@ -264,9 +275,8 @@ void attach_substrate(const Scenario& s, SimulationParts& parts, Simulation& sim
                                                              fields.get<double>("matrix_density"),
                                                              fields.get<double>("youngs_modulus")));
   }
-  const StretchProtocol stretch = stretch_protocol(*s.substrate());
-  const bool cyclic = s.substrate()->text("boundary") == "stretch" && stretch.time_dependent();
-  const bool remodelled = s.substrate()->real("remodelling_rate") > 0.0;
+  const StretchProtocol stretch = stretch_protocol(v);
+  const bool cyclic = v.text("boundary") == "stretch" && stretch.time_dependent();
   if (cyclic || substrate.viscoelasticity() != nullptr || remodelled) {
     // A cyclic stretch sets the load first in each MCS (the substrate's wire runs before the
     // traction's, so this phase leads the mechanics stage). Without traction the substrate is

@@ -3,15 +3,15 @@
 //
 // Per MCS: set_loads() (nodal forces, N per metre of thickness), solve() (K is assembled and
 // factorised once; the substrate is taken undeformed each MCS unless it has memory, see
-// set_viscoelasticity; iterative solvers warm-start
-// from the previous solution), then update_fields() writes, for every site/element:
+// set_viscoelasticity; iterative solvers warm-start from the previous solution), then
+// update_fields() writes, for every site/element:
 //   strain            Principal     principal strains ε₁ ≥ ε₂ and directions (eq. 3.3–3.5)
 //   strain_tensor     SymTensor2    (ε_xx, ε_yy, ε_xy)
 //   stress            SymTensor2    σ = D ε with the element's own E (Pa), if read
 //   hydrostatic_stress double       max(0, (σ_xx + σ_yy)/2) (eq. 4.12), Pa, if read
-//   youngs_modulus    double        E of the element, Pa (constant unless remodelled; the one
-//   storage of E: the
-//                                   problem and the solvers view it, ElementModuli)
+//   youngs_modulus    double        E of the element, Pa (constant unless remodelled; the
+//                                   one storage of E: the problem and the solvers view it,
+//                                   ElementModuli)
 #pragma once
 
 #include <memory>

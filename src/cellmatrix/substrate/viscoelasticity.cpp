@@ -1,5 +1,7 @@
 #include "cellmatrix/substrate/viscoelasticity.hpp"
 
+#include <stdexcept>
+
 #include "cellmatrix/core/checkpoint_archive.hpp"
 
 namespace cellmatrix {
@@ -15,6 +17,9 @@ ViscoelasticMemory::ViscoelasticMemory(ViscoelasticParams params, const ElasticP
     : params_(params),
       unit_stiffness_(unit_element_stiffness(problem.poisson_ratio)),
       beta_(params.relaxation_time_s / (params.relaxation_time_s + params.time_step_s)) {
+  if (params_.rheology == Rheology::kElastic) {
+    throw std::invalid_argument("viscoelastic memory: an elastic substrate has none");
+  }
   const auto dofs = static_cast<std::size_t>(problem.mesh.dof_count());
   const auto elements = static_cast<std::size_t>(problem.mesh.nx) * problem.mesh.ny;
   stiffness_times_u_.assign(dofs, 0.0);
@@ -25,31 +30,26 @@ ViscoelasticMemory::ViscoelasticMemory(ViscoelasticParams params, const ElasticP
 }
 
 void ViscoelasticMemory::effective_load(std::span<const double> load, std::span<double> out) const {
-  const double ratio = params_.relaxation_time_s / params_.time_step_s;
   if (params_.rheology == Rheology::kKelvinVoigt) {
     // (f + (τ/Δt) K uⁿ) / (1 + τ/Δt)
+    const double ratio = params_.relaxation_time_s / params_.time_step_s;
     const double scale = 1.0 / (1.0 + ratio);
     for (std::size_t d = 0; d < load.size(); ++d) {
       out[d] = scale * (load[d] + ratio * stiffness_times_u_[d]);
     }
     return;
   }
-  if (params_.rheology == Rheology::kZener) {
-    // (f − β pⁿ + βκ K uⁿ) / (1 + βκ)
-    const double bk = beta_ * params_.maxwell_modulus_ratio;
-    const double scale = 1.0 / (1.0 + bk);
-    for (std::size_t d = 0; d < load.size(); ++d) {
-      out[d] = scale * (load[d] - beta_ * maxwell_force_[d] + bk * stiffness_times_u_[d]);
-    }
-    return;
+  // Zener: (f − β pⁿ + βκ K uⁿ) / (1 + βκ)
+  const double bk = beta_ * params_.maxwell_modulus_ratio;
+  const double scale = 1.0 / (1.0 + bk);
+  for (std::size_t d = 0; d < load.size(); ++d) {
+    out[d] = scale * (load[d] - beta_ * maxwell_force_[d] + bk * stiffness_times_u_[d]);
   }
-  std::copy(load.begin(), load.end(), out.begin());
 }
 
 void ViscoelasticMemory::advance(const ElasticProblem& problem,
                                  std::span<const double> displacement,
                                  std::span<const SymTensor2> element_strain) {
-  if (params_.rheology == Rheology::kElastic) return;
   apply_stiffness(problem, unit_stiffness_, displacement, scratch_);
   const double kappa = params_.maxwell_modulus_ratio;
   if (params_.rheology == Rheology::kZener) {

@@ -46,6 +46,8 @@ struct ViscoelasticParams {
 
 class ViscoelasticMemory {
  public:
+  // `params.rheology` is Kelvin–Voigt or Zener (an elastic substrate keeps no memory:
+  // std::invalid_argument).
   ViscoelasticMemory(ViscoelasticParams params, const ElasticProblem& problem);
 
   // The load the next solve of K u = load′ must use, given the external load f.
