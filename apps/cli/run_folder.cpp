@@ -21,6 +21,7 @@
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/coupling/cell_division.hpp"
 #include "cellmatrix/coupling/field_phase.hpp"
+#include "cellmatrix/coupling/matrix_remodelling.hpp"
 #include "cellmatrix/io/atomic_file.hpp"
 #include "progress.hpp"
 #include "run_observers.hpp"
@@ -170,31 +171,17 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
                         {"decayed", field.ledger().decayed},
                         {"lost", field.ledger().lost}};
     if (simulation.fields().has(name + "_latent")) {
-      const SiteField<double>& latent = simulation.fields().get<double>(name + "_latent");
-      double pool = 0.0;
-      for (int y = 0; y < lattice.height(); ++y) {
-        for (int x = 0; x < lattice.width(); ++x) pool += latent.at(x, y);
-      }
-      f["latent_remaining"] = pool;
+      f["latent_remaining"] = simulation.fields().get<double>(name + "_latent").real_sum();
     }
     j["fields"][name] = f;
   }
   if (simulation.fields().has("matrix_density")) {
     // Remodelling: the mean density under the cells and in the free matrix at the end.
-    const SiteField<double>& density = simulation.fields().get<double>("matrix_density");
-    double cells = 0.0, medium = 0.0;
-    std::int64_t cell_sites = 0, medium_sites = 0;
-    for (int y = 0; y < lattice.height(); ++y) {
-      for (int x = 0; x < lattice.width(); ++x) {
-        const bool cell = lattice.at(x, y) != kMediumCell;
-        (cell ? cells : medium) += density.at(x, y);
-        ++(cell ? cell_sites : medium_sites);
-      }
-    }
-    j["matrix_density"] = {
-        {"under_cells_mean", cell_sites ? cells / static_cast<double>(cell_sites) : 0.0},
-        {"medium_mean", medium_sites ? medium / static_cast<double>(medium_sites) : 0.0},
-        {"mean", (cells + medium) / static_cast<double>(cell_sites + medium_sites)}};
+    const DensitySplit density =
+        density_split(simulation.fields().get<double>("matrix_density"), lattice);
+    j["matrix_density"] = {{"under_cells_mean", density.under_cells},
+                           {"medium_mean", density.free_matrix},
+                           {"mean", density.mean}};
   }
   if (const auto* proliferation = simulation.phase<ProliferationPhase>()) {
     j["proliferation"] = {{"divisions", proliferation->divisions()},

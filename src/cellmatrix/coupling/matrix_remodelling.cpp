@@ -15,6 +15,23 @@ double face_transfer(double normal_u, double rate, double spacing, double from, 
 
 }  // namespace
 
+DensitySplit density_split(const SiteField<double>& density, const Lattice& lattice) {
+  double cells = 0.0, medium = 0.0;
+  std::int64_t cell_sites = 0, medium_sites = 0;
+  for (int y = 0; y < lattice.height(); ++y) {
+    for (int x = 0; x < lattice.width(); ++x) {
+      const bool cell = lattice.at(x, y) != kMediumCell;
+      (cell ? cells : medium) += density.at(x, y);
+      ++(cell ? cell_sites : medium_sites);
+    }
+  }
+  const auto mean_of = [](double sum, std::int64_t sites) {
+    return sites > 0 ? sum / static_cast<double>(sites) : 0.0;
+  };
+  return {mean_of(cells, cell_sites), mean_of(medium, medium_sites),
+          mean_of(cells + medium, cell_sites + medium_sites)};
+}
+
 MatrixRemodellingPhase::MatrixRemodellingPhase(RemodellingParams params, Substrate& substrate,
                                                SiteField<double>& density,
                                                SiteField<double>& youngs_modulus)

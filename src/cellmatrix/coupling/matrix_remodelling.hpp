@@ -35,6 +35,15 @@ struct RemodellingParams {
   double density_min = 0.1;  // floor of ρ in E = E₀ρ^m
 };
 
+// The mean matrix density under the cells, in the free matrix (medium sites) and overall
+// (summary.json's matrix_density; 0 for a part with no site).
+struct DensitySplit {
+  double under_cells = 0.0;
+  double free_matrix = 0.0;
+  double mean = 0.0;
+};
+DensitySplit density_split(const SiteField<double>& density, const Lattice& lattice);
+
 class MatrixRemodellingPhase final : public Operation {
  public:
   // Reads the substrate's displacement, changes the density field and the youngs_modulus

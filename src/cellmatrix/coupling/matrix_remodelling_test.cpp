@@ -18,21 +18,11 @@ namespace cellmatrix {
 namespace {
 
 // A free 8 × 6 plate under 100 Pa along y on E₀ = 10 kPa (direct solver).
-struct Plate {
-  Lattice lattice{8, 6, Boundary::kWall, Boundary::kWall, 1};
-  FieldRegistry fields;
-  std::unique_ptr<Substrate> substrate;
+struct Plate : StretchedPlate {
+  Plate()
+      : StretchedPlate(8, 6, 10000.0, 0.45, 100.0),
+        density(&fields.add<double>("matrix_density", LatticeGeometry(lattice), 1.0)) {}
   SiteField<double>* density;
-  Plate() : substrate(stretched_plate(lattice, fields, 10000.0, 0.45, 100.0)) {
-    density = &fields.add<double>("matrix_density", LatticeGeometry(lattice), 1.0);
-  }
-  double total_density() const {
-    double total = 0.0;
-    for (int y = 0; y < 6; ++y) {
-      for (int x = 0; x < 8; ++x) total += density->at(x, y);
-    }
-    return total;
-  }
 };
 
 void apply(MatrixRemodellingPhase& phase, FieldRegistry& fields, std::int64_t mcs) {
@@ -52,7 +42,7 @@ TEST(MatrixRemodelling, TheFlowKeepsTheMatrixMassAndSetsTheStiffness) {
   MatrixRemodellingPhase phase({0.5, 2.0, 5, 0.1}, *plate.substrate, *plate.density,
                                plate.fields.get<double>("youngs_modulus"));
   for (std::int64_t mcs = 0; mcs < 5; ++mcs) apply(phase, plate.fields, mcs);
-  EXPECT_NEAR(plate.total_density(), 48.0, 1e-12);
+  EXPECT_NEAR(plate.density->real_sum(), 48.0, 1e-12);
   double low = 1e9, high = 0.0;
   for (int y = 0; y < 6; ++y) {
     for (int x = 0; x < 8; ++x) {
@@ -99,25 +89,16 @@ TEST(MatrixRemodelling, ANetworkCompactsItsMatrixAndKeepsItsMass) {
                               {}};
   Simulation sim = build_simulation(load_scenario(kNetwork, small));
   sim.run(60);
-  const auto& density = sim.fields().get<double>("matrix_density");
-  double total = 0.0, under_cells = 0.0, free_matrix = 0.0;
-  int cell_sites = 0, medium_sites = 0;
-  for (int y = 0; y < 60; ++y) {
-    for (int x = 0; x < 60; ++x) {
-      total += density.at(x, y);
-      if (sim.state().lattice().at(x, y) != kMediumCell) {
-        under_cells += density.at(x, y);
-        ++cell_sites;
-      } else {
-        free_matrix += density.at(x, y);
-        ++medium_sites;
-      }
-    }
+  const DensitySplit density =
+      density_split(sim.fields().get<double>("matrix_density"), sim.state().lattice());
+  EXPECT_NEAR(density.mean, 1.0, 1e-9);
+  std::int64_t cell_sites = 0;  // both parts exist: cells and free matrix
+  for (CellId c = 1; c < sim.state().cells().cell_count(); ++c) {
+    cell_sites += sim.state().cells().area(c);
   }
-  EXPECT_NEAR(total / 3600.0, 1.0, 1e-9);
   ASSERT_GT(cell_sites, 0);
-  ASSERT_GT(medium_sites, 0);
-  EXPECT_GT(under_cells / cell_sites, free_matrix / medium_sites);
+  ASSERT_LT(cell_sites, 3600);
+  EXPECT_GT(density.under_cells, density.free_matrix);
 }
 
 }  // namespace

@@ -58,15 +58,9 @@ const ScenarioOptions kSmall{
 TEST(StressRelease, AScenarioReleasesWhatThePoolLoses) {
   Simulation sim = build_simulation(load_scenario(kScenario, kSmall));
   const auto& latent = sim.fields().get<double>("tgfb_latent");
-  double initial = 0.0;
-  for (int y = 0; y < 60; ++y) {
-    for (int x = 0; x < 60; ++x) initial += latent.at(x, y);
-  }
+  const double initial = latent.real_sum();
   sim.run(20);
-  double remaining = 0.0;
-  for (int y = 0; y < 60; ++y) {
-    for (int x = 0; x < 60; ++x) remaining += latent.at(x, y);
-  }
+  const double remaining = latent.real_sum();
   const FieldPhase* phase = sim.phase<FieldPhase>();
   ASSERT_NE(phase, nullptr);
   ASSERT_NE(phase->stress_release(), nullptr);

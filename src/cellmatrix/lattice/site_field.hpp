@@ -85,6 +85,14 @@ class SiteField final : public FieldBase {
   std::span<const T> values() const { return values_; }
   std::span<T> values() { return values_; }
 
+  // Σ over the real sites, row by row (an amount: a latent pool, a matrix density).
+  T real_sum() const {
+    T total{};
+    for (int y = 0; y < geometry_.height; ++y)
+      for (int x = 0; x < geometry_.width; ++x) total += at(x, y);
+    return total;
+  }
+
   // Row-major copy of the real sites (x + y·width), for output.
   std::vector<T> snapshot() const {
     std::vector<T> out;

@@ -13,22 +13,14 @@ namespace {
 
 // A 12×10 plate under a uniaxial stretch of 100 Pa along y: a uniform stress field, so the
 // hydrostatic stress is σ/2 = 50 Pa everywhere once it is computed.
-struct StretchedPlate {
-  Lattice lattice{12, 10, Boundary::kWall, Boundary::kWall, 2};
-  FieldRegistry fields;
-  std::unique_ptr<Substrate> substrate;
-
-  StretchedPlate() : substrate(stretched_plate(lattice, fields, 10000.0, 0.45, 100.0)) {}
-  void solve() {
-    substrate->solve();
-    substrate->update_fields();
-  }
+struct CentredPlate : StretchedPlate {
+  CentredPlate() : StretchedPlate(12, 10, 10000.0, 0.45, 100.0) {}
   double hydrostatic_at_centre() const { return fields.get<double>("hydrostatic_stress").at(6, 5); }
 };
 
 // Nobody reads the stresses: they are not computed (the strains are).
 TEST(Substrate, StressesAreComputedOnlyWhenRead) {
-  StretchedPlate plate;
+  CentredPlate plate;
   plate.solve();
   EXPECT_FALSE(plate.substrate->stress_needed());
   EXPECT_EQ(plate.hydrostatic_at_centre(), 0.0);
@@ -38,14 +30,14 @@ TEST(Substrate, StressesAreComputedOnlyWhenRead) {
 // A reader declared before the solve gets them from the first solve on; one that arrives
 // after a solve (an output attached to a substrate solved once at build) gets them at once.
 TEST(Substrate, AReaderBeforeOrAfterTheSolveSeesTheStresses) {
-  StretchedPlate before;
+  CentredPlate before;
   (void)before.fields.read<double>("hydrostatic_stress");
   before.solve();
   EXPECT_TRUE(before.substrate->stress_needed());
   // 1e-6 relative: the direct solve of a uniform state is exact to rounding.
   EXPECT_NEAR(before.hydrostatic_at_centre(), 50.0, 50.0 * 1e-6);
 
-  StretchedPlate after;
+  CentredPlate after;
   after.solve();
   EXPECT_EQ(after.hydrostatic_at_centre(), 0.0);
   (void)after.fields.read<SymTensor2>("stress");
@@ -56,7 +48,7 @@ TEST(Substrate, AReaderBeforeOrAfterTheSolveSeesTheStresses) {
 // E is stored once: the substrate's problem (and so every solver) reads the youngs_modulus
 // field in place.
 TEST(Substrate, TheProblemViewsTheModulusField) {
-  StretchedPlate plate;
+  CentredPlate plate;
   const SiteField<double>& field = plate.fields.get<double>("youngs_modulus");
   const ElementModuli& moduli = plate.substrate->problem().youngs_modulus;
   EXPECT_FALSE(moduli.owns_values());
@@ -91,7 +83,7 @@ namespace {
 // linear isotropic material (eq. 2.6), exactly; with a uniform stress modulus (the original
 // code on gradients) the stresses use that E instead, while the solve keeps each element's E.
 TEST(Material, SubstrateStressesAreTheMaterialsAndTheUniformModulusReplacesE) {
-  StretchedPlate plate;
+  CentredPlate plate;
   const Material& material = plate.substrate->material();
   EXPECT_EQ(material.name(), "linear_isotropic");
   EXPECT_EQ(material.moduli().row(0), &plate.fields.get<double>("youngs_modulus").at(0, 0));

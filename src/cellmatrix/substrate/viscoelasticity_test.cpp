@@ -22,20 +22,14 @@ constexpr double kNu = 0.45;
 constexpr double kSigma = 100.0;  // Pa, uniaxial along y
 
 // A 12 × 10 free plate under a uniaxial stress σ along y (uniform strain σ/E once relaxed).
-struct Plate {
-  Lattice lattice{12, 10, Boundary::kWall, Boundary::kWall, 2};
-  FieldRegistry fields;
-  std::unique_ptr<Substrate> substrate;
-
-  explicit Plate(const ViscoelasticParams& params)
-      : substrate(stretched_plate(lattice, fields, kModulus, kNu, kSigma)) {
+struct Plate : StretchedPlate {
+  explicit Plate(const ViscoelasticParams& params) : StretchedPlate(12, 10, kModulus, kNu, kSigma) {
     substrate->set_viscoelasticity(params);
     fields.read<SymTensor2>("stress");  // a reader: the stresses are computed
   }
   // One MCS; returns ε_yy / (σ/E) at the centre (1 = the relaxed elastic strain).
   double step() {
-    substrate->solve();
-    substrate->update_fields();
+    solve();
     return fields.get<SymTensor2>("strain_tensor").at(6, 5).yy / (kSigma / kModulus);
   }
   double stress_yy() const { return fields.get<SymTensor2>("stress").at(6, 5).yy; }
