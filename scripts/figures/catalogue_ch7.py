@@ -43,15 +43,13 @@ model's structure or from the thesis's own words, that the ensemble could fail:
 
 from __future__ import annotations
 
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 
-from figlib import (Context, Figure, Stat, Sweep, Verdict, cells_table, column, last_frame,
-                    metrics_table, plot_errorbars, plot_frames, run_sweep, stat,
-                    stretch_axis_deg, welch_greater, write_table)
+from figlib import (Context, Figure, Stat, Sweep, Verdict, cells_table, column, group, last_frame,
+                    last_metric, metrics_table, open_run, plot_errorbars, plot_frames, run_sweep,
+                    stat, stretch_axis_deg, welch_greater, welch_z, write_table)
 
 # Bonferroni for up to 12 conditions at a 5 % family-wise rate: z = Φ⁻¹(1 − 0.05/24) ≈ 2.87;
 # 2.8 is the rounded bar (a slightly stricter family-wise rate of ≈ 6 %).
@@ -72,13 +70,6 @@ def late_mean(run_dir, name: str, from_mcs: int) -> float:
     return float(np.mean(column(cells[cells["mcs"] >= from_mcs], name)))
 
 
-def per_condition(rows: list[dict], keys: list[str], value) -> dict[tuple, Stat]:
-    out: dict[tuple, list[float]] = {}
-    for r in rows:
-        out.setdefault(tuple(r[k] for k in keys), []).append(value(r))
-    return {k: stat(v) for k, v in out.items()}
-
-
 def fig_7_1(ctx: Context) -> Verdict:
     if ctx.quick:
         # 200² at the scenario's density (60 cells on 300² → 27), 1000 MCS.
@@ -92,9 +83,8 @@ def fig_7_1(ctx: Context) -> Verdict:
     rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/fa_network.toml",
                                          {"substrate.youngs_modulus": moduli}, reps, mcs, sets))
     key = "substrate.youngs_modulus"
-    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"].iloc[-1]))
-    skeleton = per_condition(rows, [key], lambda r: float(
-        metrics_table(r["dir"])["branch_length_total"].iloc[-1]))
+    c = group(rows, [key], lambda r: last_metric(r["dir"], "compactness"))
+    skeleton = group(rows, [key], lambda r: last_metric(r["dir"], "branch_length_total"))
     write_table(ctx.out / "figure.csv", ["youngs_modulus_pa", "compactness_mean", "compactness_sd",
                                          "skeleton_mean", "skeleton_sd", "n"],
                 [[m, c[(m,)].mean, c[(m,)].sd, skeleton[(m,)].mean, skeleton[(m,)].sd,
@@ -135,9 +125,9 @@ def fig_7_cyclic(ctx: Context) -> Verdict:
     control = run_sweep(ctx, "fa_control", Sweep("scenarios/ch7/cyclic_stretch.toml", {}, reps,
                                                  mcs, sets + ["substrate.stretch_cyclic_stress=0"]))
     keys = ["substrate.stretch_period_mcs", "substrate.stretch_cyclic_stress"]
-    s_fa = per_condition(fa, keys, lambda r: orientation_order(r["dir"], from_mcs, axis))
+    s_fa = group(fa, keys, lambda r: orientation_order(r["dir"], from_mcs, axis))
     s_fa[("—", "0")] = stat([orientation_order(r["dir"], from_mcs, axis) for r in control])
-    area = per_condition(fa, keys, lambda r: late_mean(r["dir"], "area_px", from_mcs))
+    area = group(fa, keys, lambda r: late_mean(r["dir"], "area_px", from_mcs))
     area[("—", "0")] = stat([late_mean(r["dir"], "area_px", from_mcs) for r in control])
 
     # The ch. 3 model (fig. 3.1's contractile cell), cycling from 0 to its static 1000 Pa.
@@ -146,7 +136,7 @@ def fig_7_cyclic(ctx: Context) -> Verdict:
                                              500, ["output.frame_every=0",
                                                    "substrate.stretch_stress=0",
                                                    "substrate.stretch_cyclic_stress=1000"]))
-    s_ch3 = per_condition(ch3, ["substrate.stretch_period_mcs"],
+    s_ch3 = group(ch3, ["substrate.stretch_period_mcs"],
                           lambda r: orientation_order(r["dir"], 250, axis))
 
     table = [["M2", p, a, s.mean, s.sd, s.n, area[(p, a)].mean] for (p, a), s in s_fa.items()]
@@ -187,11 +177,9 @@ def fig_7_viscous(ctx: Context) -> Verdict:
                                                   {"substrate.youngs_modulus": ["20000"]}, reps,
                                                   mcs, sets))
     key = "substrate.relaxation_time"
-    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"]
-                                                   .iloc[-1]))
-    skeleton = per_condition(rows, [key], lambda r: float(
-        metrics_table(r["dir"])["branch_length_total"].iloc[-1]))
-    c_stiff = stat([float(metrics_table(r["dir"])["compactness"].iloc[-1]) for r in stiff])
+    c = group(rows, [key], lambda r: last_metric(r["dir"], "compactness"))
+    skeleton = group(rows, [key], lambda r: last_metric(r["dir"], "branch_length_total"))
+    c_stiff = stat([last_metric(r["dir"], "compactness") for r in stiff])
     write_table(ctx.out / "figure.csv", ["relaxation_time_s", "compactness_mean",
                                          "compactness_sd", "skeleton_mean", "n"],
                 [[t, c[(t,)].mean, c[(t,)].sd, skeleton[(t,)].mean, c[(t,)].n] for t in taus]
@@ -214,17 +202,7 @@ def fig_7_viscous(ctx: Context) -> Verdict:
 
 def released(run_dir) -> float:
     """TGF-β released from the matrix over the run (summary.json: fields.tgfb.secreted)."""
-    return float(json.loads((Path(run_dir) / "summary.json").read_text())["fields"]["tgfb"]
-                 ["secreted"])
-
-
-def welch_z(a: Stat, b: Stat) -> float:
-    se = math.sqrt(a.sd**2 / max(a.n, 1) + b.sd**2 / max(b.n, 1))
-    return (a.mean - b.mean) / se if se > 0 else (0.0 if a.mean == b.mean else math.inf)
-
-
-def summary_of(run_dir) -> dict:
-    return json.loads((Path(run_dir) / "summary.json").read_text())
+    return float(open_run(run_dir).summary["fields"]["tgfb"]["secreted"])
 
 
 def fig_7_remodel(ctx: Context) -> Verdict:
@@ -239,14 +217,15 @@ def fig_7_remodel(ctx: Context) -> Verdict:
     rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/remodelling_network.toml",
                                          {"substrate.remodelling_rate": rates}, reps, mcs, sets))
     key = "substrate.remodelling_rate"
-    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"].iloc[-1]))
+    c = group(rows, [key], lambda r: last_metric(r["dir"], "compactness"))
     remodelled = [r for r in rows if float(r[key]) > 0]
-    under = per_condition(remodelled, [key],
-                          lambda r: summary_of(r["dir"])["matrix_density"]["under_cells_mean"])
-    free = per_condition(remodelled, [key],
-                         lambda r: summary_of(r["dir"])["matrix_density"]["medium_mean"])
-    mean = per_condition(remodelled, [key],
-                         lambda r: summary_of(r["dir"])["matrix_density"]["mean"])
+
+    def density(part: str) -> dict:
+        """summary.json's matrix_density[part] per remodelling rate."""
+        return group(remodelled, [key],
+                     lambda r: open_run(r["dir"]).summary["matrix_density"][part])
+
+    under, free, mean = density("under_cells_mean"), density("medium_mean"), density("mean")
     write_table(ctx.out / "figure.csv", ["remodelling_rate", "compactness_mean", "compactness_sd",
                                          "density_under_cells", "density_free", "n"],
                 [[r, c[(r,)].mean, c[(r,)].sd,
@@ -284,9 +263,9 @@ def fig_7_tgfb(ctx: Context) -> Verdict:
     control = run_sweep(ctx, "no_release", Sweep(scenario, {}, reps, mcs,
                                                  sets + ["fields.tgfb.release_rate=0"]))
     key = "substrate.youngs_modulus"
-    c = per_condition(rows, [key], lambda r: float(metrics_table(r["dir"])["compactness"].iloc[-1]))
-    amount = per_condition(rows, [key], lambda r: released(r["dir"]))
-    c_none = stat([float(metrics_table(r["dir"])["compactness"].iloc[-1]) for r in control])
+    c = group(rows, [key], lambda r: last_metric(r["dir"], "compactness"))
+    amount = group(rows, [key], lambda r: released(r["dir"]))
+    c_none = stat([last_metric(r["dir"], "compactness") for r in control])
     soft, stiff = ("1000",), ("30000",)
     write_table(ctx.out / "figure.csv", ["condition", "compactness_mean", "compactness_sd",
                                          "released_mean", "released_sd", "n"],
@@ -329,8 +308,7 @@ def fig_7_growth(ctx: Context) -> Verdict:
                                          {"proliferation.growth_rate": rates}, reps, mcs,
                                          sets + ["output.frame_every=" + str(mcs)]))
     names = ["branch_count", "compactness", "cell_count", "tissue_area", "branch_length_mean"]
-    s = {n: per_condition(rows, ["proliferation.growth_rate"],
-                          lambda r, n=n: float(metrics_table(r["dir"])[n].iloc[-1]))
+    s = {n: group(rows, ["proliferation.growth_rate"], lambda r, n=n: last_metric(r["dir"], n))
          for n in names}
     without, with_growth = (rates[0],), (rates[1],)
     write_table(ctx.out / "figure.csv", ["growth_rate"] + [f"{n}_{q}" for n in names

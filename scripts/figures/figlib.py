@@ -244,11 +244,14 @@ def stat(values) -> Stat:
     return Stat(float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0, int(v.size))
 
 
-def group(rows: list[dict], key: str, value: Callable[[dict], float]) -> dict[str, Stat]:
-    """Per distinct value of runs.csv column `key` (in first-seen order): Stat of value(row)."""
-    out: dict[str, list[float]] = {}
+def group(rows: list[dict], key: str | list[str],
+          value: Callable[[dict], float]) -> dict[str | tuple, Stat]:
+    """Per distinct value of runs.csv column `key` (in first-seen order): Stat of value(row).
+    With a list of columns, per distinct tuple of their values."""
+    out: dict[str | tuple, list[float]] = {}
     for r in rows:
-        out.setdefault(r[key], []).append(value(r))
+        k = tuple(r[c] for c in key) if isinstance(key, list) else r[key]
+        out.setdefault(k, []).append(value(r))
     return {k: stat(v) for k, v in out.items()}
 
 
@@ -276,6 +279,15 @@ def axial_difference_deg(a: float, b: float) -> float:
 def last_metric(run_dir, name: str) -> float:
     """The value of `name` in the last row of the run's metrics.csv."""
     return float(metrics_table(run_dir)[name].iloc[-1])
+
+
+def welch_z(a: Stat, b: Stat) -> float:
+    """(a − b) in standard errors of the difference (Welch); ±inf for different means without
+    spread, 0 for equal ones."""
+    se = math.sqrt((a.sd**2 / max(a.n, 1)) + (b.sd**2 / max(b.n, 1)))
+    if se > 0:
+        return (a.mean - b.mean) / se
+    return 0.0 if a.mean == b.mean else math.copysign(math.inf, a.mean - b.mean)
 
 
 def welch_greater(a: Stat, b: Stat, z: float = 2.0) -> bool:
