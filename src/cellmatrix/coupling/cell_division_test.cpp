@@ -10,6 +10,7 @@
 
 #include "cellmatrix/core/error.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -215,13 +216,8 @@ TEST(Proliferation, RefusedWithFocalAdhesionsAndForAnUnknownKind) {
   const std::string fa = std::string(CELLMATRIX_SOURCE_DIR) + "/scenarios/ch4/m2_elongation.toml";
   Scenario with_adhesions =
       load_scenario(fa, ScenarioOptions{{"proliferation.growth_rate=1"}, {}, {}});
-  try {
-    build_simulation(with_adhesions);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot be combined with [adhesions]"), std::string::npos)
-        << e.what();
-  }
+  const std::string error = build_error(with_adhesions);
+  EXPECT_NE(error.find("cannot be combined with [adhesions]"), std::string::npos) << error;
   std::string unknown = kGrowing;
   unknown.replace(unknown.find("growth_rate = 0.5"), 17, "growth_rate = { cel = 0.5 }");
   EXPECT_THROW(build_simulation(load_scenario_text(unknown, "unknown.toml", ".")), InputError);

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "cellmatrix/core/error.hpp"
 #include "cellmatrix/coupling/field_phase.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/scenario/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -83,13 +83,8 @@ target_area = 10
 latent = 1
 release_rate = 1e-3
 )";
-  try {
-    build_simulation(load_scenario_text(text, "latent.toml", "."));
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(e.located_message().find("needs a [substrate]"), std::string::npos)
-        << e.located_message();
-  }
+  const std::string error = build_error(load_scenario_text(text, "latent.toml", "."));
+  EXPECT_NE(error.find("needs a [substrate]"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "cellmatrix/core/validate.hpp"
 #include "cellmatrix/scenario/section_registry.hpp"
+#include "cellmatrix/scenario/testing.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -336,15 +337,10 @@ area = 50
   sim.run(1);
   EXPECT_GT(c.at(20, 20), 0.0);
   // An unstable explicit step is refused at load time, naming the key.
-  try {
-    ScenarioOptions options;
-    options.overrides = {"fields.c.time_step=5"};
-    build_simulation(load_scenario_text(text, "field.toml", ".", options));
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(e.located_message().find("fields.c.time_step"), std::string::npos)
-        << e.located_message();
-  }
+  ScenarioOptions options;
+  options.overrides = {"fields.c.time_step=5"};
+  const std::string error = build_error(load_scenario_text(text, "field.toml", ".", options));
+  EXPECT_NE(error.find("fields.c.time_step"), std::string::npos) << error;
 }
 
 }  // namespace
