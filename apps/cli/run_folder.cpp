@@ -160,6 +160,12 @@ nlohmann::json summary(const Simulation& simulation, const Scenario& s, double s
                       {"max_relative_residual", substrate->max_residual()},
                       {"solve_seconds", substrate->total_solve_seconds()},
                       {"last_relative_residual", substrate->last_report().relative_residual}};
+    if (const HyperelasticSolver* newton = substrate->hyperelasticity()) {
+      // A hyperelastic matrix: `iterations` are the flexible-CG steps of its Newton solves.
+      j["substrate"]["material"] = std::string(stiffening_law_name(newton->params().law));
+      j["substrate"]["newton_iterations"] = newton->total_newton_iterations();
+      j["substrate"]["max_newton_iterations"] = newton->max_newton_iterations();
+    }
   }
   // Chemical fields: the amount and its ledger (released from a latent pool counts as
   // secreted), and the pool left in the matrix.

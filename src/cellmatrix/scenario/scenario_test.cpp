@@ -251,6 +251,45 @@ TEST(Scenario, ViscoelasticSubstrateNeedsATimeScale) {
   EXPECT_EQ(none.substrate()->viscoelasticity(), nullptr);
 }
 
+// A hyperelastic material reads its own keys; keys it does not read, and the combinations not
+// built (memory, remodelling, uniform-E stresses), are errors at their line. A static stretch of
+// the power-law matrix is solved once, by Newton, when the run starts.
+TEST(Scenario, HyperelasticMaterialKeys) {
+  const std::string base = "[lattice]\nwidth = 10\nheight = 10\n[substrate]\n";
+  expect_error(base + "material_stiffening_strain = 0.2\n",
+               "bad.toml:5: 'substrate.material_stiffening_strain' is not read by material = "
+               "\"linear\"",
+               5);
+  expect_error(base + "material = \"neo_hookean\"\nmaterial_stiffening_exponent = 2\n",
+               "bad.toml:6: 'substrate.material_stiffening_exponent' is not read by material = "
+               "\"neo_hookean\"",
+               6);
+  const std::string power = base + "material = \"power_stiffening\"\n";
+  expect_error("[simulation]\nseconds_per_mcs = 10\n" + power +
+                   "rheology = \"zener\"\nrelaxation_time = 60\n",
+               "bad.toml:8: 'substrate.rheology' with material = \"power_stiffening\": a "
+               "hyperelastic substrate with memory is not built",
+               8);
+  expect_error(power + "remodelling_rate = 0.1\n", "'substrate.remodelling_rate' with material", 6);
+  expect_error(power + "stress_modulus = \"uniform\"\n", "'substrate.stress_modulus' with material",
+               6);
+  const std::string stretched = power +
+                                "material_stiffening_strain = 0.05\nboundary = \"stretch\"\n"
+                                "stretch_stress = 1000\nsolver = \"direct\"\n";
+  Simulation sim = build_simulation(load_scenario_text(stretched, "power.toml", "."));
+  const HyperelasticSolver* newton = sim.substrate()->hyperelasticity();
+  ASSERT_NE(newton, nullptr);
+  EXPECT_EQ(newton->params().law, StiffeningLaw::kPower);
+  EXPECT_DOUBLE_EQ(newton->params().stiffening_strain, 0.05);
+  sim.run(1);
+  EXPECT_EQ(sim.substrate()->solves(), 1);
+  EXPECT_GE(newton->total_newton_iterations(), 2);
+  // Stiffer than the linear substrate's σ/E = 0.1 along the stretch.
+  const double strain = sim.fields().read<SymTensor2>("strain_tensor").at(5, 5).yy;
+  EXPECT_GT(strain, 0.0);
+  EXPECT_LT(strain, 0.08);
+}
+
 TEST(Scenario, StretchKeysNeedAStretchBoundary) {
   const std::string base = "[lattice]\nwidth = 10\nheight = 10\n[substrate]\n";
   expect_error(base + "stretch_cyclic_stress = 100\n",

@@ -127,6 +127,7 @@ std::vector<SectionEntry> make_registry() {
                        const std::vector<NamedObject>& objects) {
     check_solver_keys(*tables.front(), objects.front().values);
     check_stretch_keys(*tables.front(), objects.front().values);
+    check_material_keys(*tables.front(), objects.front().values);
   };
   substrate.resolve = [](const NamedObject& o) { return resolved_substrate(o.values); };
   substrate.build = add_substrate;

@@ -66,7 +66,63 @@ std::vector<std::string> stretch_keys(const toml::table& table) {
   return keys;
 }
 
+// The keys a material reads beyond the linear substrate's, by material.
+std::vector<std::string> material_keys(const std::string& material) {
+  if (material == "linear") return {};
+  std::vector<std::string> keys{"newton_tolerance", "newton_max_iterations"};
+  if (material == "power_stiffening") keys.emplace_back("material_stiffening_strain");
+  if (material == "exponential_stiffening") keys.emplace_back("material_stiffening_exponent");
+  return keys;
+}
+
+std::vector<std::string> keys_unread_by_material(const std::string& material) {
+  const std::vector<std::string> read = material_keys(material);
+  std::vector<std::string> unread;
+  for (const char* key : {"material_stiffening_strain", "material_stiffening_exponent",
+                          "newton_tolerance", "newton_max_iterations"}) {
+    if (std::find(read.begin(), read.end(), key) == read.end()) unread.emplace_back(key);
+  }
+  return unread;
+}
+
 }  // namespace
+
+void check_material_keys(const toml::table& table, const ParamValues& values) {
+  const std::string material = values.text("material");
+  for (const std::string& key : keys_unread_by_material(material)) {
+    if (table.contains(key)) {
+      throw values.error(key,
+                         "'substrate." + key + "' is not read by material = \"" + material + "\"");
+    }
+  }
+  if (material == "linear") return;
+  const auto refuse = [&](const char* key, const std::string& why) {
+    throw values.error(
+        key, "'substrate." + std::string(key) + "' with material = \"" + material + "\": " + why);
+  };
+  if (values.text("rheology") != "elastic") {
+    refuse("rheology", "a hyperelastic substrate with memory is not built");
+  }
+  if (values.real("remodelling_rate") > 0.0) {
+    refuse("remodelling_rate", "remodelling a hyperelastic substrate is not built");
+  }
+  if (values.text("stress_modulus") == "uniform") {
+    refuse("stress_modulus", "the stresses are the material's own (Cauchy) stresses");
+  }
+}
+
+HyperelasticParams hyperelastic_params(const ParamValues& v) {
+  const std::string material = v.text("material");
+  HyperelasticParams params;
+  params.law = material == "power_stiffening"         ? StiffeningLaw::kPower
+               : material == "exponential_stiffening" ? StiffeningLaw::kExponential
+                                                      : StiffeningLaw::kNeoHookean;
+  params.stiffening_strain = v.real("material_stiffening_strain");
+  params.stiffening_exponent = v.real("material_stiffening_exponent");
+  params.tolerance = v.real("newton_tolerance");
+  params.max_iterations = static_cast<int>(v.integer("newton_max_iterations"));
+  return params;
+}
 
 void check_stretch_keys(const toml::table& table, const ParamValues& values) {
   if (values.text("boundary") == "stretch") return;
@@ -84,6 +140,9 @@ toml::table resolved_substrate(const ParamValues& values) {
   }
   if (values.text("boundary") != "stretch") {
     for (const std::string& key : stretch_keys(table)) table.erase(key);
+  }
+  for (const std::string& key : keys_unread_by_material(values.text("material"))) {
+    table.erase(key);
   }
   return table;
 }
@@ -140,6 +199,20 @@ const ObjectSpec& substrate_spec() {
                   "τ of the viscoelastic rheology (Kelvin–Voigt: η/E; Zener: the Maxwell arm's)"),
        make_param("maxwell_modulus_ratio", ParamType::kReal, "1", 0.0, 1e6, "1",
                   "κ = E₁/E of the Zener Maxwell arm (instantaneous modulus (1 + κ)E)"),
+       make_param("material", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"linear\"",
+                  "constitutive law: linear (eq. 2.6, the thesis), or a hyperelastic matrix "
+                  "solved by Newton iterations: neo_hookean, power_stiffening (distortional "
+                  "secant modulus μ(1 + |ε|/ε_st), eq. 2.9 made real) or exponential_stiffening "
+                  "(Demiray); substrate/hyperelastic.hpp",
+                  {"linear", "neo_hookean", "power_stiffening", "exponential_stiffening"}),
+       make_param("material_stiffening_strain", ParamType::kReal, "1", 1e-4, 10.0, "0.1",
+                  "ε_st of power_stiffening (eq. 2.9's stiffening strain)"),
+       make_param("material_stiffening_exponent", ParamType::kReal, "1", 0.0, 1000.0, "5",
+                  "b of exponential_stiffening, W = μ/(2b)(e^{bĪ} − 1)"),
+       make_param("newton_tolerance", ParamType::kReal, "1", 1e-14, 1e-2, "1e-6",
+                  "hyperelastic: Newton stops at ‖f − f_int(u)‖ ≤ this · ‖f‖"),
+       make_param("newton_max_iterations", ParamType::kInteger, "1", 1.0, 1000.0, "30",
+                  "hyperelastic: Newton iterations per solve"),
        make_param("remodelling_rate", ParamType::kReal, "1/MCS", 0.0, 1.0, "0",
                   "r: the fraction of each MCS's displacement that becomes a permanent flow of "
                   "the matrix density ρ (continuity equation; E = E₀ρ^m; 0: off; "
@@ -222,6 +295,7 @@ std::unique_ptr<Substrate> build_substrate(const ParamValues& v, const Lattice& 
   auto substrate = std::make_unique<Substrate>(std::move(problem), std::move(solver),
                                                substrate_fields, std::move(boundary_load));
   if (v.text("stress_modulus") == "uniform") substrate->set_uniform_stress_modulus(e0);
+  if (v.text("material") != "linear") substrate->set_hyperelasticity(hyperelastic_params(v));
   return substrate;
 }
 

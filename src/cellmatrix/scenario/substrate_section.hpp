@@ -43,8 +43,15 @@ void check_solver_keys(const toml::table& table, const ParamValues& values);
 // A stretch key (stretch_*) written in a [substrate] table whose boundary is not "stretch" is
 // an error: it would be ignored.
 void check_stretch_keys(const toml::table& table, const ParamValues& values);
+// A hyperelastic key (material_stiffening_*, newton_*) the chosen material does not read is an
+// error; a hyperelastic material with a viscoelastic rheology, remodelling or uniform-E
+// stresses is refused (not built).
+void check_material_keys(const toml::table& table, const ParamValues& values);
+// The Newton solve and stiffening law of a hyperelastic `material`.
+HyperelasticParams hyperelastic_params(const ParamValues& values);
 // The [substrate] table of the resolved scenario: every key with its value, less the solver
-// keys the chosen solver does not read and the stretch keys of a fixed border (so that the run
+// keys the chosen solver does not read, the stretch keys of a fixed border and the material
+// keys the material does not read (so that the run
 // folder's scenario.toml runs again).
 toml::table resolved_substrate(const ParamValues& values);
 

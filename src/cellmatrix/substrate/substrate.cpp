@@ -104,7 +104,9 @@ const SolveReport& Substrate::solve() {
   for (std::size_t d = 0; d < total_load_.size(); ++d) {
     total_load_[d] = boundary_load_[d] + cell_load_[d];
   }
-  if (memory_) {
+  if (hyperelastic_) {
+    solve_hyperelastic();
+  } else if (memory_) {
     memory_->effective_load(total_load_, effective_load_);
     last_report_ = solver_->solve(effective_load_, displacement_);
   } else {
@@ -133,6 +135,32 @@ const SolveReport& Substrate::solve() {
   return last_report_;
 }
 
+void Substrate::solve_hyperelastic() {
+  const auto start = std::chrono::steady_clock::now();
+  const NewtonReport newton = hyperelastic_->solve(problem_, *solver_, total_load_, displacement_);
+  last_report_ = {newton.linear_iterations, newton.relative_residual,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+  if (newton.inverted && !newton.converged) {
+    throw SolveFailed(fmt::format(
+        "the hyperelastic substrate solve did not converge: every shorter Newton step inverted "
+        "an element (J <= 0) at relative residual {:.3g} after {} Newton iterations; the "
+        "traction is beyond what substrate.youngs_modulus can carry",
+        newton.relative_residual, newton.newton_iterations));
+  }
+  if (!(newton.relative_residual <= kUntrustedResidual)) {
+    throw SolveFailed(fmt::format(
+        "the hyperelastic substrate solve did not converge: relative residual {:.3g} after {} "
+        "Newton iterations (above {:g}); raise substrate.newton_max_iterations or check the "
+        "traction",
+        newton.relative_residual, newton.newton_iterations, kUntrustedResidual));
+  }
+}
+
+void Substrate::set_hyperelasticity(const HyperelasticParams& params) {
+  if (memory_) throw std::logic_error("a hyperelastic substrate with memory is not built");
+  hyperelastic_ = std::make_unique<HyperelasticSolver>(params);
+}
+
 void Substrate::save_state(CheckpointWriter& out) const {
   out.write_string(solver_->name());
   out.write_array(boundary_load_);
@@ -148,6 +176,10 @@ void Substrate::save_state(CheckpointWriter& out) const {
   out.write(uniform_stress_modulus_);
   solver_->save_state(out);
   if (memory_) memory_->save_state(out);  // only with memory: elastic checkpoints keep their bytes
+  if (hyperelastic_) {
+    out.write(hyperelastic_->total_newton_iterations());
+    out.write(hyperelastic_->max_newton_iterations());
+  }
 }
 
 void Substrate::load_state(CheckpointReader& in) {
@@ -171,10 +203,17 @@ void Substrate::load_state(CheckpointReader& in) {
   set_uniform_stress_modulus(in.read<double>());
   solver_->load_state(in);
   if (memory_) memory_->load_state(in);
+  if (hyperelastic_) {
+    const auto total = in.read<long long>();
+    hyperelastic_->set_counters(total, in.read<int>());
+  }
 }
 
 void Substrate::set_viscoelasticity(const ViscoelasticParams& params) {
   memory_.reset();
+  if (hyperelastic_ && params.rheology != Rheology::kElastic && params.relaxation_time_s != 0.0) {
+    throw std::logic_error("a hyperelastic substrate with memory is not built");
+  }
   // τ = 0 has no memory: exactly the elastic substrate (same bits, no extra work).
   if (params.rheology == Rheology::kElastic || params.relaxation_time_s == 0.0) return;
   memory_ = std::make_unique<ViscoelasticMemory>(params, problem_);
@@ -198,7 +237,11 @@ void Substrate::update_fields() {
     if (!stress_needed) continue;
     for (int i = 0; i < mesh.nx; ++i) {
       const SiteIndex site = first + i;
-      SymTensor2 stress = material.stress(row[i], i, j);
+      SymTensor2 stress =
+          hyperelastic_
+              ? element_cauchy_stress(hyperelastic_->params(), mesh, problem_.youngs_modulus(i, j),
+                                      problem_.poisson_ratio, displacement_, i, j)
+              : material.stress(row[i], i, j);
       if (memory_) {
         const SymTensor2& viscous = memory_->viscous_stress(static_cast<std::size_t>(i) +
                                                             static_cast<std::size_t>(j) * mesh.nx);

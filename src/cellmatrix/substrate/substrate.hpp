@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cellmatrix/lattice/site_field.hpp"
+#include "cellmatrix/substrate/hyperelastic.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 #include "cellmatrix/substrate/material.hpp"
 #include "cellmatrix/substrate/viscoelasticity.hpp"
@@ -93,6 +94,11 @@ class Substrate {
   // Elastic (the default) = the thesis's substrate, undeformed again every MCS.
   void set_viscoelasticity(const ViscoelasticParams& params);
   const ViscoelasticMemory* viscoelasticity() const { return memory_.get(); }
+  // A hyperelastic, strain-stiffening matrix (hyperelastic.hpp): from the next solve on, each
+  // solve is a Newton solve of f_int(u) = f preconditioned by the linear solver on the
+  // small-strain K, and the stress fields are the Cauchy stress. Not combined with memory.
+  void set_hyperelasticity(const HyperelasticParams& params);
+  const HyperelasticSolver* hyperelasticity() const { return hyperelastic_.get(); }
   // The youngs_modulus field was changed (matrix remodelling): the solver is set up again
   // (assembly, hierarchy or factor) at the next solve, warm-started from the last displacement.
   void moduli_changed() { solver_ready_ = false; }
@@ -116,6 +122,7 @@ class Substrate {
   void load_state(CheckpointReader& in);
 
  private:
+  void solve_hyperelastic();
   ElasticProblem problem_;
   std::unique_ptr<LinearSolver> solver_;
   SubstrateFields fields_;
@@ -130,10 +137,11 @@ class Substrate {
   int solves_ = 0;
   double uniform_stress_modulus_ = 0.0;  // 0: stresses from material_
   std::unique_ptr<Material> material_;
-  std::unique_ptr<Material> stress_material_;   // the uniform-E material, if set
-  std::unique_ptr<ViscoelasticMemory> memory_;  // null: elastic
-  std::vector<double> effective_load_;          // the load of the solve with memory
-  std::vector<SymTensor2> element_strain_;      // scratch of the memory's update
+  std::unique_ptr<Material> stress_material_;         // the uniform-E material, if set
+  std::unique_ptr<ViscoelasticMemory> memory_;        // null: elastic
+  std::unique_ptr<HyperelasticSolver> hyperelastic_;  // null: linear
+  std::vector<double> effective_load_;                // the load of the solve with memory
+  std::vector<SymTensor2> element_strain_;            // scratch of the memory's update
   bool solver_ready_ = false;
   double setup_seconds_ = 0.0;
 };
