@@ -40,3 +40,4 @@ frame ch7_branching_proliferation ch7/branching_proliferation.toml 5000 \
 frame ch7_remodelling_network ch7/remodelling_network.toml 1000
 frame ch7_tgfb_branching ch7/tgfb_branching.toml 3000 --set output.pixels_per_site=2 \
   --set output.field_vti_every=0
+frame ch7_stiffening_network ch7/stiffening_network.toml 1000

@@ -39,6 +39,15 @@ model's structure or from the thesis's own words, that the ensemble could fail:
   division against the same tissue without (growth_rate = 0). The thesis (§6.5): "if we
   allow cell proliferation, branch splitting does occur". Check: more skeleton branches with
   proliferation than without, Welch z > 2.
+* 7.stiffening (scenarios/ch7/stiffening_network.toml; ch. 2's single cell, pair and network
+  with --set substrate.material): the ch. 2 model at 10 kPa on the linear substrate (whose
+  stiffening is only perceived, eq. 2.9) against a power-law stiffening matrix whose secant
+  modulus is eq. 2.9's, ε_st = 0.1 (substrate/hyperelastic.hpp). Nonlinear stiffening is
+  predicted to carry a cell's strain further (Shokef & Safran 2012, PRL 108:178103; Xu &
+  Safran 2015, PRE 92:032728). Measured: the exponent p of the single cell's strain decay,
+  |ε|(r) ∝ r^−p (azimuthal mean over r from the cell's radius + 2 to 20 sites), the pair's
+  centroid separation and the network's compactness. Check: p is smaller on the stiffening
+  matrix (Welch z > 2). Added after the first run (reported, not checked): ε_st = 0.02.
 """
 
 from __future__ import annotations
@@ -339,6 +348,112 @@ def fig_7_growth(ctx: Context) -> Verdict:
                            f"sites/MCS: {at(with_growth)}")
 
 
+def strain_profile(run_dir) -> tuple[float, float]:
+    """(p, |ε| at the cell's edge) of |ε|(r) ∝ r^−p around the run's single cell at its last
+    substrate VTI: the azimuthal mean of the strain's Frobenius norm in 1-site rings about the
+    cell's centroid, fitted in log–log from the cell's equivalent radius + 2 to 20 sites (inside
+    the 100² plate's fixed border, 50 sites away); the edge value is the first ring's."""
+    run = open_run(run_dir)
+    strain = np.asarray(run.substrate()["strain_xx_yy_xy"], dtype=float)
+    norm = np.sqrt(strain[..., 0] ** 2 + strain[..., 1] ** 2 + 2 * strain[..., 2] ** 2)
+    cells = run.cells
+    last = cells[cells["mcs"] == cells["mcs"].max()].iloc[0]
+    cx, cy = float(last["centroid_x_px"]), float(last["centroid_y_px"])
+    radius = math.sqrt(float(last["area_px"]) / math.pi)
+    yy, xx = np.indices(norm.shape)
+    r = np.hypot(xx - cx, yy - cy)
+    rings = np.arange(math.ceil(radius + 2), 21)
+    profile = [norm[(r >= k - 0.5) & (r < k + 0.5)].mean() for k in rings]
+    slope = np.polyfit(np.log(rings), np.log(profile), 1)[0]
+    return float(-slope), float(profile[0])
+
+
+def pair_separation(run_dir, from_mcs: int) -> float:
+    """Mean centroid distance of the two cells over the samples from `from_mcs` (sites)."""
+    cells = cells_table(run_dir)
+    late = cells[cells["mcs"] >= from_mcs]
+    distances = []
+    for _, sample in late.groupby("mcs"):
+        if len(sample) == 2:
+            x, y = column(sample, "centroid_x_px"), column(sample, "centroid_y_px")
+            distances.append(math.hypot(x[0] - x[1], y[0] - y[1]))
+    return float(np.mean(distances)) if distances else math.nan
+
+
+def fig_7_stiffening(ctx: Context) -> Verdict:
+    materials = ["linear", "power_stiffening"]
+    key = "substrate.material"
+    e10 = ["substrate.youngs_modulus=10000"]
+    if ctx.quick:
+        singles, pairs, nets, net_mcs = 6, 6, 2, 1000
+        net_sets = ["lattice.width=200", "lattice.height=200"]  # the 2.5 quick size
+    else:
+        singles, pairs, nets, net_mcs = 25, 25, 5, 3000
+        net_sets = []
+    single_sets = e10 + ["output.substrate_vti_every=500", "output.cells_every=50",
+                         "output.frame_every=500"]
+    net_sets = e10 + net_sets + [f"output.metrics_every={net_mcs // 4}",
+                                 f"output.frame_every={net_mcs}",
+                                 'output.metrics=["compactness","branch_length_total"]']
+    single = run_sweep(ctx, "single", Sweep("scenarios/ch2/single_cell.toml", {key: materials},
+                                            singles, 500, single_sets))
+    pair = run_sweep(ctx, "pair", Sweep(
+        "scenarios/ch2/cell_pair.toml", {key: materials}, pairs, 500,
+        e10 + ["output.cells_every=10", "output.frame_every=500"]))
+    net = run_sweep(ctx, "network", Sweep("scenarios/ch2/network.toml", {key: materials}, nets,
+                                          net_mcs, net_sets))
+    # Added after the first quick run (which found no change at ε_st = 0.1, where the largest
+    # strain, ≈ 4 % at the cell, stiffens the matrix by ≤ 40 %): a matrix stiffening five
+    # times sooner, ε_st = 0.02, the few-% onset of fibrin (Storm et al. 2005). Reported, not
+    # part of the check; the cells still perceive eq. 2.9 with ε_st = 0.1.
+    strong = [f"{key}=power_stiffening", "substrate.material_stiffening_strain=0.02"]
+    single_strong = run_sweep(ctx, "single_strong", Sweep("scenarios/ch2/single_cell.toml", {},
+                                                          singles, 500, single_sets + strong))
+    net_strong = run_sweep(ctx, "network_strong", Sweep("scenarios/ch2/network.toml", {}, nets,
+                                                        net_mcs, net_sets + strong))
+    strong_label = "power_stiffening ε_st=0.02"
+    for r in single_strong + net_strong:
+        r[key] = strong_label
+    conditions = materials + [strong_label]
+    single += single_strong
+    net += net_strong
+    p = group(single, [key], lambda r: strain_profile(r["dir"])[0])
+    edge = group(single, [key], lambda r: strain_profile(r["dir"])[1])
+    area = group(single, [key], lambda r: late_mean(r["dir"], "area_px", 250))
+    sep = group(pair, [key], lambda r: pair_separation(r["dir"], 250))
+    comp = group(net, [key], lambda r: last_metric(r["dir"], "compactness"))
+    none = stat([])
+    write_table(ctx.out / "figure.csv", ["material", "decay_exponent_mean", "decay_exponent_sd",
+                                         "edge_strain_mean", "single_area_mean",
+                                         "pair_separation_mean", "pair_separation_sd",
+                                         "compactness_mean", "compactness_sd", "n_single",
+                                         "n_pair", "n_network"],
+                [[m, p[(m,)].mean, p[(m,)].sd, edge[(m,)].mean, area[(m,)].mean,
+                  sep.get((m,), none).mean, sep.get((m,), none).sd, comp[(m,)].mean,
+                  comp[(m,)].sd, p[(m,)].n, sep.get((m,), none).n, comp[(m,)].n]
+                 for m in conditions])
+    x = list(range(len(conditions)))
+    plot_errorbars(ctx.out / "plot.png",
+                   {"strain decay exponent p": (x, [p[(m,)] for m in conditions]),
+                    "network compactness × 10": (x, [Stat(comp[(m,)].mean * 10, comp[(m,)].sd * 10,
+                                                          comp[(m,)].n) for m in conditions])},
+                   "matrix: 0 linear (eq. 2.9 perceived), 1 ε_st = 0.1, 2 ε_st = 0.02",
+                   "value", "Perceived against real strain stiffening, 10 kPa")
+    frames = [(r[key], last_frame(r["dir"])) for r in net if r["replicate"] == "0"]
+    if all(f for _, f in frames):
+        plot_frames(ctx.out / "frames.png", frames, "Networks at 10 kPa: linear against stiffening")
+    passed = welch_greater(p[("linear",)], p[("power_stiffening",)])
+    z = welch_z(p[("linear",)], p[("power_stiffening",)])
+
+    def at(m):
+        pair_text = f", pair separation {sep[(m,)].text()} sites" if (m,) in sep else ""
+        return (f"{m}: decay p {p[(m,)].text()}, |ε| at the cell edge {edge[(m,)].mean:.2g}, "
+                f"single-cell area {area[(m,)].text()} sites{pair_text}, network compactness "
+                f"{comp[(m,)].text()}")
+
+    return Verdict(passed, "; ".join(at(m) for m in conditions)
+                   + f" (check, decay at ε_st = 0.1: linear − stiffening = {z:.1f} SE)")
+
 FIGURES_CH7 = [
     Figure("7.1", "FA model with many cells: networks? (fig. 7.1)",
            "fig. 7.1: the FA model forms networks; as fig. 2.5: an intermediate stiffness has "
@@ -358,4 +473,8 @@ FIGURES_CH7 = [
     Figure("7.growth", "branching with proliferation (prediction)",
            "§6.5: with proliferation, branch splitting occurs: more branches than without",
            fig_7_growth),
+    Figure("7.stiffening", "perceived against real strain stiffening (prediction)",
+           "prediction (Shokef & Safran 2012): a matrix that really stiffens carries a cell's "
+           "strain further than eq. 2.9's perceived stiffening on a linear one (smaller decay "
+           "exponent)", fig_7_stiffening),
 ]
