@@ -7,6 +7,9 @@
 //    solve → strain → CPM), default solver (and the direct one); and coupled_network1000: the
 //    same density on 1000×1000. Milliseconds per MCS, split by phase, the strain error of the
 //    last solve against the exact solution, and for 1000² the peak resident memory.
+//  * stiffening_network300: scenarios/ch7/stiffening_network.toml, the same network on the
+//    power-law stiffening (hyperelastic) matrix, Newton each MCS; ms per MCS and the strain
+//    error of the last solve against a Newton solve to 1e-11.
 //
 // The cells first grow from one-pixel seeds (warm-up, not timed); then blocks of MCS are timed
 // and the median block is reported.
@@ -23,7 +26,9 @@
 #include <vector>
 
 #include "cellmatrix/scenario/scenario.hpp"
+#include "cellmatrix/substrate/hyperelastic.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
+#include "cellmatrix/substrate/substrate.hpp"
 
 using namespace cellmatrix;
 
@@ -134,6 +139,43 @@ void coupled(const char* name, int size, const std::string& solver, double toler
   std::printf("bench: %s_strain_error %.2g 1\n", name, strain_error(simulation));
 }
 
+// The strain error of the last hyperelastic (Newton) solve relative to the largest strain,
+// against a Newton solve of the same load to 1e-11 from rest, preconditioned by the direct
+// factor (quadratic convergence: exact to rounding).
+double hyperelastic_strain_error(const Simulation& simulation) {
+  const Substrate& substrate = *simulation.substrate();
+  const ElasticProblem& problem = substrate.problem();
+  HyperelasticParams tight = substrate.hyperelasticity()->params();
+  tight.tolerance = 1e-11;
+  tight.max_iterations = 100;
+  std::unique_ptr<LinearSolver> direct = make_direct_solver();
+  direct->setup(problem);
+  std::vector<double> reference(substrate.total_load().size(), 0.0);
+  HyperelasticSolver(tight).solve(problem, *direct, substrate.total_load(), reference);
+  return strain_difference(problem.mesh, reference, substrate.displacement()).relative();
+}
+
+// scenarios/ch7/stiffening_network.toml: the 300² network on the power-law stiffening matrix,
+// Newton each MCS (multigrid-preconditioned flexible CG).
+void stiffening_network300() {
+  Simulation simulation = build_simulation(
+      load_scenario(CELLMATRIX_SOURCE_DIR "/scenarios/ch7/stiffening_network.toml"));
+  const BlockTiming t = time_blocks(simulation, 50, 10, 3);
+  const Substrate& substrate = *simulation.substrate();
+  std::fprintf(stderr,
+               "stiffening_network300: median of 3 × 10 MCS after 50: %.2f Newton and %.1f CG "
+               "iterations per solve\n",
+               static_cast<double>(substrate.hyperelasticity()->total_newton_iterations()) /
+                   substrate.solves(),
+               static_cast<double>(substrate.total_iterations()) / substrate.solves());
+  std::printf("bench: stiffening_network300_ms_per_mcs %.4g ms\n", 1e3 * t.seconds_per_mcs);
+  for (const auto& [phase, seconds] : t.phase_seconds_per_mcs) {
+    std::printf("bench: stiffening_network300_%s_ms %.4g ms\n", phase.c_str(), 1e3 * seconds);
+  }
+  std::printf("bench: stiffening_network300_strain_error %.2g 1\n",
+              hyperelastic_strain_error(simulation));
+}
+
 // One MCS of the chapter 4 Figure 2 set-up: 200×200, one spreading cell, 50 kPa, model M2
 // (stall forces → adhesion sub-steps → solve → strain → CPM → re-seed).
 void fa_figure2() {
@@ -212,6 +254,7 @@ int main(int argc, char** argv) {
   }
   if (wanted("fa_figure2")) fa_figure2();
   if (wanted("durotaxis")) durotaxis();
+  if (wanted("stiffening_network300")) stiffening_network300();
   if (wanted("branching450")) branching450();
   // Not in `make bench`: the coupled 300² network with multigrid over a range of tolerances,
   // for choosing the default (ms/MCS against the strain error).

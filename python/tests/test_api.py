@@ -282,6 +282,22 @@ def test_chapter7_models_from_python_growth_memory_remodelling_release():
     assert abs(density.mean() - 1.0) < 1e-9 and density.max() > 1.0
 
 
+def test_a_stiffening_matrix_from_python_strains_less_than_the_linear_one():
+    static = SOURCE / "scenarios" / "ch2" / "static_strain.toml"
+    plate = {"lattice.width": 20, "lattice.height": 20, "substrate.solver": "direct",
+             "substrate.stretch_stress": 1000}  # a linear strain σ/E of 0.1 at 10 kPa
+    linear = cm.Simulation.from_file(static, overrides=plate, seed=1)
+    stiff = cm.Simulation.from_file(static, overrides={**plate,
+                                                       "substrate.material": "power_stiffening"},
+                                    seed=1)
+    linear.run(1)
+    stiff.run(1)
+    # The power law doubles its secant modulus at |ε| = ε_st = 0.1: well below the linear strain
+    # (the analytic homogeneous solution is ≈ 0.06; the C++ tests check it to 1e-7).
+    assert stiff.field("strain")[10, 10][0] < 0.8 * linear.field("strain")[10, 10][0]
+    assert stiff.field("strain")[10, 10][0] > 0.02
+
+
 def test_setting_what_cannot_change_or_a_bad_value_is_a_scenario_error():
     sim = cm.Simulation.from_file(SORTING, overrides=SMALL_SORTING, seed=1)
     with pytest.raises(cm.ScenarioError) as error:

@@ -209,7 +209,10 @@ const ObjectSpec& substrate_spec() {
                   "ε_st of power_stiffening (eq. 2.9's stiffening strain)"),
        make_param("material_stiffening_exponent", ParamType::kReal, "1", 0.0, 1000.0, "5",
                   "b of exponential_stiffening, W = μ/(2b)(e^{bĪ} − 1)"),
-       make_param("newton_tolerance", ParamType::kReal, "1", 1e-14, 1e-2, "1e-6",
+       // 1e-3, as the linear multigrid default: two Newton steps per MCS on the stiffening
+       // network, element strains within 3.3e-4 of the largest strain of a solve to 1e-11
+       // (`make bench`), under the 1e-3 bar of issue 16.
+       make_param("newton_tolerance", ParamType::kReal, "1", 1e-14, 1e-2, "1e-3",
                   "hyperelastic: Newton stops at ‖f − f_int(u)‖ ≤ this · ‖f‖"),
        make_param("newton_max_iterations", ParamType::kInteger, "1", 1.0, 1000.0, "30",
                   "hyperelastic: Newton iterations per solve"),

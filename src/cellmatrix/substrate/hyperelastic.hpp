@@ -48,7 +48,7 @@ struct HyperelasticParams {
   StiffeningLaw law = StiffeningLaw::kNeoHookean;
   double stiffening_strain = 0.1;    // ε_st of the power law (eq. 2.9's 0.1)
   double stiffening_exponent = 5.0;  // b of the exponential law
-  double tolerance = 1e-6;  // Newton: ‖f − f_int(u)‖₂ ≤ tolerance · ‖f‖₂ (free DOFs)
+  double tolerance = 1e-3;  // Newton: ‖f − f_int(u)‖₂ ≤ tolerance · ‖f‖₂ (free DOFs)
   int max_iterations = 30;  // Newton iterations per solve
 };
 
