@@ -119,7 +119,7 @@ def fig_7_1(ctx: Context) -> Verdict:
 def fig_7_cyclic(ctx: Context) -> Verdict:
     axis = stretch_axis_deg(0)  # both scenarios stretch along y (stretch_angle_deg = 0)
     if ctx.quick:
-        periods, amplitudes, reps, mcs = ["2", "50"], ["3000"], 6, 1000
+        periods, amplitudes, reps, mcs = ["2", "50"], ["1000", "3000"], 6, 1000
         ch3_reps = 10
     else:
         periods, amplitudes, reps, mcs = ["2", "5", "10", "20", "50", "100"], ["1000", "3000"], \
@@ -385,7 +385,7 @@ def fig_7_stiffening(ctx: Context) -> Verdict:
     key = "substrate.material"
     e10 = ["substrate.youngs_modulus=10000"]
     if ctx.quick:
-        singles, pairs, nets, net_mcs = 6, 6, 2, 1000
+        singles, pairs, nets, net_mcs = 6, 6, 4, 1000  # nets: 2 at first, too few to tell
         net_sets = ["lattice.width=200", "lattice.height=200"]  # the 2.5 quick size
     else:
         singles, pairs, nets, net_mcs = 25, 25, 5, 3000
