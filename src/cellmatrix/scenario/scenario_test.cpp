@@ -284,6 +284,13 @@ TEST(Scenario, HyperelasticMaterialKeys) {
   sim.run(1);
   EXPECT_EQ(sim.substrate()->solves(), 1);
   EXPECT_GE(newton->total_newton_iterations(), 2);
+  // Every hyperelastic choice of `material` builds its own law.
+  for (const char* material : {"neo_hookean", "power_stiffening", "exponential_stiffening"}) {
+    const Simulation other = build_simulation(
+        load_scenario_text(base + "material = \"" + material + "\"\n", "material.toml", "."));
+    ASSERT_NE(other.substrate()->hyperelasticity(), nullptr) << material;
+    EXPECT_EQ(stiffening_law_name(other.substrate()->hyperelasticity()->params().law), material);
+  }
   // Stiffer than the linear substrate's σ/E = 0.1 along the stretch.
   const double strain = sim.fields().read<SymTensor2>("strain_tensor").at(5, 5).yy;
   EXPECT_GT(strain, 0.0);

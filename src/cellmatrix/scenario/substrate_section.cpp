@@ -114,9 +114,10 @@ void check_material_keys(const toml::table& table, const ParamValues& values) {
 HyperelasticParams hyperelastic_params(const ParamValues& v) {
   const std::string material = v.text("material");
   HyperelasticParams params;
-  params.law = material == "power_stiffening"         ? StiffeningLaw::kPower
-               : material == "exponential_stiffening" ? StiffeningLaw::kExponential
-                                                      : StiffeningLaw::kNeoHookean;
+  for (const StiffeningLaw law :
+       {StiffeningLaw::kNeoHookean, StiffeningLaw::kPower, StiffeningLaw::kExponential}) {
+    if (stiffening_law_name(law) == material) params.law = law;  // the spec's choice names
+  }
   params.stiffening_strain = v.real("material_stiffening_strain");
   params.stiffening_exponent = v.real("material_stiffening_exponent");
   params.tolerance = v.real("newton_tolerance");
