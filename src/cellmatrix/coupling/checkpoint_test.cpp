@@ -244,6 +244,16 @@ Case remodelling_network() {
           8};
 }
 
+// The hyperelastic matrix (issue 17): Newton warm-starts from the displacement, which crosses
+// the checkpoint with the Newton counters.
+Case stiffening_network() {
+  return {"stiffening_network",
+          "scenarios/ch7/stiffening_network.toml",
+          {"lattice.width=48", "lattice.height=48"},
+          8,
+          8};
+}
+
 // Cells whose (unwrapped) moments a recount of the lattice would not reproduce.
 int cells_unlike_a_recount(const CpmState& state, const Neighbourhood& perimeter) {
   const std::vector<CellMoments> recount = count_moments(state.lattice(), state.cells(), perimeter);
@@ -301,6 +311,12 @@ TEST(Checkpoint, StressReleasedFieldContinuesBitForBit) {
 TEST(Checkpoint, RemodelledMatrixContinuesBitForBit) {
   const Simulation sim = expect_bit_identical_continuation(remodelling_network());
   EXPECT_NE(sim.fields().get<double>("youngs_modulus").at(24, 24), 10000.0);
+}
+
+TEST(Checkpoint, HyperelasticSubstrateContinuesBitForBit) {
+  const Simulation sim = expect_bit_identical_continuation(stiffening_network());
+  ASSERT_NE(sim.substrate()->hyperelasticity(), nullptr);
+  EXPECT_GE(sim.substrate()->hyperelasticity()->total_newton_iterations(), 16);
 }
 
 TEST(Checkpoint, ProliferatingTissueContinuesBitForBit) {
