@@ -151,7 +151,8 @@ toml::table resolved_substrate(const ParamValues& values) {
 const ObjectSpec& substrate_spec() {
   static const ObjectSpec s{
       "substrate",
-      "linear elastic plane-stress substrate, one bilinear element per site (eq. 2.3–2.6)",
+      "plane-stress substrate, one bilinear element per site (eq. 2.3–2.6): linear elastic, or "
+      "hyperelastic with `material`",
       // Up to 1e13 Pa: glass (fig. 4.3's 1e11) with room; 1e308 overflowed the assembly.
       {make_param("youngs_modulus", ParamType::kReal, "Pa", 1e-3, 1e13, "10000",
                   "Young's modulus E (ch. 2: 0.5–32 kPa); E₀ of a gradient"),
