@@ -1,6 +1,7 @@
-// The preconditioned conjugate-gradient iteration, once, for the three SPD systems the library
+// The preconditioned conjugate-gradient iteration, once, for the SPD systems the library
 // solves iteratively: the substrate by Jacobi PCG (the original code's rule) and by multigrid-
-// preconditioned CG, and the reaction–diffusion backward-Euler step.
+// preconditioned CG, the reaction–diffusion backward-Euler step, and the hyperelastic
+// substrate's Newton steps (flexible CG, preconditioned by a linear solver).
 //
 // The iteration (Hestenes–Stiefel, preconditioner M):
 //   r = b − A x;  repeat: z = M⁻¹ r,  β = (r·z)/(r·z)_previous (0 on a restart),
@@ -18,6 +19,9 @@
 //   void step(double alpha)            x += αp, r −= αq (and whatever the stop test needs)
 //   bool restart_after_step()          true to restart the directions from the current r
 //                                      (multigrid: r replaced by the true residual b − A x)
+// Optionally, for a preconditioner that changes between applications (an inexact inner solve):
+//   double beta_numerator(double rz)   β's numerator instead of r·z, e.g. the flexible CG's
+//                                      z·(r − r_previous) (Notay 2000), = −α z·q of the last step
 // The space computes its initial residual before the call.
 #pragma once
 
@@ -43,7 +47,14 @@ CgOutcome preconditioned_cg(Space& space, int max_iterations) {
     space.precondition();
     const double rz_next = space.residual_dot_preconditioned();
     if (space.converged_at(rz_next)) break;
-    const double beta = restart ? 0.0 : rz_next / rz;
+    double beta = 0.0;
+    if (!restart) {
+      if constexpr (requires { space.beta_numerator(rz_next); }) {
+        beta = space.beta_numerator(rz_next) / rz;
+      } else {
+        beta = rz_next / rz;
+      }
+    }
     rz = rz_next;
     const double pq = space.direction_and_apply(beta, restart);
     restart = false;

@@ -111,24 +111,14 @@ ElementMatrix unit_element_stiffness(double nu) {
 
 void apply_stiffness(const ElasticProblem& problem, const ElementMatrix& ke,
                      std::span<const double> u, std::span<double> y) {
-  const StructuredMesh& mesh = problem.mesh;
-  std::fill(y.begin(), y.end(), 0.0);
-  for (int j = 0; j < mesh.ny; ++j) {
-    for (int i = 0; i < mesh.nx; ++i) {
-      const auto dofs = mesh.element_dofs(i, j);
-      const double e = problem.youngs_modulus(i, j);
-      double local[8];
-      for (int a = 0; a < 8; ++a) local[a] = problem.fixed[dofs[a]] ? 0.0 : u[dofs[a]];
-      for (int r = 0; r < 8; ++r) {
-        double sum = 0;
-        for (int c = 0; c < 8; ++c) sum += ke[r * 8 + c] * local[c];
-        y[dofs[r]] += e * sum;
-      }
+  apply_element_matrices(problem, u, y, [&](int i, int j, const double* local, double* out) {
+    const double e = problem.youngs_modulus(i, j);
+    for (int r = 0; r < 8; ++r) {
+      double sum = 0;
+      for (int c = 0; c < 8; ++c) sum += ke[r * 8 + c] * local[c];
+      out[r] = e * sum;
     }
-  }
-  for (std::size_t d = 0; d < y.size(); ++d) {
-    if (problem.fixed[d]) y[d] = u[d];
-  }
+  });
 }
 
 std::vector<double> stiffness_diagonal(const ElasticProblem& problem, const ElementMatrix& ke) {

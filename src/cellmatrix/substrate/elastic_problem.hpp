@@ -13,6 +13,7 @@
 // in Pa. Young's modulus may differ per element; fixed DOFs have u = 0.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -85,8 +86,31 @@ using ElementMatrix = std::array<double, 64>;  // row-major 8 × 8
 // K_e for E = 1 Pa (scale by the element's E), per unit thickness.
 ElementMatrix unit_element_stiffness(double poisson_ratio);
 
-// y = K u over all DOFs (matrix-free, element by element); rows and columns of fixed DOFs act
-// as the identity, so that K restricted to the free DOFs is what is solved.
+// y = Σ_e K_e u over all DOFs, element by element, with `times(i, j, local, out)` writing
+// out = K_e·local for element (i, j) (local: its 8 displacements in element DOF order, fixed
+// DOFs read as 0); rows and columns of fixed DOFs act as the identity, so that K restricted to
+// the free DOFs is what is solved. The one assembly loop of the linear K and the hyperelastic
+// tangent.
+template <typename ElementTimes>
+void apply_element_matrices(const ElasticProblem& problem, std::span<const double> u,
+                            std::span<double> y, ElementTimes times) {
+  const StructuredMesh& mesh = problem.mesh;
+  std::fill(y.begin(), y.end(), 0.0);
+  for (int j = 0; j < mesh.ny; ++j) {
+    for (int i = 0; i < mesh.nx; ++i) {
+      const auto dofs = mesh.element_dofs(i, j);
+      double local[8], out[8];
+      for (int a = 0; a < 8; ++a) local[a] = problem.fixed[dofs[a]] ? 0.0 : u[dofs[a]];
+      times(i, j, local, out);
+      for (int r = 0; r < 8; ++r) y[dofs[r]] += out[r];
+    }
+  }
+  for (std::size_t d = 0; d < y.size(); ++d) {
+    if (problem.fixed[d]) y[d] = u[d];
+  }
+}
+
+// y = K u over all DOFs (matrix-free, element by element; apply_element_matrices).
 void apply_stiffness(const ElasticProblem& problem, const ElementMatrix& unit_stiffness,
                      std::span<const double> u, std::span<double> y);
 

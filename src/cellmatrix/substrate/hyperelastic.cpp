@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "cellmatrix/core/preconditioned_cg.hpp"
+
 namespace cellmatrix {
 
 namespace {
@@ -228,24 +230,15 @@ bool HyperelasticSolver::internal_force(const ElasticProblem& problem, std::span
 
 void HyperelasticSolver::apply_tangent(const ElasticProblem& problem, std::span<const double> p,
                                        std::span<double> y) const {
-  const StructuredMesh& mesh = problem.mesh;
-  std::fill(y.begin(), y.end(), 0.0);
-  for (int j = 0; j < mesh.ny; ++j) {
-    for (int i = 0; i < mesh.nx; ++i) {
-      const double* k = tangents_.data() + (static_cast<std::size_t>(j) * mesh.nx + i) * 64;
-      const auto dofs = mesh.element_dofs(i, j);
-      double local[8];
-      for (int a = 0; a < 8; ++a) local[a] = problem.fixed[dofs[a]] ? 0.0 : p[dofs[a]];
-      for (int r = 0; r < 8; ++r) {
-        double sum = 0.0;
-        for (int c = 0; c < 8; ++c) sum += k[r * 8 + c] * local[c];
-        y[dofs[r]] += sum;
-      }
+  const int nx = problem.mesh.nx;
+  apply_element_matrices(problem, p, y, [&](int i, int j, const double* local, double* out) {
+    const double* k = tangents_.data() + (static_cast<std::size_t>(j) * nx + i) * 64;
+    for (int r = 0; r < 8; ++r) {
+      double sum = 0.0;
+      for (int c = 0; c < 8; ++c) sum += k[r * 8 + c] * local[c];
+      out[r] = sum;
     }
-  }
-  for (std::size_t d = 0; d < y.size(); ++d) {
-    if (problem.fixed[d]) y[d] = p[d];
-  }
+  });
 }
 
 double HyperelasticSolver::residual_norm(const ElasticProblem& problem,
@@ -260,8 +253,52 @@ double HyperelasticSolver::residual_norm(const ElasticProblem& problem,
   return std::sqrt(sum);
 }
 
-// Flexible CG (Notay 2000, the Polak–Ribière β): the preconditioner is an inexact solve
-// (multigrid to its tolerance), so it differs slightly from one application to the next.
+// The Newton step's space for preconditioned_cg (core/preconditioned_cg.hpp): K_T δ = rhs from
+// δ = 0, stopped at ‖r‖ ≤ tolerance·‖rhs‖, with the flexible CG's β (Notay 2000, the
+// Polak–Ribière form): the preconditioner is an inexact solve (multigrid to its tolerance), so
+// it differs slightly from one application to the next.
+namespace {
+
+struct FlexibleCgSpace {
+  const HyperelasticSolver& solver;
+  const ElasticProblem& problem;
+  LinearSolver& preconditioner;
+  std::span<double> delta;  // the Newton step being solved for
+  std::vector<double>& r;
+  std::vector<double>& z;
+  std::vector<double>& p;
+  std::vector<double>& q;
+  double target = 0.0;
+  double alpha = 0.0;  // of the last step, for β
+
+  bool converged() const { return std::sqrt(dot(r, r)) <= target; }
+  void precondition() {
+    std::fill(z.begin(), z.end(), 0.0);
+    preconditioner.solve(r, z);
+    for (std::size_t d = 0; d < z.size(); ++d) {
+      if (problem.fixed[d]) z[d] = 0.0;
+    }
+  }
+  double residual_dot_preconditioned() const { return dot(z, r); }
+  bool converged_at(double) const { return false; }
+  double beta_numerator(double) const { return -alpha * dot(z, q); }  // z·(r_new − r_old)
+  double direction_and_apply(double beta, bool restart) {
+    for (std::size_t d = 0; d < p.size(); ++d) p[d] = restart ? z[d] : z[d] + beta * p[d];
+    solver.apply_tangent(problem, p, q);  // p and so q are 0 at fixed DOFs
+    return dot(p, q);
+  }
+  void step(double a) {
+    alpha = a;
+    for (std::size_t d = 0; d < p.size(); ++d) {
+      delta[d] += a * p[d];
+      r[d] -= a * q[d];
+    }
+  }
+  bool restart_after_step() const { return false; }
+};
+
+}  // namespace
+
 int HyperelasticSolver::flexible_cg(const ElasticProblem& problem, LinearSolver& preconditioner,
                                     std::span<const double> rhs, std::span<double> step,
                                     double tolerance) {
@@ -271,37 +308,10 @@ int HyperelasticSolver::flexible_cg(const ElasticProblem& problem, LinearSolver&
   p_.resize(n);
   q_.resize(n);
   std::fill(step.begin(), step.end(), 0.0);
-  const double target = tolerance * std::sqrt(dot(r_, r_));
-  auto precondition = [&] {
-    std::fill(z_.begin(), z_.end(), 0.0);
-    preconditioner.solve(r_, z_);
-    for (std::size_t d = 0; d < n; ++d) {
-      if (problem.fixed[d]) z_[d] = 0.0;
-    }
-  };
-  precondition();
-  p_ = z_;
-  double zr = dot(z_, r_);
+  FlexibleCgSpace space{*this, problem, preconditioner, step, r_, z_, p_, q_};
+  space.target = tolerance * std::sqrt(dot(r_, r_));
   constexpr int kMaxIterations = 500;
-  for (int k = 1; k <= kMaxIterations; ++k) {
-    apply_tangent(problem, p_, q_);
-    for (std::size_t d = 0; d < n; ++d) {
-      if (problem.fixed[d]) q_[d] = 0.0;
-    }
-    const double pq = dot(p_, q_);
-    if (!(pq > 0.0)) return k;  // not positive along p: keep the step so far
-    const double alpha = zr / pq;
-    for (std::size_t d = 0; d < n; ++d) {
-      step[d] += alpha * p_[d];
-      r_[d] -= alpha * q_[d];
-    }
-    if (std::sqrt(dot(r_, r_)) <= target) return k;
-    precondition();
-    const double beta = -alpha * dot(z_, q_) / zr;  // z·(r_new − r_old) / (z_old·r_old)
-    zr = dot(z_, r_);
-    for (std::size_t d = 0; d < n; ++d) p_[d] = z_[d] + beta * p_[d];
-  }
-  return kMaxIterations;
+  return preconditioned_cg(space, kMaxIterations).iterations;
 }
 
 NewtonReport HyperelasticSolver::solve(const ElasticProblem& problem, LinearSolver& preconditioner,

@@ -120,7 +120,7 @@ class HyperelasticSolver {
 
   HyperelasticParams params_;
   std::vector<double> tangents_;  // 64 per element, row-major elements
-  std::vector<double> force_, residual_, step_, trial_, r_, z_, p_, q_, z_old_;
+  std::vector<double> force_, residual_, step_, trial_, r_, z_, p_, q_;
   long long total_newton_ = 0;
   int max_newton_ = 0;
 };
