@@ -417,8 +417,9 @@ def fig_7_stiffening(ctx: Context) -> Verdict:
     conditions = materials + [strong_label]
     single += single_strong
     net += net_strong
-    p = group(single, [key], lambda r: strain_profile(r["dir"])[0])
-    edge = group(single, [key], lambda r: strain_profile(r["dir"])[1])
+    profiles = {r["dir"]: strain_profile(r["dir"]) for r in single}  # one VTI read per run
+    p = group(single, [key], lambda r: profiles[r["dir"]][0])
+    edge = group(single, [key], lambda r: profiles[r["dir"]][1])
     area = group(single, [key], lambda r: late_mean(r["dir"], "area_px", 250))
     sep = group(pair, [key], lambda r: pair_separation(r["dir"], 250))
     comp = group(net, [key], lambda r: last_metric(r["dir"], "compactness"))
