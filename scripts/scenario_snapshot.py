@@ -53,6 +53,15 @@ VARIANTS = {
     "m1_spreading_direct": ("ch4/m1_spreading", ["substrate.solver=direct"]),
     "branching_implicit": ("ch6/branching", ["fields.inhibitor.scheme=implicit",
                                              "fields.inhibitor.start_mcs=0"]),
+    # The shipped branching field starts at MCS 100, after the snapshot's 3 MCS: this runs the
+    # explicit (forward-Euler) scheme from the first MCS, on walls of both kinds.
+    "branching_explicit": ("ch6/branching", ["fields.inhibitor.start_mcs=0"]),
+    "branching_explicit_mirror": ("ch6/branching", ["fields.inhibitor.start_mcs=0",
+                                                    "fields.inhibitor.boundary=no_flux"]),
+    "branching_explicit_periodic_x": ("ch6/branching", ["fields.inhibitor.start_mcs=0",
+                                                        "lattice.boundary_x=periodic"]),
+    "branching_explicit_periodic_y": ("ch6/branching", ["fields.inhibitor.start_mcs=0",
+                                                        "lattice.boundary_y=periodic"]),
 }
 OUTPUT_KEYS = ["cells_every", "frame_every", "vti_every", "substrate_vti_every",
                "field_vti_every", "metrics_every"]
