@@ -89,6 +89,9 @@ class ReactionDiffusion {
   // std::invalid_argument beyond kMaxSubsteps.
   int substeps_for(double dt) const;
   static constexpr double kMaxSubsteps = 1e6;
+  // The forward-Euler steps run AVX2 kernels where the CPU has them (the same bits as the
+  // baseline ones); tests choose. std::invalid_argument for AVX2 on a CPU without it.
+  void select_avx2_kernels(bool avx2);
   // Largest stable forward-Euler dt: 1 / (4D/h² + k_max).
   double stable_dt() const;
 
@@ -109,6 +112,8 @@ class ReactionDiffusion {
   void fill_ghosts(double* c) const;
   double sink_edge_sum(const double* c) const;
   void explicit_step(double* in, double* out, double dt);
+  double* run_explicit_steps(double dt, long total_steps);
+  struct ExplicitKernels;  // run_explicit_steps() built for baseline x86-64 and for AVX2
   void implicit_step(double dt);
   class ImplicitStepSpace;  // the preconditioned_cg space of implicit_step()
   void apply_operator(double* x, double* y, double dt);  // y = A x (fills x's ghosts)
@@ -119,6 +124,7 @@ class ReactionDiffusion {
   LatticeGeometry geometry_;
   bool periodic_x_;
   bool periodic_y_;
+  bool use_avx2_;
   double d_over_h2_;
   double max_rate_;
   std::vector<double> scratch_;  // the other forward-Euler buffer

@@ -5,8 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "cellmatrix/core/cpu_features.hpp"
 
 namespace cellmatrix {
 namespace {
@@ -94,6 +98,44 @@ TEST(ReactionDiffusion, RefusesRatesOutsideTheBoundAndSourcesThatAreNotFinite) {
   ReactionDiffusionParams bad = params(WallBoundary::kSink);
   bad.max_rate = -1.0;
   EXPECT_THROW(ReactionDiffusion(bad, lattice, field), std::invalid_argument);
+}
+
+// The AVX2 build of the forward-Euler loop (core/cpu_features.hpp) must give the baseline's
+// bits: concentrations, halo and ledger, on a lattice whose width is not a multiple of the
+// vector width, with sources and rates that vary from site to site, for every wall kind.
+TEST(ReactionDiffusion, Avx2StepsAreBitIdenticalToBaseline) {
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2 (the baseline is the only build)";
+  const int w = 37, h = 23;
+  for (const auto& [boundary, walls] : {std::pair{Boundary::kWall, WallBoundary::kSink},
+                                        std::pair{Boundary::kWall, WallBoundary::kNoFlux},
+                                        std::pair{Boundary::kPeriodic, WallBoundary::kSink}}) {
+    const Lattice lattice(w, h, boundary, Boundary::kWall, 2);
+    std::vector<double> values[2];
+    MassLedger ledgers[2];
+    for (const bool avx2 : {false, true}) {
+      SiteField<double> field(LatticeGeometry(lattice), 0.0);
+      ReactionDiffusion rd(params(walls), lattice, field);
+      rd.select_avx2_kernels(avx2);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const auto i = static_cast<std::size_t>(lattice.index(x, y));
+          rd.source()[i] = kAlpha * std::sin(0.3 * x + 0.7 * y) * std::sin(0.3 * x + 0.7 * y);
+          rd.rate()[i] = (x * 7 + y * 3) % 5 == 0 ? 0.0 : 0.5 * kEpsilon * (1.0 + std::cos(x * y));
+          field[lattice.index(x, y)] = std::exp(-0.01 * (x - 18) * (x - 18) - 0.02 * y);
+        }
+      }
+      rd.rates_changed();
+      rd.advance(0.2, 301);
+      const auto bytes = field.raw_bytes();
+      values[avx2].resize(bytes.size() / sizeof(double));
+      std::memcpy(values[avx2].data(), bytes.data(), bytes.size());
+      ledgers[avx2] = rd.ledger();
+    }
+    EXPECT_EQ(std::memcmp(values[0].data(), values[1].data(), values[0].size() * sizeof(double)),
+              0);
+    EXPECT_EQ(std::memcmp(&ledgers[0], &ledgers[1], sizeof(MassLedger)), 0);
+    EXPECT_GT(ledgers[0].decayed, 0.0);
+  }
 }
 
 }  // namespace

@@ -53,6 +53,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cellmatrix/core/cpu_features.hpp"
 #include "cellmatrix/core/preconditioned_cg.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
 #include "cellmatrix/substrate/multigrid/coarse_solve.hpp"
@@ -62,13 +63,6 @@
 #include "cellmatrix/substrate/multigrid/smoother.hpp"
 #include "cellmatrix/substrate/multigrid/transfer.hpp"
 
-// The AVX2 build of the kernels needs GCC or Clang on x86-64.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define CELLMATRIX_MULTIGRID_AVX2 1
-#else
-#define CELLMATRIX_MULTIGRID_AVX2 0
-#endif
-
 namespace cellmatrix {
 namespace {
 
@@ -76,19 +70,11 @@ using namespace multigrid;  // NOLINT(google-build-using-namespace): the solver'
 
 class MultigridSolver;
 SolveReport conjugate_gradients_baseline(MultigridSolver& solver, double load_norm);
-#if CELLMATRIX_MULTIGRID_AVX2
+#if CELLMATRIX_X86_AVX2
 SolveReport conjugate_gradients_avx2(MultigridSolver& solver, double load_norm);
 #endif
 
 MultigridKernels forced_kernels = MultigridKernels::automatic;
-
-bool cpu_has_avx2() {
-#if CELLMATRIX_MULTIGRID_AVX2
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
-#endif
-}
 
 class MultigridSolver final : public LinearSolver {
  public:
@@ -145,7 +131,7 @@ class MultigridSolver final : public LinearSolver {
       throw std::logic_error("multigrid: AVX2 kernels asked for on a CPU or build without them");
     }
     conjugate_gradients_build_ = conjugate_gradients_baseline;
-#if CELLMATRIX_MULTIGRID_AVX2
+#if CELLMATRIX_X86_AVX2
     if (avx2) conjugate_gradients_build_ = conjugate_gradients_avx2;
 #endif
     const std::size_t n = fine_.padded_dofs;
@@ -220,7 +206,7 @@ class MultigridSolver final : public LinearSolver {
   }
 
   friend SolveReport conjugate_gradients_baseline(MultigridSolver&, double);
-#if CELLMATRIX_MULTIGRID_AVX2
+#if CELLMATRIX_X86_AVX2
   friend SolveReport conjugate_gradients_avx2(MultigridSolver&, double);
 #endif
   SolveReport conjugate_gradients(double load_norm) {
@@ -338,7 +324,7 @@ __attribute__((flatten)) SolveReport conjugate_gradients_baseline(MultigridSolve
                                                                   double load_norm) {
   return solver.conjugate_gradients(load_norm);
 }
-#if CELLMATRIX_MULTIGRID_AVX2
+#if CELLMATRIX_X86_AVX2
 __attribute__((target("avx2"), flatten)) SolveReport conjugate_gradients_avx2(
     MultigridSolver& solver, double load_norm) {
   return solver.conjugate_gradients(load_norm);
