@@ -1,6 +1,7 @@
 #include "cellmatrix/cpm/terms/connectivity_constraint.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace cellmatrix {
@@ -70,8 +71,12 @@ ConnectivityConstraint::ConnectivityConstraint(Connectivity connectivity, const 
     }
   }
   for (int pattern = 0; pattern < 256; ++pattern) {
-    safe_pattern_[pattern] =
-        relevant_groups(static_cast<std::uint8_t>(pattern), connectivity).size() <= 1;
+    const std::vector<int> groups =
+        relevant_groups(static_cast<std::uint8_t>(pattern), connectivity);
+    RingGroups& entry = ring_groups_[pattern];
+    entry.count = static_cast<int>(groups.size());  // ≤ 4: groups are separated by gaps
+    std::copy(groups.begin(), groups.end(), entry.position.begin());
+    safe_pattern_[pattern] = groups.size() <= 1;
   }
 }
 
@@ -100,31 +105,77 @@ bool ConnectivityConstraint::allows(const CopyAttempt& attempt, const CpmState& 
   return stays_connected_by_flood_fill(lattice, attempt.target, cell);
 }
 
+// One breadth-first front per group of the ring, grown in turn one site at a time, each
+// marking what it reaches with its own stamp. A front that reaches another's site joins it;
+// the cell stays connected once all fronts have joined, and is cut as soon as a joined set of
+// fronts has nothing left to grow (it has filled its part of the cell without meeting the
+// others). The cost is that of the smaller part, not of the whole cell: the part cut off is
+// usually a few sites. The same answer as one fill from a group that counts the groups it
+// reaches (tests: connectivity_constraint_test.cpp).
 bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattice, SiteIndex site,
                                                            CellId cell) const {
-  const std::vector<int> groups = relevant_groups(ring_pattern(lattice, site, cell), connectivity_);
-  if (groups.size() <= 1) return true;
-  if (++stamp_ == 0) {  // wrapped: clear once every 2³² calls
-    std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0);
-    stamp_ = 1;
+  const RingGroups& groups = ring_groups_[ring_pattern(lattice, site, cell)];
+  const int count = groups.count;
+  if (count <= 1) return true;
+  // This call's stamps: base + g for front g, base + kMaxRingGroups for the removed site.
+  if (stamp_ > std::numeric_limits<std::uint32_t>::max() - 2 * (kMaxRingGroups + 1)) {
+    std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0);  // once every ≈ 8e8 calls
+    stamp_ = 0;
   }
-  std::vector<SiteIndex> goals;
-  for (int g : groups) goals.push_back(lattice.real_site(site + ring_offsets_[g]));
-  visit_stamp_[site] = stamp_;  // the removed site blocks the fill
-  queue_.assign(1, goals.front());
-  visit_stamp_[goals.front()] = stamp_;
-  std::size_t reached = 1;
-  for (std::size_t head = 0; head < queue_.size() && reached < goals.size(); ++head) {
-    const SiteIndex current = queue_[head];
-    for (SiteIndex offset : adjacency_offsets_) {
-      const SiteIndex next = lattice.real_site(current + offset);
-      if (next < 0 || visit_stamp_[next] == stamp_ || lattice.at(next) != cell) continue;
-      visit_stamp_[next] = stamp_;
-      queue_.push_back(next);
-      if (std::find(goals.begin(), goals.end(), next) != goals.end()) ++reached;
+  const std::uint32_t base = stamp_ + 1;
+  stamp_ += kMaxRingGroups + 1;
+  const std::uint32_t blocked = base + kMaxRingGroups;
+  visit_stamp_[site] = blocked;
+  std::array<int, kMaxRingGroups> joined{};  // union-find over fronts
+  std::iota(joined.begin(), joined.end(), 0);
+  const auto root = [&](int g) {
+    while (joined[g] != g) g = joined[g];
+    return g;
+  };
+  int sets = count;
+  const auto meet = [&](int a, int b) {
+    const int ra = root(a), rb = root(b);
+    if (ra == rb) return false;
+    joined[std::max(ra, rb)] = std::min(ra, rb);
+    return --sets == 1;
+  };
+  const bool periodic =
+      lattice.boundary_x() == Boundary::kPeriodic || lattice.boundary_y() == Boundary::kPeriodic;
+  std::array<std::size_t, kMaxRingGroups> head{};
+  for (int g = 0; g < count; ++g) {
+    const SiteIndex goal = lattice.real_site(site + ring_offsets_[groups.position[g]]);
+    fronts_[g].assign(1, goal);
+    const std::uint32_t mark = visit_stamp_[goal];
+    if (mark >= base && mark < blocked && meet(g, static_cast<int>(mark - base))) return true;
+    visit_stamp_[goal] = base + g;
+  }
+  while (true) {
+    for (int g = 0; g < count; ++g) {
+      if (head[g] == fronts_[g].size()) continue;
+      const SiteIndex current = fronts_[g][head[g]++];
+      for (SiteIndex offset : adjacency_offsets_) {
+        // The halo holds kOutsideLattice beyond a wall and live images on a periodic axis,
+        // so the id test comes first and only a member of the cell needs its real site.
+        const SiteIndex image = current + offset;
+        if (lattice.at(image) != cell) continue;
+        const SiteIndex next = periodic ? lattice.real_site(image) : image;
+        const std::uint32_t mark = visit_stamp_[next];
+        if (mark == blocked || mark == base + g) continue;
+        if (mark >= base && mark < blocked) {
+          if (meet(g, static_cast<int>(mark - base))) return true;
+          continue;
+        }
+        visit_stamp_[next] = base + g;
+        fronts_[g].push_back(next);
+      }
+    }
+    // A set of fronts with nothing left to grow has filled its part and met no other.
+    std::array<bool, kMaxRingGroups> growing{};
+    for (int g = 0; g < count; ++g) growing[root(g)] |= head[g] < fronts_[g].size();
+    for (int g = 0; g < count; ++g) {
+      if (root(g) == g && !growing[g]) return false;
     }
   }
-  return reached == goals.size();
 }
 
 FrozenBorderConstraint::FrozenBorderConstraint(int width, const Lattice& /*lattice*/)

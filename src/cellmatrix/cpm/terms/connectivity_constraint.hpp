@@ -42,10 +42,17 @@ class ConnectivityConstraint final : public CopyConstraint {
   std::array<SiteIndex, 8> ring_offsets_{};
   std::vector<SiteIndex> adjacency_offsets_;
   std::array<bool, 256> safe_pattern_{};
+  // Per ring pattern: one ring position in each group that removing the centre may cut off.
+  static constexpr int kMaxRingGroups = 4;
+  struct RingGroups {
+    int count = 0;
+    std::array<int, kMaxRingGroups> position{};
+  };
+  std::array<RingGroups, 256> ring_groups_{};
   // Flood-fill scratch, reused between calls (stamped, so it is never cleared).
   mutable std::vector<std::uint32_t> visit_stamp_;
   mutable std::uint32_t stamp_ = 0;
-  mutable std::vector<SiteIndex> queue_;
+  mutable std::array<std::vector<SiteIndex>, kMaxRingGroups> fronts_;
 };
 
 // Vetoes copies into the outer `width` rings of sites next to a wall. The original CPM-FEM

@@ -146,5 +146,34 @@ TEST(Connectivity, AgreesWithBruteForceOnRandomConfigurations) {
   }
 }
 
+// One ragged cell with holes on ≈ 60 % of the lattice: removing a site often leaves its ring in
+// three or four groups, some joined far away, so the flood fill's fronts meet, merge and run
+// dry in every order. It must agree with brute force at every site.
+TEST(Connectivity, FloodFillAgreesWithBruteForceOnHoleyCells) {
+  for (Connectivity conn : {Connectivity::kMoore, Connectivity::kVonNeumann}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const Boundary bx = seed % 2 ? Boundary::kWall : Boundary::kPeriodic;
+      const Boundary by = seed % 3 ? Boundary::kWall : Boundary::kPeriodic;
+      Lattice lattice(20, 18, bx, by, 2);
+      RandomStream random(seed, 7, 1);
+      for (int n = 0; n < 20 * 18; ++n) {
+        if (random.below(10) < 6) lattice.set(lattice.index_of_nth(n), 1);
+      }
+      const ConnectivityConstraint constraint(conn, lattice);
+      const int before = count_components(lattice, 1, conn, -1);
+      int cut = 0;
+      for (int n = 0; n < 20 * 18; ++n) {
+        const SiteIndex site = lattice.index_of_nth(n);
+        if (lattice.at(site) != 1) continue;
+        const bool truth = count_components(lattice, 1, conn, site) <= before;
+        cut += truth ? 0 : 1;
+        EXPECT_EQ(constraint.stays_connected_by_flood_fill(lattice, site, 1), truth)
+            << "seed " << seed << " site " << n;
+      }
+      EXPECT_GT(cut, 0);  // the configuration has cut sites, so both answers are exercised
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cellmatrix
