@@ -33,24 +33,55 @@ int transitions(const std::array<bool, 8>& ring) {
   return count;
 }
 
-// One Zhang–Suen sub-iteration; returns whether a pixel was removed. first: the sub-iteration
-// that removes south-east boundary pixels (P2·P4·P6 = 0 and P4·P6·P8 = 0).
-bool thinning_pass(BinaryImage& image, bool first) {
-  std::vector<std::pair<int, int>> removable;
-  for (int y = 0; y < image.height(); ++y) {
-    for (int x = 0; x < image.width(); ++x) {
-      if (!image.at(x, y)) continue;
-      const auto p = ring_of(image, x, y);  // p[0] = P2 … p[7] = P9
+// Zhang–Suen thinning visits only the border: foreground pixels with a background (or
+// outside) 8-neighbour. An interior pixel has B = 8 > 6 and is never removed, so each
+// sub-iteration removes exactly what a scan of the whole image would, at the cost of the
+// border rather than of the image (≈ 100× fewer pixels for the ch. 6 tissue).
+class ThinningBorder {
+ public:
+  explicit ThinningBorder(const BinaryImage& image) : listed_(image.width(), image.height()) {
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        if (!image.at(x, y)) continue;
+        const auto ring = ring_of(image, x, y);
+        if (std::find(ring.begin(), ring.end(), false) != ring.end()) list(x, y);
+      }
+    }
+  }
+
+  // One Zhang–Suen sub-iteration; returns whether a pixel was removed. first: the
+  // sub-iteration that removes south-east boundary pixels (P2·P4·P6 = 0 and P4·P6·P8 = 0).
+  bool thinning_pass(BinaryImage& image, bool first) {
+    std::vector<PixelOffset> removable;
+    for (const PixelOffset& q : pixels_) {
+      const auto p = ring_of(image, q.dx, q.dy);  // p[0] = P2 … p[7] = P9
       const int b = neighbour_count(p);
       if (b < 2 || b > 6 || transitions(p) != 1) continue;
       const bool keep = first ? (p[0] && p[2] && p[4]) || (p[2] && p[4] && p[6])
                               : (p[0] && p[2] && p[6]) || (p[0] && p[4] && p[6]);
-      if (!keep) removable.emplace_back(x, y);
+      if (!keep) removable.push_back(q);
     }
+    for (const PixelOffset& q : removable) image.set(q.dx, q.dy, false);
+    // The removed pixels leave the border; their foreground neighbours join it.
+    std::erase_if(pixels_, [&](const PixelOffset& q) { return !image.at(q.dx, q.dy); });
+    for (const PixelOffset& q : removable) {
+      for (const PixelOffset& o : kRing) {
+        const int x = q.dx + o.dx, y = q.dy + o.dy;
+        if (image.at_or(x, y, false) && !listed_.at(x, y)) list(x, y);
+      }
+    }
+    return !removable.empty();
   }
-  for (const auto& [x, y] : removable) image.set(x, y, false);
-  return !removable.empty();
-}
+
+ private:
+  void list(int x, int y) {
+    listed_.set(x, y, true);
+    pixels_.push_back({x, y});
+  }
+
+  BinaryImage listed_;
+  std::vector<PixelOffset> pixels_;
+};
 
 // Number of 8-connected groups among the set ring positions: consecutive positions touch, and
 // so do two axial neighbours around a corner (N and E, …).
@@ -225,14 +256,20 @@ class BranchTracer {
 
 }  // namespace
 
-BinaryImage skeletonise(const BinaryImage& image) {
-  BinaryImage skeleton = image;
+BinaryImage zhang_suen_thinning(const BinaryImage& image) {
+  BinaryImage thin = image;
+  ThinningBorder border(thin);
   bool changed = true;
   while (changed) {
-    const bool first = thinning_pass(skeleton, true);
-    const bool second = thinning_pass(skeleton, false);
+    const bool first = border.thinning_pass(thin, true);
+    const bool second = border.thinning_pass(thin, false);
     changed = first || second;
   }
+  return thin;
+}
+
+BinaryImage skeletonise(const BinaryImage& image) {
+  BinaryImage skeleton = zhang_suen_thinning(image);
   while (remove_redundant(skeleton)) {
   }
   return skeleton;

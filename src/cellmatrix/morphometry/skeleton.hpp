@@ -29,6 +29,8 @@
 namespace cellmatrix::morphometry {
 
 BinaryImage skeletonise(const BinaryImage& image);
+// skeletonise()'s first stage alone: Zhang–Suen thinning to convergence (exposed for tests).
+BinaryImage zhang_suen_thinning(const BinaryImage& image);
 
 struct SkeletonBranch {
   std::vector<PixelOffset> pixels;  // (x, y) from one node pixel to the other, inclusive

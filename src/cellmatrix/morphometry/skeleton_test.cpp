@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "cellmatrix/morphometry/test_images.hpp"
 
@@ -232,6 +234,61 @@ TEST(SkeletonRemovalLength, TissueMeasureIsOptIn) {
   options.removal_length = true;
   const BranchStatistics stats = branch_lengths(image, options);
   EXPECT_NEAR(stats.mean_removal_length, stats.mean_length, 3.0);
+}
+
+// Zhang & Suen's algorithm as published: every sub-iteration scans the whole image. The
+// library visits only the border; both must remove the same pixels.
+BinaryImage thinning_by_full_scan(BinaryImage image) {
+  const int ring[8][2] = {{0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}};
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const bool first : {true, false}) {
+      std::vector<std::pair<int, int>> removable;
+      for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+          if (!image.at(x, y)) continue;
+          bool p[8];
+          int b = 0, a = 0;
+          for (int i = 0; i < 8; ++i)
+            b += (p[i] = image.at_or(x + ring[i][0], y + ring[i][1], false));
+          for (int i = 0; i < 8; ++i) a += !p[i] && p[(i + 1) % 8];
+          const bool keep = first ? (p[0] && p[2] && p[4]) || (p[2] && p[4] && p[6])
+                                  : (p[0] && p[2] && p[6]) || (p[0] && p[4] && p[6]);
+          if (b >= 2 && b <= 6 && a == 1 && !keep) removable.emplace_back(x, y);
+        }
+      }
+      for (const auto& [x, y] : removable) image.set(x, y, false);
+      changed = changed || !removable.empty();
+    }
+  }
+  return image;
+}
+
+// Ragged blobs with holes, touching the image edges, like a CPM tissue's outline.
+TEST(Skeleton, ThinningMatchesTheFullScanAlgorithm) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    BinaryImage blob(61, 47);
+    std::uint64_t state = seed * 0x9E3779B97F4A7C15ull;
+    const auto next = [&] {
+      state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+      return state;
+    };
+    for (int disc = 0; disc < 12; ++disc) {
+      const int cx = static_cast<int>(next() % 61), cy = static_cast<int>(next() % 47);
+      const int r = 3 + static_cast<int>(next() % 9);
+      for (int y = 0; y < 47; ++y) {
+        for (int x = 0; x < 61; ++x) {
+          if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) blob.set(x, y, true);
+        }
+      }
+    }
+    for (int n = 0; n < 300; ++n) {  // holes and specks
+      blob.set(static_cast<int>(next() % 61), static_cast<int>(next() % 47), next() % 2 == 0);
+    }
+    const BinaryImage expected = thinning_by_full_scan(blob);
+    EXPECT_EQ(zhang_suen_thinning(blob), expected) << "seed " << seed;
+    EXPECT_LT(expected.count(), blob.count() / 2);  // it did thin
+  }
 }
 
 }  // namespace
