@@ -371,20 +371,23 @@ def plot_frames(path: Path, frames: list[tuple[str, Path]], title: str) -> None:
     plt.close(fig)
 
 
-def reproduction_wall_time(ctx: Context, wall_time: float) -> float | None:
-    """The wall time of the invocation that computed the whole ensemble: this one when it
-    reused no run; the recorded one when this invocation only re-aggregated finished runs;
-    None when the ensemble was assembled over several resumed invocations."""
+def reproduction_wall_time(ctx: Context, wall_time: float) -> tuple[float | None, int | None]:
+    """The wall time of the invocation that computed the whole ensemble, with its --jobs: this
+    one's when it reused no run; the recorded ones when this invocation only re-aggregated
+    finished runs; (None, None) when the ensemble was assembled over several resumed
+    invocations."""
     if ctx.reused_runs == 0:
-        return wall_time
+        return wall_time, ctx.jobs
     previous = ctx.out / "result.json"
     if ctx.new_runs == 0 and previous.exists():
-        return json.loads(previous.read_text()).get("reproduction_wall_time_s")
-    return None
+        recorded = json.loads(previous.read_text())
+        return recorded.get("reproduction_wall_time_s"), recorded.get("jobs")
+    return None, None
 
 
 def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
     wall_time = round(time.time() - started, 1)
+    reproduction, jobs = reproduction_wall_time(ctx, wall_time)
     result = {
         "figure": fig.key,
         "title": fig.title,
@@ -393,8 +396,8 @@ def finish(ctx: Context, fig: Figure, verdict: Verdict, started: float) -> dict:
         "passed": bool(verdict.passed),
         "size": ctx.size,
         "wall_time_s": wall_time,
-        "reproduction_wall_time_s": reproduction_wall_time(ctx, wall_time),
-        "jobs": ctx.jobs,
+        "reproduction_wall_time_s": reproduction,
+        "jobs": jobs,  # of the invocation that computed the ensemble
         "run_seconds": round(ctx.run_seconds, 1),
         "plot": str(ctx.out / "plot.png"),
         "build": subprocess.run([str(ctx.binary), "--version"], capture_output=True,
