@@ -241,13 +241,16 @@ void HyperelasticSolver::apply_tangent(const ElasticProblem& problem, std::span<
   });
 }
 
-double HyperelasticSolver::residual_norm(const ElasticProblem& problem,
-                                         std::span<const double> load,
-                                         std::span<const double> force) const {
+double HyperelasticSolver::residual(const ElasticProblem& problem, std::span<const double> load,
+                                    std::span<const double> force, std::span<double> residual) {
   double sum = 0.0;
   for (std::size_t d = 0; d < load.size(); ++d) {
-    if (problem.fixed[d]) continue;
+    if (problem.fixed[d]) {
+      residual[d] = 0.0;
+      continue;
+    }
     const double r = load[d] - force[d];
+    residual[d] = r;
     sum += r * r;
   }
   return std::sqrt(sum);
@@ -341,16 +344,15 @@ NewtonReport HyperelasticSolver::solve(const ElasticProblem& problem, LinearSolv
     std::fill(displacement.begin(), displacement.end(), 0.0);  // an unusable warm start
     internal_force(problem, displacement, force_, true);
   }
-  double residual = residual_norm(problem, load, force_);
+  double residual_2norm = residual(problem, load, force_, residual_);
   for (;;) {
-    report.relative_residual = residual / load_norm;
+    report.relative_residual = residual_2norm / load_norm;
     report.residual_history.push_back(report.relative_residual);
     if (report.relative_residual <= params_.tolerance) {
       report.converged = true;
       break;
     }
     if (report.newton_iterations == params_.max_iterations) break;
-    for (std::size_t d = 0; d < n; ++d) residual_[d] = problem.fixed[d] ? 0.0 : load[d] - force_[d];
     // Inexact Newton: the linear step to 1e-2 of the residual, tighter as it converges.
     const double forcing = std::clamp(report.relative_residual, 1e-4, 1e-2);
     report.linear_iterations += flexible_cg(problem, preconditioner, residual_, step_, forcing);
@@ -363,13 +365,14 @@ NewtonReport HyperelasticSolver::solve(const ElasticProblem& problem, LinearSolv
         inverted = true;
         continue;
       }
-      const double trial_residual = residual_norm(problem, load, force_);
-      if (trial_residual < (1.0 - 1e-4 * t) * residual) {
+      // residual_ holds the trial's residual: the accepted one is the next step's right side.
+      const double trial_residual = residual(problem, load, force_, residual_);
+      if (trial_residual < (1.0 - 1e-4 * t) * residual_2norm) {
         std::copy(trial_.begin(), trial_.end(), displacement.begin());
-        residual = trial_residual;
+        residual_2norm = trial_residual;
         accepted = true;
         // The tangent only if another iteration follows.
-        if (residual / load_norm > params_.tolerance &&
+        if (residual_2norm / load_norm > params_.tolerance &&
             report.newton_iterations < params_.max_iterations) {
           internal_force(problem, displacement, force_, true);
         }

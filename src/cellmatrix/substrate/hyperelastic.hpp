@@ -113,8 +113,9 @@ class HyperelasticSolver {
   }
 
  private:
-  double residual_norm(const ElasticProblem& problem, std::span<const double> load,
-                       std::span<const double> force) const;
+  // residual = load − force on the free DOFs (0 on fixed ones); returns its 2-norm.
+  static double residual(const ElasticProblem& problem, std::span<const double> load,
+                         std::span<const double> force, std::span<double> residual);
   int flexible_cg(const ElasticProblem& problem, LinearSolver& preconditioner,
                   std::span<const double> rhs, std::span<double> step, double tolerance);
 
