@@ -22,7 +22,6 @@ OUT/fa_network_search.csv and prints one line per condition.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import subprocess
 import sys
@@ -32,7 +31,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts" / "figures"))
 
-from figlib import cells_table, last_metric, use_build  # noqa: E402
+from figlib import cells_table, experiment_parser, experiment_paths, last_metric  # noqa: E402
 
 J_CONTACT = 'energy.adhesion.J={"cell:medium"=0.00625,"cell:cell"=%s}'
 CONDITIONS = {
@@ -86,23 +85,15 @@ def summarise(name: str, out: Path) -> list:
 
 
 def displacement(first, last) -> float:
-    """Mean distance (sites) a cell's centroid moved between the two rows sets."""
+    """Mean distance (sites) a cell's centroid moved between two sets of rows."""
     a = first.set_index("cell")[["centroid_x_px", "centroid_y_px"]]
     b = last.set_index("cell")[["centroid_x_px", "centroid_y_px"]].reindex(a.index)
     return float((((b - a) ** 2).sum(axis=1) ** 0.5).mean())
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--build", default="build")
-    parser.add_argument("--out", default="runs/experiments/fa_network_search")
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--only", nargs="*", help="condition names (default: all)")
-    args = parser.parse_args()
-    binary = (REPO / args.build / "cellmatrix").resolve()
-    out = (REPO / args.out).resolve()
-    use_build(binary)  # run folders are read through this build's Python package
+    args = experiment_parser(__doc__, "runs/experiments/fa_network_search").parse_args()
+    binary, out = experiment_paths(args, REPO)
     names = [n for n in CONDITIONS if not args.only or n in args.only]
     with ThreadPoolExecutor(args.jobs) as pool:
         list(pool.map(lambda n: run(binary, out / n, CONDITIONS[n]), names))

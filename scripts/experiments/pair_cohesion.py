@@ -16,7 +16,6 @@ Writes OUT/pair_cohesion.csv and prints one line per condition.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import subprocess
 import sys
@@ -26,7 +25,7 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts" / "figures"))
 
 from catalogue import msd_dispersion, pair_separation  # noqa: E402
-from figlib import Context, cells_table, cm, stat, use_build  # noqa: E402
+from figlib import Context, cells_table, cm, experiment_parser, experiment_paths, stat  # noqa: E402
 
 CONDITIONS = {
     "published": [],
@@ -51,18 +50,11 @@ def sweep(binary: Path, scenario: str, out: Path, sets: list[str], args) -> list
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--build", default="build")
-    parser.add_argument("--out", default="runs/experiments/pair_cohesion")
+    parser = experiment_parser(__doc__, "runs/experiments/pair_cohesion")
     parser.add_argument("--replicates", type=int, default=16)
     parser.add_argument("--mcs", type=int, default=2000)
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--only", nargs="*", help="condition names (default: all)")
     args = parser.parse_args()
-    binary = (REPO / args.build / "cellmatrix").resolve()
-    out = (REPO / args.out).resolve()
-    use_build(binary)  # run folders are read through this build's Python package
+    binary, out = experiment_paths(args, REPO)
     # The C++ analysis of each run folder (analysis.json) needs only the binary.
     ctx = Context(binary=binary, out=out, size="quick", jobs=args.jobs)
     singles = sweep(binary, "scenarios/ch2/single_cell.toml", out / "singles", [], args)

@@ -13,6 +13,7 @@ figure and a user's notebook read a run the same way; tables come as pandas Data
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 import math
@@ -108,6 +109,25 @@ _CM = None
 def use_build(binary: Path) -> None:
     global _CM
     _CM = cellmatrix_package(binary)
+
+
+def experiment_parser(doc: str, default_out: str) -> argparse.ArgumentParser:
+    """The options every scripts/experiments/ script takes: --build, --out, --jobs, --only."""
+    parser = argparse.ArgumentParser(description=doc,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--out", default=default_out)
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--only", nargs="*", help="condition names (default: all)")
+    return parser
+
+
+def experiment_paths(args: argparse.Namespace, repo: Path) -> tuple[Path, Path]:
+    """The binary and output folder of an experiment's parsed options; run folders are then
+    read through that build's Python package."""
+    binary = (repo / args.build / "cellmatrix").resolve()
+    use_build(binary)
+    return binary, (repo / args.out).resolve()
 
 
 def cm():

@@ -63,7 +63,10 @@ std::vector<int> relevant_groups(std::uint8_t pattern, Connectivity connectivity
 }  // namespace
 
 ConnectivityConstraint::ConnectivityConstraint(Connectivity connectivity, const Lattice& lattice)
-    : connectivity_(connectivity), visit_stamp_(lattice.padded_size(), 0) {
+    : connectivity_(connectivity),
+      periodic_(lattice.boundary_x() == Boundary::kPeriodic ||
+                lattice.boundary_y() == Boundary::kPeriodic),
+      visit_stamp_(lattice.padded_size(), 0) {
   for (int i = 0; i < 8; ++i) ring_offsets_[i] = lattice.padded_offset(kRing[i]);
   for (int i = 0; i < 8; ++i) {
     if (connectivity == Connectivity::kMoore || i % 2 == 0) {
@@ -76,7 +79,6 @@ ConnectivityConstraint::ConnectivityConstraint(Connectivity connectivity, const 
     RingGroups& entry = ring_groups_[pattern];
     entry.count = static_cast<int>(groups.size());  // ≤ 4: groups are separated by gaps
     std::copy(groups.begin(), groups.end(), entry.position.begin());
-    safe_pattern_[pattern] = groups.size() <= 1;
   }
 }
 
@@ -101,7 +103,7 @@ bool ConnectivityConstraint::allows(const CopyAttempt& attempt, const CpmState& 
   if (!attempt.is_retraction()) return true;
   const CellId cell = attempt.target_cell;
   if (state.cells().area(cell) <= 1) return false;
-  if (safe_pattern_[ring_pattern(lattice, attempt.target, cell)]) return true;
+  if (ring_pattern_is_safe(ring_pattern(lattice, attempt.target, cell))) return true;
   return stays_connected_by_flood_fill(lattice, attempt.target, cell);
 }
 
@@ -139,8 +141,6 @@ bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattic
     joined[std::max(ra, rb)] = std::min(ra, rb);
     return --sets == 1;
   };
-  const bool periodic =
-      lattice.boundary_x() == Boundary::kPeriodic || lattice.boundary_y() == Boundary::kPeriodic;
   std::array<std::size_t, kMaxRingGroups> head{};
   for (int g = 0; g < count; ++g) {
     const SiteIndex goal = lattice.real_site(site + ring_offsets_[groups.position[g]]);
@@ -158,7 +158,7 @@ bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattic
         // so the id test comes first and only a member of the cell needs its real site.
         const SiteIndex image = current + offset;
         if (lattice.at(image) != cell) continue;
-        const SiteIndex next = periodic ? lattice.real_site(image) : image;
+        const SiteIndex next = periodic_ ? lattice.real_site(image) : image;
         const std::uint32_t mark = visit_stamp_[next];
         if (mark == blocked || mark == base + g) continue;
         if (mark >= base && mark < blocked) {

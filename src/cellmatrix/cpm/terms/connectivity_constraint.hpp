@@ -33,15 +33,15 @@ class ConnectivityConstraint final : public CopyConstraint {
   bool stays_connected_by_flood_fill(const Lattice& lattice, SiteIndex site, CellId cell) const;
   // Exposed for tests: the local verdict for a ring pattern (bit i = ring site i in the cell,
   // ring order N, NE, E, SE, S, SW, W, NW): 0 = disconnecting groups, 1 = safe.
-  bool ring_pattern_is_safe(std::uint8_t pattern) const { return safe_pattern_[pattern]; }
+  bool ring_pattern_is_safe(std::uint8_t pattern) const { return ring_groups_[pattern].count <= 1; }
 
  private:
   std::uint8_t ring_pattern(const Lattice& lattice, SiteIndex site, CellId cell) const;
 
   Connectivity connectivity_;
+  bool periodic_;  // a periodic axis: halo images need the real-site map
   std::array<SiteIndex, 8> ring_offsets_{};
   std::vector<SiteIndex> adjacency_offsets_;
-  std::array<bool, 256> safe_pattern_{};
   // Per ring pattern: one ring position in each group that removing the centre may cut off.
   static constexpr int kMaxRingGroups = 4;
   struct RingGroups {
