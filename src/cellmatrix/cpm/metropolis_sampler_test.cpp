@@ -216,25 +216,29 @@ TEST(Metropolis, ListenersSeeEveryAcceptedCopy) {
 }
 
 // The boundary sampler's bookkeeping (unlike pairs, boundary set) equals a rebuild from
-// scratch after a run, including after outside edits.
+// scratch after a run, including after outside edits; for the Moore stencil and for a disc
+// of 80 sites, more than the 64 directions of resolve()'s bit mask.
 TEST(BoundarySampler, BookkeepingMatchesRebuild) {
-  for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
-    TestLatticeOptions o;
-    o.boundary_x = o.boundary_y = b;
-    CpmState state = make_random_state(o, 6);
-    const Hamiltonian h = standard_hamiltonian(state, true);
-    BoundarySampler sampler(state.lattice(), Neighbourhood::of_order(2));
-    for (int mcs = 0; mcs < 10; ++mcs) {
-      RandomStream random(3, 1, static_cast<std::uint64_t>(mcs));
-      sampler.sweep(state, h, 2.0, random);
+  for (const Neighbourhood& stencil : {Neighbourhood::of_order(2), Neighbourhood::disc(5.0)}) {
+    for (Boundary b : {Boundary::kWall, Boundary::kPeriodic}) {
+      TestLatticeOptions o;
+      o.boundary_x = o.boundary_y = b;
+      CpmState state = make_random_state(o, 6);
+      const Hamiltonian h = standard_hamiltonian(state, true);
+      BoundarySampler sampler(state.lattice(), stencil);
+      for (int mcs = 0; mcs < 10; ++mcs) {
+        RandomStream random(3, 1, static_cast<std::uint64_t>(mcs));
+        sampler.sweep(state, h, 2.0, random);
+      }
+      BoundarySampler fresh(state.lattice(), stencil);
+      RandomStream idle(3, 1, 1000);
+      Hamiltonian veto_all;
+      veto_all.add_term(std::make_unique<ConstantCostTerm>(1e300));
+      fresh.sweep(state, veto_all, 1.0, idle);  // rebuilds, changes nothing
+      EXPECT_GT(sampler.unlike_pairs(), 0);
+      EXPECT_EQ(sampler.unlike_pairs(), fresh.unlike_pairs()) << stencil.description();
+      EXPECT_EQ(sampler.boundary_size(), fresh.boundary_size()) << stencil.description();
     }
-    BoundarySampler fresh(state.lattice(), Neighbourhood::of_order(2));
-    RandomStream idle(3, 1, 1000);
-    Hamiltonian veto_all;
-    veto_all.add_term(std::make_unique<ConstantCostTerm>(1e300));
-    fresh.sweep(state, veto_all, 1.0, idle);  // rebuilds, changes nothing
-    EXPECT_EQ(sampler.unlike_pairs(), fresh.unlike_pairs());
-    EXPECT_EQ(sampler.boundary_size(), fresh.boundary_size());
   }
 }
 

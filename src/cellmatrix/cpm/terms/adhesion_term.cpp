@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cellmatrix/core/branch_free.hpp"
+
 namespace cellmatrix {
 
 AdhesionTerm::AdhesionTerm(AdhesionParams params, const Lattice& lattice, KindId kind_count)
@@ -28,8 +30,8 @@ double AdhesionTerm::delta_energy(const CopyAttempt& attempt, const CpmState& st
     if (neighbour == kOutsideLattice) continue;  // rare: only next to a wall
     const KindId neighbour_kind = kind_of[neighbour];
     // Branch-free: whether a neighbour belongs to either cell is unpredictable.
-    delta += gaining_row[neighbour_kind] * static_cast<double>(neighbour != gaining) -
-             losing_row[neighbour_kind] * static_cast<double>(neighbour != losing);
+    delta += masked_unless(gaining_row[neighbour_kind], neighbour != gaining) -
+             masked_unless(losing_row[neighbour_kind], neighbour != losing);
   }
   return delta;
 }

@@ -1,0 +1,20 @@
+#pragma once
+
+// Selections without a branch, for hot loops whose conditions are unpredictable (whether a
+// neighbour belongs to a cell, whether a copy involves the medium): GCC turns x·(bool) and
+// (c ? x : 0.0) into branches, which mispredict about half the time there.
+
+#include <bit>
+#include <cstdint>
+
+namespace cellmatrix {
+
+// value if keep, else +0.0. Added to a sum that started at +0.0, a masked term leaves the sum
+// exactly as skipping it would (x + (+0.0) = x for every x but −0.0, which such a sum never
+// is), so a masked loop gives the bits of the branching one.
+inline double masked_unless(double value, bool keep) {
+  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(keep);
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(value) & mask);
+}
+
+}  // namespace cellmatrix
