@@ -107,6 +107,45 @@ bool ConnectivityConstraint::allows(const CopyAttempt& attempt, const CpmState& 
   return stays_connected_by_flood_fill(lattice, attempt.target, cell);
 }
 
+namespace {
+
+// The fronts of one flood fill as disjoint sets (union-find over at most kMaxRingGroups):
+// fronts that met are one set; the fill ends when one set is left.
+class FrontSets {
+ public:
+  static constexpr int kMax = ConnectivityConstraint::kMaxRingGroups;
+  explicit FrontSets(int count) : sets_(count) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int root(int g) const {
+    while (parent_[g] != g) g = parent_[g];
+    return g;
+  }
+  // Front a met front b: their sets become one. True once every front is in one set.
+  bool meet(int a, int b) {
+    const int ra = root(a), rb = root(b);
+    if (ra == rb) return false;
+    parent_[std::max(ra, rb)] = std::min(ra, rb);
+    return --sets_ == 1;
+  }
+
+ private:
+  std::array<int, kMax> parent_{};
+  int sets_;
+};
+
+}  // namespace
+
+// This fill's stamps: base + g for front g, base + kMaxRingGroups for the removed site. The
+// stamps of earlier fills are all below base, so nothing needs clearing between fills.
+std::uint32_t ConnectivityConstraint::reserve_stamps() const {
+  if (stamp_ > std::numeric_limits<std::uint32_t>::max() - 2 * (kMaxRingGroups + 1)) {
+    std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0);  // once every ≈ 8e8 fills
+    stamp_ = 0;
+  }
+  const std::uint32_t base = stamp_ + 1;
+  stamp_ += kMaxRingGroups + 1;
+  return base;
+}
+
 // One breadth-first front per group of the ring, grown in turn one site at a time, each
 // marking what it reaches with its own stamp. A front that reaches another's site joins it;
 // the cell stays connected once all fronts have joined, and is cut as soon as a joined set of
@@ -119,35 +158,20 @@ bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattic
   const RingGroups& groups = ring_groups_[ring_pattern(lattice, site, cell)];
   const int count = groups.count;
   if (count <= 1) return true;
-  // This call's stamps: base + g for front g, base + kMaxRingGroups for the removed site.
-  if (stamp_ > std::numeric_limits<std::uint32_t>::max() - 2 * (kMaxRingGroups + 1)) {
-    std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0);  // once every ≈ 8e8 calls
-    stamp_ = 0;
-  }
-  const std::uint32_t base = stamp_ + 1;
-  stamp_ += kMaxRingGroups + 1;
+  const std::uint32_t base = reserve_stamps();
   const std::uint32_t blocked = base + kMaxRingGroups;
+  const auto front_of = [&](std::uint32_t mark) {  // the front that marked a site, or −1
+    return mark >= base && mark < blocked ? static_cast<int>(mark - base) : -1;
+  };
   visit_stamp_[site] = blocked;
-  std::array<int, kMaxRingGroups> joined{};  // union-find over fronts
-  std::iota(joined.begin(), joined.end(), 0);
-  const auto root = [&](int g) {
-    while (joined[g] != g) g = joined[g];
-    return g;
-  };
-  int sets = count;
-  const auto meet = [&](int a, int b) {
-    const int ra = root(a), rb = root(b);
-    if (ra == rb) return false;
-    joined[std::max(ra, rb)] = std::min(ra, rb);
-    return --sets == 1;
-  };
+  FrontSets sets(count);
   std::array<std::size_t, kMaxRingGroups> head{};
   for (int g = 0; g < count; ++g) {
-    const SiteIndex goal = lattice.real_site(site + ring_offsets_[groups.position[g]]);
-    fronts_[g].assign(1, goal);
-    const std::uint32_t mark = visit_stamp_[goal];
-    if (mark >= base && mark < blocked && meet(g, static_cast<int>(mark - base))) return true;
-    visit_stamp_[goal] = base + g;
+    const SiteIndex start = lattice.real_site(site + ring_offsets_[groups.position[g]]);
+    fronts_[g].assign(1, start);
+    const int other = front_of(visit_stamp_[start]);
+    if (other >= 0 && sets.meet(g, other)) return true;
+    visit_stamp_[start] = base + g;
   }
   while (true) {
     for (int g = 0; g < count; ++g) {
@@ -161,8 +185,9 @@ bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattic
         const SiteIndex next = periodic_ ? lattice.real_site(image) : image;
         const std::uint32_t mark = visit_stamp_[next];
         if (mark == blocked || mark == base + g) continue;
-        if (mark >= base && mark < blocked) {
-          if (meet(g, static_cast<int>(mark - base))) return true;
+        const int other = front_of(mark);
+        if (other >= 0) {
+          if (sets.meet(g, other)) return true;
           continue;
         }
         visit_stamp_[next] = base + g;
@@ -171,9 +196,9 @@ bool ConnectivityConstraint::stays_connected_by_flood_fill(const Lattice& lattic
     }
     // A set of fronts with nothing left to grow has filled its part and met no other.
     std::array<bool, kMaxRingGroups> growing{};
-    for (int g = 0; g < count; ++g) growing[root(g)] |= head[g] < fronts_[g].size();
+    for (int g = 0; g < count; ++g) growing[sets.root(g)] |= head[g] < fronts_[g].size();
     for (int g = 0; g < count; ++g) {
-      if (root(g) == g && !growing[g]) return false;
+      if (sets.root(g) == g && !growing[g]) return false;
     }
   }
 }

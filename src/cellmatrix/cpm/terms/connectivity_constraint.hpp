@@ -35,15 +35,18 @@ class ConnectivityConstraint final : public CopyConstraint {
   // ring order N, NE, E, SE, S, SW, W, NW): 0 = disconnecting groups, 1 = safe.
   bool ring_pattern_is_safe(std::uint8_t pattern) const { return ring_groups_[pattern].count <= 1; }
 
+  // The most groups a ring of 8 can split into (N, E, S, W alone).
+  static constexpr int kMaxRingGroups = 4;
+
  private:
   std::uint8_t ring_pattern(const Lattice& lattice, SiteIndex site, CellId cell) const;
+  std::uint32_t reserve_stamps() const;
 
   Connectivity connectivity_;
   bool periodic_;  // a periodic axis: halo images need the real-site map
   std::array<SiteIndex, 8> ring_offsets_{};
   std::vector<SiteIndex> adjacency_offsets_;
   // Per ring pattern: one ring position in each group that removing the centre may cut off.
-  static constexpr int kMaxRingGroups = 4;
   struct RingGroups {
     int count = 0;
     std::array<int, kMaxRingGroups> position{};
