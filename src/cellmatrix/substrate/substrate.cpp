@@ -122,6 +122,7 @@ const SolveReport& Substrate::solve() {
       element_strain_row(mesh, displacement_.data(), j,
                          element_strain_.data() + static_cast<std::size_t>(j) * mesh.nx);
     }
+    element_strain_current_ = true;
     memory_->advance(problem_, displacement_, element_strain_);
   }
   if (!(last_report_.relative_residual <= kUntrustedResidual)) {
@@ -203,6 +204,7 @@ void Substrate::load_state(CheckpointReader& in) {
   set_uniform_stress_modulus(in.read<double>());
   solver_->load_state(in);
   if (memory_) memory_->load_state(in);
+  element_strain_current_ = false;  // the displacement is restored, its strains are not
   if (hyperelastic_) {
     const auto total = in.read<long long>();
     hyperelastic_->set_counters(total, in.read<int>());
@@ -219,6 +221,7 @@ void Substrate::set_viscoelasticity(const ViscoelasticParams& params) {
   memory_ = std::make_unique<ViscoelasticMemory>(params, problem_);
   effective_load_.assign(displacement_.size(), 0.0);
   element_strain_.assign(static_cast<std::size_t>(problem_.mesh.nx) * problem_.mesh.ny, {});
+  element_strain_current_ = false;
 }
 
 void Substrate::update_fields() {
@@ -231,7 +234,11 @@ void Substrate::update_fields() {
   for (int j = 0; j < mesh.ny; ++j) {
     const SiteIndex first = geometry.index(0, j);
     SymTensor2* row = strain_tensors.data() + first;
-    element_strain_row(mesh, displacement_.data(), j, row);
+    if (memory_ && element_strain_current_) {  // the memory's update computed them already
+      std::copy_n(element_strain_.data() + static_cast<std::size_t>(j) * mesh.nx, mesh.nx, row);
+    } else {
+      element_strain_row(mesh, displacement_.data(), j, row);
+    }
     Principal* principal_row = principal.data() + first;
     for (int i = 0; i < mesh.nx; ++i) principal_row[i] = principal_of(row[i]);
     if (!stress_needed) continue;

@@ -142,6 +142,7 @@ class Substrate {
   std::unique_ptr<HyperelasticSolver> hyperelastic_;  // null: linear
   std::vector<double> effective_load_;                // the load of the solve with memory
   std::vector<SymTensor2> element_strain_;            // scratch of the memory's update
+  bool element_strain_current_ = false;               // element_strain_ is that of displacement_
   bool solver_ready_ = false;
   double setup_seconds_ = 0.0;
 };
