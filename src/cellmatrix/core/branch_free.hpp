@@ -1,8 +1,8 @@
 #pragma once
 
 // Selections without a branch, for hot loops whose conditions are unpredictable (whether a
-// neighbour belongs to a cell, whether a copy involves the medium): GCC turns x·(bool) and
-// (c ? x : 0.0) into branches, which mispredict about half the time there.
+// neighbour belongs to a cell): GCC turns x·(bool) into a branch, which mispredicts about half
+// the time there (the adhesion ΔH).
 
 #include <bit>
 #include <cstdint>
