@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "cellmatrix/core/checkpoint_archive.hpp"
+#include "cellmatrix/core/cpu_features.hpp"
+#include "cellmatrix/core/portable_exp.hpp"
 
 namespace cellmatrix {
 
@@ -254,6 +256,7 @@ FocalAdhesionModel::FocalAdhesionModel(FocalAdhesionParams params, const Lattice
   stall_.assign(nodes, Vec2{});
   carried_.assign(nodes, Vec2{});
   node_slot_.assign(nodes, -1);
+  select_kernels();
 }
 
 void FocalAdhesionModel::ensure_cell(CellId cell) {
@@ -433,58 +436,90 @@ void FocalAdhesionModel::relax_forces() {
 
 namespace {
 
-// The explicit sub-step of one cell's sites in passes: the exponent Φ/N − slip of each site
-// (from the sum of its corner forces), the exp, the update. Split so, the square roots and
-// divisions of many sites overlap instead of each waiting on its site's exp call: 10.7 → ≈ 8
-// ms of adhesion sub-steps per MCS on the FA bench line. Each site's operations and the order of
-// the sums are those of a single loop, so the results are the same bits. Sites with N ≤ 0 get
-// garbage in the first two passes, which the update discards (their size stays as it was, outside
-// the sums).
+// The explicit sub-step of one cell's sites: the exponent Φ/N − φ_s of each site (from the
+// sum of its corner forces), its exp (the slip rate) and the update, one site at a time. The
+// exp is portable_exp(), a few multiplications and additions instead of a libm call, so the
+// loop vectorizes; built for the baseline and for AVX2 (explicit_sites_baseline/_avx2), it
+// gives the same bits in both. Sites with N ≤ 0 compute garbage (Φ/0), which the update
+// discards: their size stays as it was, outside the sums.
 struct ExplicitSites : SubstepRates {
   double growth_rate = 0.0;
 
-  void exponents(std::int32_t count, const std::int32_t* __restrict corner,
-                 const double* __restrict fx, const double* __restrict fy,
-                 const double* __restrict sizes, double* __restrict exponent) const {
-    for (std::int32_t s = 0; s < count; ++s) {
-      exponent[s] = site_tension(corner + 4 * s, fx, fy) / sizes[s] - slip;
-    }
-  }
-
-  void update(std::int32_t count, const double* __restrict slip_rate,
-              double* __restrict sizes) const {
+  void advance(std::int32_t count, const std::int32_t* __restrict corner,
+               const double* __restrict fx, const double* __restrict fy,
+               double* __restrict sizes) const {
     for (std::int32_t s = 0; s < count; ++s) {
       const double n = sizes[s];
-      const double off_rate = slip_rate[s] + catch_over_slip / slip_rate[s];
+      const double slip_rate = portable_exp(site_tension(corner + 4 * s, fx, fy) / n - slip);
+      const double off_rate = slip_rate + catch_over_slip / slip_rate;
       const double below_max_growth = growth_rate * (1.0 - n * inverse_max_size);
-      const double growth = n < max_size ? below_max_growth : 0.0;
+      // Bit-mask selections: with ?: GCC threads the loop into branches and cannot vectorize.
+      const double growth = select_if(n < max_size, below_max_growth, 0.0);
       const double stepped = n + dt * (growth - off_rate * n);
-      const double next = stepped > 0.0 ? stepped : 0.0;
-      sizes[s] = n <= 0.0 ? n : next;
+      const double next = select_if(stepped > 0.0, stepped, 0.0);
+      sizes[s] = select_if(n <= 0.0, n, next);
     }
   }
 };
 
+// __restrict here too: inlined, the site loop loses its own (GCC then assumes the corner
+// gathers may alias `sizes` and does not vectorize).
+__attribute__((flatten)) void explicit_sites_baseline(const ExplicitSites& step, std::int32_t count,
+                                                      const std::int32_t* __restrict corner,
+                                                      const double* __restrict fx,
+                                                      const double* __restrict fy,
+                                                      double* __restrict sizes) {
+  step.advance(count, corner, fx, fy, sizes);
+}
+#if CELLMATRIX_X86_AVX2
+__attribute__((target("avx2"), flatten)) void explicit_sites_avx2(
+    const ExplicitSites& step, std::int32_t count, const std::int32_t* __restrict corner,
+    const double* __restrict fx, const double* __restrict fy, double* __restrict sizes) {
+  step.advance(count, corner, fx, fy, sizes);
+}
+#endif
+
+FaKernels forced_kernels = FaKernels::automatic;
+
 }  // namespace
+
+void force_focal_adhesion_kernels(FaKernels kernels) {
+  forced_kernels = kernels;
+}
+
+bool focal_adhesion_avx2_available() {
+  return cpu_has_avx2();
+}
+
+void FocalAdhesionModel::select_kernels() {
+  const bool avx2 = forced_kernels == FaKernels::avx2 ||
+                    (forced_kernels == FaKernels::automatic && cpu_has_avx2());
+  if (avx2 && !cpu_has_avx2()) {
+    throw std::logic_error("focal adhesions: AVX2 kernels asked for on a CPU or build without");
+  }
+  avx2_kernels_ = avx2;
+}
 
 void FocalAdhesionModel::explicit_substep(double dt) {
   ExplicitSites step{SubstepRates::of(params_, dt)};
   const double gamma = params_.growth_rate_per_s;
   double* sizes = n_.data();
-  phi_.resize(n_.size());
-  double* exponent = phi_.data();  // the implicit step's scratch, free here
   for (std::size_t g = 0; g < segment_cell_.size(); ++g) {
     const CellId cell = segment_cell_[g];
     // Growth from the pool at the start of the sub-step, never more than the pool holds.
     const double demand = dt * gamma * free_capacity_[g];
     step.growth_rate = gamma * pool_[cell] * (demand > 1.0 ? 1.0 / demand : 1.0);
     const std::int32_t begin = segment_begin_[g], count = segment_begin_[g + 1] - begin;
-    step.exponents(count, corner_.data() + 4 * static_cast<std::size_t>(begin), fx_.data(),
-                   fy_.data(), sizes + begin, exponent + begin);
-    for (std::int32_t s = begin; s < begin + count; ++s) {
-      if (sizes[s] > 0.0) exponent[s] = std::exp(exponent[s]);  // the slip rate
+    const std::int32_t* corner = corner_.data() + 4 * static_cast<std::size_t>(begin);
+#if CELLMATRIX_X86_AVX2
+    if (avx2_kernels_) {
+      explicit_sites_avx2(step, count, corner, fx_.data(), fy_.data(), sizes + begin);
+    } else {
+      explicit_sites_baseline(step, count, corner, fx_.data(), fy_.data(), sizes + begin);
     }
-    step.update(count, exponent + begin, sizes + begin);
+#else
+    explicit_sites_baseline(step, count, corner, fx_.data(), fy_.data(), sizes + begin);
+#endif
     double sum = 0.0;
     double capacity = 0.0;
     for (std::int32_t s = begin; s < begin + count; ++s) {

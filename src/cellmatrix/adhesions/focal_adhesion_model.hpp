@@ -66,8 +66,10 @@
 // grows); an extension into x′ sets N(x′) = min(N₀, N_a) of the extending cell.
 //
 // Cost: the sub-step loops run over compact lists of the cells' sites and nodes (structure of
-// arrays, four corner slots per site), one exp() per non-empty site and sub-step (explicit),
-// no allocation after the first MCS; the lattice is scanned once per MCS to build the lists.
+// arrays, four corner slots per site), one exp per site and sub-step (explicit: the inline
+// portable_exp of core/portable_exp.hpp, so that the loop vectorizes, in an AVX2 build chosen
+// at run time with the same bits as the baseline's), no allocation after the first MCS; the
+// lattice is scanned once per MCS to build the lists.
 // Measured (200×200, 317-site disc, 1000 explicit sub-steps): ≈ 4.5 ms per MCS; backward
 // Euler: 35 ms at Δt = 0.01 s, 6 ms at 0.1 s, 0.7 ms at 1 s.
 #pragma once
@@ -157,6 +159,14 @@ struct CellAdhesionSummary {
   std::vector<std::int64_t> histogram;
 };
 
+// The explicit sub-step's site loop is built for the x86-64 baseline and for AVX2 (the same
+// bits); models constructed after this call use the build asked for (automatic: AVX2 where
+// the CPU has it). For tests; asking for AVX2 where it is not available makes the
+// constructor throw.
+enum class FaKernels { automatic, baseline, avx2 };
+void force_focal_adhesion_kernels(FaKernels kernels);
+bool focal_adhesion_avx2_available();
+
 class FocalAdhesionModel {
  public:
   // stiffness_diagonal: K's diagonal per DOF (2 per node, substrate's stiffness_diagonal()).
@@ -209,6 +219,7 @@ class FocalAdhesionModel {
   void build_lists(const CpmState& state);
   void prepare_forces(std::span<const Vec2> stall_force);
   void relax_forces();
+  void select_kernels();
   void explicit_substep(double dt);
   void implicit_substep(double dt);
   void finish_mcs(bool carried_last_step_force);
@@ -236,6 +247,7 @@ class FocalAdhesionModel {
   std::vector<double> free_capacity_;  // per segment: Σ(1 − N/N_b)₊ over non-empty sites
   std::vector<std::int32_t> node_id_;
   std::vector<double> fx_, fy_, fsx_, fsy_, decay_;
+  bool avx2_kernels_ = false;                // the explicit sub-step's build (select_kernels())
   std::vector<double> last_fx_, last_fy_;    // F(t_FA − Δt) for option (c), implicit path
   std::vector<double> phi_, trial_, slope_;  // implicit scratch, per site
   std::vector<double> start_decay_, start_slope_;

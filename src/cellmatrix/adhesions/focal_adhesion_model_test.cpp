@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -462,6 +463,45 @@ TEST(FocalAdhesion, PoolIsConservedAndNeverNegative) {
         EXPECT_GE(s.model->free_pool(cell), 0.0);
       }
     }
+  }
+}
+
+// The explicit sub-step's baseline and AVX2 builds: the same bits (a run's outputs do not
+// depend on the CPU). A disc of 317 sites (a tail of sites after the last full vector), 8
+// MCS with re-seeding, so that clusters rupture, reach N_b and start again.
+TEST(FocalAdhesion, Avx2KernelsAreBitIdenticalToBaseline) {
+  if (!focal_adhesion_avx2_available()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
+  std::vector<double> sizes[2];
+  std::vector<Vec2> forces[2];
+  const FaKernels kernels[2] = {FaKernels::baseline, FaKernels::avx2};
+  for (int k = 0; k < 2; ++k) {
+    force_focal_adhesion_kernels(kernels[k]);
+    FaWorld s(40, 40, 50e3);
+    const CellId cell = s.add_disc(20, 20, 100);
+    s.make_model(original_fa_params());
+    RandomStream random(9, 7, 0);
+    s.model->initialise(s.state, random);
+    const std::vector<Vec2> stall = s.fma_stall_force(cell);
+    for (int m = 0; m < 8; ++m) {
+      s.model->advance_mcs(s.state, stall);
+      RandomStream r(9, 7, static_cast<std::uint64_t>(m + 1));
+      s.model->reseed(s.state, r);
+    }
+    sizes[k] = s.cell_sizes(cell);
+    forces[k].assign(s.model->force().begin(), s.model->force().end());
+  }
+  force_focal_adhesion_kernels(FaKernels::automatic);
+  ASSERT_EQ(sizes[0].size(), sizes[1].size());
+  int mature = 0;
+  for (std::size_t i = 0; i < sizes[0].size(); ++i) {
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(sizes[0][i]), std::bit_cast<std::uint64_t>(sizes[1][i]))
+        << "site " << i;
+    mature += sizes[0][i] > original_fa_params().nascent_size;
+  }
+  EXPECT_GT(mature, 0);  // the clusters did grow: the comparison is not of untouched values
+  for (std::size_t i = 0; i < forces[0].size(); ++i) {
+    ASSERT_EQ(forces[0][i].x, forces[1][i].x);
+    ASSERT_EQ(forces[0][i].y, forces[1][i].y);
   }
 }
 

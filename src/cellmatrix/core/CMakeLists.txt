@@ -10,6 +10,6 @@ configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/cellmatrix/core
                @ONLY)
 target_include_directories(cellmatrix_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 cellmatrix_add_test(core_test LABEL fast SOURCES random_test.cpp checkpoint_archive_test.cpp
-                    preconditioned_cg_test.cpp
+                    preconditioned_cg_test.cpp portable_exp_test.cpp
                     LIBS cellmatrix_core)
 cellmatrix_add_test(core_validate_test LABEL fast SOURCES validate_test.cpp LIBS cellmatrix_core)
