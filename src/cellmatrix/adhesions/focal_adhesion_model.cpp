@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "cellmatrix/core/branch_free.hpp"
 #include "cellmatrix/core/checkpoint_archive.hpp"
 #include "cellmatrix/core/cpu_features.hpp"
 #include "cellmatrix/core/portable_exp.hpp"

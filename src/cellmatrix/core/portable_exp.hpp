@@ -2,23 +2,19 @@
 
 // exp(x) from IEEE additions, multiplications and bit operations only: no libm call, no
 // branch, no fused multiply-add. The same bits wherever it runs, one element at a time or in
-// vector registers of any width, so a loop calling it vectorizes (the baseline's SSE2 or the
-// AVX2 build of core/cpu_features.hpp) without changing its results; std::exp is a call the
-// compiler cannot vectorize. Accuracy: within 1 ulp of the exact value over the whole range
-// (tests: PortableExp.*, against std::exp and long double), like glibc's exp, but a value can
-// differ from std::exp's in the last bit.
+// vector registers of any width, so a loop calling it can vectorize without changing its
+// results (GCC 12 does so in the AVX2 builds of core/cpu_features.hpp and leaves the x86-64
+// baseline's scalar); std::exp is a call the compiler cannot vectorize. Accuracy: within 1 ulp
+// of the exact value for normal results and 1.5 subnormal spacings below them (tests:
+// PortableExp.*, against long double), like glibc's exp, but a value can differ from
+// std::exp's in the last bit.
 
 #include <bit>
 #include <cstdint>
 
-namespace cellmatrix {
+#include "cellmatrix/core/branch_free.hpp"
 
-// `if_true` where `condition`, else `if_false`, by bit operations (no branch to thread).
-inline double select_if(bool condition, double if_true, double if_false) {
-  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(condition);
-  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(if_true) & mask) |
-                               (std::bit_cast<std::uint64_t>(if_false) & ~mask));
-}
+namespace cellmatrix {
 
 inline double portable_exp(double x) {
   // Clamped to [−746, 710], beyond which exp(x) rounds to 0 or overflows anyway: the scaling
