@@ -48,8 +48,7 @@ TEST(PortableExp, SubnormalResultsWithinOneAndAHalfUlp) {
   for (double x : uniform_points(-745.0, -708.5, 20000, 13)) {
     const long double exact = std::exp(static_cast<long double>(x));
     const double spacing = std::numeric_limits<double>::denorm_min();
-    EXPECT_LE(std::fabs(static_cast<long double>(portable_exp(x)) - exact), 1.5L * spacing)
-        << x;
+    EXPECT_LE(std::fabs(static_cast<long double>(portable_exp(x)) - exact), 1.5L * spacing) << x;
   }
 }
 
