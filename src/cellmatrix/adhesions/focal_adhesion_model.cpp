@@ -480,16 +480,24 @@ __attribute__((target("avx2"), flatten)) void explicit_sites_avx2(
 }
 #endif
 
+using ExplicitSitesKernel = void (*)(const ExplicitSites&, std::int32_t,
+                                     const std::int32_t* __restrict, const double* __restrict,
+                                     const double* __restrict, double* __restrict);
+
+ExplicitSitesKernel explicit_sites_kernel(bool avx2) {
+#if CELLMATRIX_X86_AVX2
+  if (avx2) return explicit_sites_avx2;
+#endif
+  (void)avx2;  // select_kernels() never sets it without the AVX2 build
+  return explicit_sites_baseline;
+}
+
 FaKernels forced_kernels = FaKernels::automatic;
 
 }  // namespace
 
 void force_focal_adhesion_kernels(FaKernels kernels) {
   forced_kernels = kernels;
-}
-
-bool focal_adhesion_avx2_available() {
-  return cpu_has_avx2();
 }
 
 void FocalAdhesionModel::select_kernels() {
@@ -505,22 +513,15 @@ void FocalAdhesionModel::explicit_substep(double dt) {
   ExplicitSites step{SubstepRates::of(params_, dt)};
   const double gamma = params_.growth_rate_per_s;
   double* sizes = n_.data();
+  const ExplicitSitesKernel advance_sites = explicit_sites_kernel(avx2_kernels_);
   for (std::size_t g = 0; g < segment_cell_.size(); ++g) {
     const CellId cell = segment_cell_[g];
     // Growth from the pool at the start of the sub-step, never more than the pool holds.
     const double demand = dt * gamma * free_capacity_[g];
     step.growth_rate = gamma * pool_[cell] * (demand > 1.0 ? 1.0 / demand : 1.0);
     const std::int32_t begin = segment_begin_[g], count = segment_begin_[g + 1] - begin;
-    const std::int32_t* corner = corner_.data() + 4 * static_cast<std::size_t>(begin);
-#if CELLMATRIX_X86_AVX2
-    if (avx2_kernels_) {
-      explicit_sites_avx2(step, count, corner, fx_.data(), fy_.data(), sizes + begin);
-    } else {
-      explicit_sites_baseline(step, count, corner, fx_.data(), fy_.data(), sizes + begin);
-    }
-#else
-    explicit_sites_baseline(step, count, corner, fx_.data(), fy_.data(), sizes + begin);
-#endif
+    advance_sites(step, count, corner_.data() + 4 * static_cast<std::size_t>(begin), fx_.data(),
+                  fy_.data(), sizes + begin);
     double sum = 0.0;
     double capacity = 0.0;
     for (std::int32_t s = begin; s < begin + count; ++s) {

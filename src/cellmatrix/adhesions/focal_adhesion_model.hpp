@@ -162,10 +162,9 @@ struct CellAdhesionSummary {
 // The explicit sub-step's site loop is built for the x86-64 baseline and for AVX2 (the same
 // bits); models constructed after this call use the build asked for (automatic: AVX2 where
 // the CPU has it). For tests; asking for AVX2 where it is not available makes the
-// constructor throw.
+// constructor throw (cpu_has_avx2() of core/cpu_features.hpp says whether it is).
 enum class FaKernels { automatic, baseline, avx2 };
 void force_focal_adhesion_kernels(FaKernels kernels);
-bool focal_adhesion_avx2_available();
 
 class FocalAdhesionModel {
  public:

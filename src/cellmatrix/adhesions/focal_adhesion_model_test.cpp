@@ -14,6 +14,7 @@
 #include <set>
 #include <vector>
 
+#include "cellmatrix/core/cpu_features.hpp"
 #include "cellmatrix/substrate/elastic_problem.hpp"
 
 namespace cellmatrix {
@@ -470,7 +471,7 @@ TEST(FocalAdhesion, PoolIsConservedAndNeverNegative) {
 // depend on the CPU). A disc of 317 sites (a tail of sites after the last full vector), 8
 // MCS with re-seeding, so that clusters rupture, reach N_b and start again.
 TEST(FocalAdhesion, Avx2KernelsAreBitIdenticalToBaseline) {
-  if (!focal_adhesion_avx2_available()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
   std::vector<double> sizes[2];
   std::vector<Vec2> forces[2];
   const FaKernels kernels[2] = {FaKernels::baseline, FaKernels::avx2};

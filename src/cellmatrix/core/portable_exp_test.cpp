@@ -29,8 +29,8 @@ std::vector<double> uniform_points(double low, double high, int count, std::uint
 }
 
 // Against x87 long double's expl (64-bit mantissa: its own error, ≈ 2⁻¹¹ ulp of a double, is
-// far below the bound). The bound 1 ulp is that of the documented claim; the measured maximum
-// over these points is ≈ 0.52 ulp.
+// far below the bound). The bound 1 ulp is that of the documented claim; over 2e6 points of
+// the model's and the whole normal range the largest error measured was 0.96 ulp.
 TEST(PortableExp, WithinOneUlpOverTheNormalRange) {
   double worst = 0.0;
   for (double x : uniform_points(-708.0, 709.7, 200000, 11)) {
@@ -76,8 +76,9 @@ TEST(PortableExp, ExactAndSpecialValues) {
   EXPECT_GT(portable_exp(-745.0), 0.0);  // the smallest subnormal, not 0
 }
 
-// The same loop built for AVX2 (vectorized 4 wide), for the baseline (2 wide) and without
-// vectorization gives the same bits: what lets a kernel call it in both builds.
+// The same loop built for AVX2 (vectorized 4 wide), for the baseline (which GCC 12 may leave
+// scalar) and with vectorization switched off gives the same bits: what lets a kernel call it
+// in both builds.
 __attribute__((optimize("no-tree-vectorize"))) void exp_unvectorized(std::vector<double>& x) {
   for (double& v : x) v = portable_exp(v);
 }
