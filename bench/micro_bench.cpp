@@ -10,6 +10,7 @@
 #include "cellmatrix/nodal/nodal_model.hpp"
 #include "cellmatrix/scenario/scenario.hpp"
 #include "cellmatrix/substrate/linear_solver.hpp"
+#include "cellmatrix/traction/fma_traction.hpp"
 
 using namespace cellmatrix;
 
@@ -78,6 +79,20 @@ void BM_Mcs(benchmark::State& bench_state, SamplerKind kind) {
 }
 BENCHMARK_CAPTURE(BM_Mcs, boundary, SamplerKind::kBoundary)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Mcs, plain, SamplerKind::kPlain)->Unit(benchmark::kMillisecond);
+
+// The line-of-sight FMA traction (ch. 3 eq. 3.10) of every cell of the grown 300×300
+// network (≈ 450 cells of ≈ 50 sites). The 1000-node focal-adhesion cell is timed in the
+// scenario bench (fa_figure2_stall_forces_ms).
+void BM_FmaLineOfSight(benchmark::State& bench_state) {
+  const Simulation sim = grown_network();
+  const FmaTraction traction(FmaParams{});
+  std::vector<Vec2> force(traction_node_count(sim.state().lattice()));
+  for (auto _ : bench_state) {
+    traction.compute(sim.state(), force);
+    benchmark::DoNotOptimize(force.data());
+  }
+}
+BENCHMARK(BM_FmaLineOfSight)->Unit(benchmark::kMillisecond);
 
 // One substrate solve of a 300×300 (or 1000×1000) fixed-border problem with random interior
 // loads, per solver (setup/factorisation excluded).

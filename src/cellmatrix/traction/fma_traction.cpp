@@ -1,11 +1,11 @@
 #include "cellmatrix/traction/fma_traction.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
-#include <unordered_map>
 #include <vector>
 
 #include "cellmatrix/traction/cell_nodes.hpp"
@@ -16,93 +16,194 @@ using traction_detail::site_row;
 
 namespace {
 
-// One cell's bounding box as byte planes of W × H sites (W = width), P = W·H bytes each:
-//   plane 0: 1 where the site belongs to the cell;
+// One cell's bounding box as bit rows, for boxes at most 64 sites wide (after an optional
+// transposition, see LineOfSightScratch): bit x of row y is site (x, y) of the box. Four
+// planes of `height` words each, plane-major:
+//   plane 0: the cell's sites;
 //   plane 1: site or the site below it (y − 1) — the tie test of x-major segments (dy ≥ 0);
 //   plane 2: site or the site left of it (x − 1) — ties of y-major segments with dx ≥ 0;
 //   plane 3: site or the site right of it (x + 1) — ties of y-major segments with dx < 0.
-// A tie step of segment_in_cell() (both flanking sites, either suffices) is then one lookup
-// in plane 1–3, like an ordinary step in plane 0.
-struct CellPlanes {
-  std::vector<std::uint8_t> bytes;
-  int width = 0;
-  int plane = 0;  // P
-  void build(const Lattice& lattice, CellId cell, int ox, int oy, int w, int h) {
-    width = w;
-    plane = w * h;
-    bytes.assign(static_cast<std::size_t>(4 * plane), 0);
-    std::uint8_t* in = bytes.data();
+// A tie step of segment_in_cell() (both flanking sites, either suffices) is then one word of
+// plane 1–3, like an ordinary step in plane 0. `nodes` has bit x of row y set where node
+// (x, y) of the box (the lower-left corner of site (x, y)) is one of the cell's nodes.
+struct BitPlanes {
+  static constexpr int kMaxWidth = 64;
+  std::vector<std::uint64_t> words;
+  std::vector<std::uint64_t> nodes;
+  int height = 0;
+
+  const std::uint64_t* plane(int p) const { return words.data() + p * height; }
+
+  // site(x, y): does site (x, y) of the box belong to the cell; w ≤ 64.
+  template <class Site>
+  void build(int w, int h, Site&& site) {
+    height = h;
+    words.assign(static_cast<std::size_t>(4 * h), 0);
+    nodes.assign(static_cast<std::size_t>(h), 0);
+    std::uint64_t* in = words.data();
     for (int y = 0; y < h; ++y) {
-      const CellId* row = site_row(lattice, oy + y) + ox;
-      for (int x = 0; x < w; ++x) in[y * w + x] = row[x] == cell ? 1 : 0;
+      std::uint64_t row = 0;
+      for (int x = 0; x < w; ++x) row |= static_cast<std::uint64_t>(site(x, y)) << x;
+      in[y] = row;
     }
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const int k = y * w + x;
-        in[plane + k] = in[k] | (y > 0 ? in[k - w] : 0);
-        in[2 * plane + k] = in[k] | (x > 0 ? in[k - 1] : 0);
-        in[3 * plane + k] = in[k] | (x + 1 < w ? in[k + 1] : 0);
-      }
+      in[h + y] = in[y] | (y > 0 ? in[y - 1] : 0);
+      in[2 * h + y] = in[y] | in[y] << 1;
+      in[3 * h + y] = in[y] | in[y] >> 1;
     }
   }
 };
 
-// The sites segment_in_cell() tests for every offset (dx, dy) with dx in [−ex, ex], dy in
-// [0, ey], as offsets into CellPlanes relative to the start node's up-right site (the site
-// (ax, ay) of node (ax, ay)), padded with repeats of the last entry (a harmless second test of
-// the same site) to a multiple of 4. The offsets depend on the bitmap size only (cached per
-// size, see LineOfSightScratch), and a pair test is then a run of independent lookups without
-// any rasterisation arithmetic.
-struct OffsetPatterns {
-  static constexpr int kGroup = 4;
-  std::vector<std::int32_t> begin;  // per (dx, dy): first entry, at dy·stride + dx + ex
-  std::vector<std::int32_t> offsets;
-  int stride = 0;
-  int ex = 0;
+// One step of segment_in_cell() for a node offset (dx, dy), dy ≥ 0: the tested site is
+// (ax + sx, ay + row) in `plane`, |sx| = shift; the sign of sx is that of the offset
+// (see StepTable). Relative to the start node (ax, ay), whose up-right site is (ax, ay).
+struct LosStep {
+  std::uint8_t plane;
+  std::uint8_t shift;
+  std::uint16_t row;
+};
 
-  void build(const CellPlanes& planes, int extent_x, int extent_y) {
-    ex = extent_x;
-    stride = 2 * extent_x + 1;
-    begin.assign(static_cast<std::size_t>(stride) * static_cast<std::size_t>(extent_y + 1), 0);
-    offsets.clear();
-    const int w = planes.width;
-    const int p = planes.plane;
-    for (int dy = 0; dy <= extent_y; ++dy) {
-      for (int dx = -extent_x; dx <= extent_x; ++dx) {
-        const auto first = offsets.size();
-        begin[static_cast<std::size_t>(dy * stride + dx + extent_x)] =
-            static_cast<std::int32_t>(first);
+// The steps of every offset (dx, dy) with |dx| ≤ 62, dy ≥ 0 (those of a box ≤ 64 sites
+// wide), appended row by row of dy as taller cells ask for them. They depend on the offset
+// only, not on the cell, so one table serves every call.
+struct StepTable {
+  static constexpr int kMaxDx = BitPlanes::kMaxWidth - 2;
+  static constexpr int kStride = 2 * kMaxDx + 1;
+  std::vector<std::uint32_t> begin;  // per (dx, dy) at dy·kStride + dx + kMaxDx, then the end
+  std::vector<LosStep> steps;
+
+  int rows() const { return static_cast<int>(begin.size()) / kStride; }
+
+  const LosStep* first(int dx, int dy) const {
+    return steps.data() + begin[static_cast<std::size_t>(dy * kStride + dx + kMaxDx)];
+  }
+
+  // As segment_in_cell(), with dy ≥ 0: the height (or width) of the segment at the centre of
+  // step c is minor·(2c+1)/(2·major) = k + rem/(2·major). Offsets with sx < 0 (dx < 0) have
+  // every sx negative, those with dx ≥ 0 every sx ≥ 0.
+  void extend_to(int max_dy) {
+    if (begin.empty()) begin.push_back(0);
+    begin.pop_back();  // the end sentinel
+    for (int dy = rows(); dy <= max_dy; ++dy) {
+      for (int dx = -kMaxDx; dx <= kMaxDx; ++dx) {
+        begin.push_back(static_cast<std::uint32_t>(steps.size()));
+        if (dy == 0 && dx <= 0) continue;  // never asked: each unordered pair once
         const int adx = std::abs(dx);
-        if (dy == 0 && dx <= 0) continue;  // never asked: b follows a in node order
-        // As segment_in_cell(), with dy ≥ 0: height (or width) of the segment at the centre
-        // of step c is minor·(2c+1)/(2·major) = k + rem/(2·major).
         const int major = std::max(adx, dy);
         const int minor = std::min(adx, dy);
         int k = 0;
         int rem = minor;
         for (int c = 0; c < major; ++c) {
           const bool tie = rem == 0;
-          if (adx >= dy) {  // x-major: one site per column, row ay + k; tie: rows k − 1, k
-            const int x = dx > 0 ? c : -1 - c;
-            offsets.push_back(k * w + x + (tie ? p : 0));
+          LosStep step{};
+          if (adx >= dy) {  // x-major: one site per column, row k; tie: rows k − 1, k
+            step = {static_cast<std::uint8_t>(tie ? 1 : 0),
+                    static_cast<std::uint8_t>(dx > 0 ? c : c + 1), static_cast<std::uint16_t>(k)};
           } else {  // y-major: one site per row, column ±k; tie: columns x − 1, x
-            const int x = dx >= 0 ? k : -k - 1;
-            offsets.push_back(c * w + x + (tie ? (dx >= 0 ? 2 * p : 3 * p) : 0));
+            step = {static_cast<std::uint8_t>(tie ? (dx >= 0 ? 2 : 3) : 0),
+                    static_cast<std::uint8_t>(dx >= 0 ? k : k + 1), static_cast<std::uint16_t>(c)};
           }
+          steps.push_back(step);
           rem += 2 * minor;
           if (rem >= 2 * major) {
             rem -= 2 * major;
             ++k;
           }
         }
-        while ((offsets.size() - first) % kGroup != 0) offsets.push_back(offsets.back());
       }
+    }
+    begin.push_back(static_cast<std::uint32_t>(steps.size()));
+  }
+};
+
+// Boxes up to this many node rows use StepTable (≈ 125·129·70 steps, 4.5 MB at most); taller
+// ones (after the transposition, i.e. wider than 64 sites both ways) walk every pair.
+constexpr int kMaxTableRows = 128;
+
+// Node sums packed in one word: Σdx in the low 32 bits, Σdy above (two's complement, so a
+// negative Σdx borrows from the upper half and unpacking gives it back). |Σ| < 2^31 holds for
+// any cell: a node's sum is at most its cell's node count times its extent.
+inline std::uint64_t pack_offset(int dx, int dy) {
+  return static_cast<std::uint64_t>(static_cast<std::int64_t>(dy) * (std::int64_t{1} << 32) + dx);
+}
+inline std::int64_t unpacked_x(std::uint64_t sum) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(sum));
+}
+inline std::int64_t unpacked_y(std::uint64_t sum) {
+  return static_cast<std::int64_t>(sum - static_cast<std::uint64_t>(unpacked_x(sum))) >> 32;
+}
+
+// For one offset (dx, dy): visible[y] gets bit x set where nodes (x, y) and (x + dx, y + dy)
+// are both the cell's and the segment between them passes segment_in_cell(), for node rows
+// y in [y0, y1]. One AND of a shifted plane row per step and row: 64 start nodes at once.
+template <bool kRight>
+void visible_rows(const BitPlanes& planes, const LosStep* steps, int count, int y0, int y1,
+                  std::uint64_t* visible) {
+  for (int s = 0; s < count; ++s) {
+    const std::uint64_t* row = planes.plane(steps[s].plane) + steps[s].row;
+    const unsigned shift = steps[s].shift;
+    for (int y = y0; y <= y1; ++y) visible[y] &= kRight ? row[y] >> shift : row[y] << shift;
+  }
+}
+
+// Every unordered pair of the cell's nodes once, 64 start nodes per word: for each offset
+// (dx, dy) (dy > 0, or dy = 0 and dx > 0) the candidate pairs are the AND of two node rows,
+// the segment test the AND of the shifted plane rows of its steps, and each visible pair adds
+// d to its start node and −d to its end node in `sums` (node (x, y) at y·64 + x, packed).
+void pairs_with_bit_rows(const BitPlanes& planes, const StepTable& table, int w, int h,
+                         std::vector<std::uint64_t>& visible, std::vector<std::uint64_t>& sums) {
+  const std::uint64_t* nodes = planes.nodes.data();
+  visible.resize(static_cast<std::size_t>(h));
+  sums.assign(static_cast<std::size_t>(h) * BitPlanes::kMaxWidth, 0);
+  std::uint64_t* v = visible.data();
+  // Node rows and columns are 1 … h − 1 and 1 … w − 1.
+  for (int dy = 0; dy <= h - 2; ++dy) {
+    for (int dx = dy == 0 ? 1 : -(w - 2); dx <= w - 2; ++dx) {
+      const int y0 = 1;
+      const int y1 = h - 1 - dy;
+      std::uint64_t any = 0;
+      for (int y = y0; y <= y1; ++y) {
+        const std::uint64_t end = dx >= 0 ? nodes[y + dy] >> dx : nodes[y + dy] << -dx;
+        v[y] = nodes[y] & end;
+        any |= v[y];
+      }
+      if (any == 0) continue;
+      const int count = std::max(std::abs(dx), dy);
+      if (dx >= 0) {
+        visible_rows<true>(planes, table.first(dx, dy), count, y0, y1, v);
+      } else {
+        visible_rows<false>(planes, table.first(dx, dy), count, y0, y1, v);
+      }
+      const std::uint64_t d = pack_offset(dx, dy);
+      const std::ptrdiff_t to_end = dy * BitPlanes::kMaxWidth + dx;
+      for (int y = y0; y <= y1; ++y) {
+        std::uint64_t* start = sums.data() + y * BitPlanes::kMaxWidth;
+        for (std::uint64_t bits = v[y]; bits != 0; bits &= bits - 1) {
+          const int x = std::countr_zero(bits);
+          start[x] += d;
+          start[x + to_end] -= d;
+        }
+      }
+    }
+  }
+}
+
+// One cell's bounding box as a byte plane (1 where the site is the cell's), for the cells too
+// large for BitPlanes.
+struct CellBytes {
+  std::vector<std::uint8_t> bytes;
+  int width = 0;
+  void build(const Lattice& lattice, CellId cell, int ox, int oy, int w, int h) {
+    width = w;
+    bytes.assign(static_cast<std::size_t>(w * h), 0);
+    for (int y = 0; y < h; ++y) {
+      const CellId* row = site_row(lattice, oy + y) + ox;
+      for (int x = 0; x < w; ++x) bytes[static_cast<std::size_t>(y * w + x)] = row[x] == cell;
     }
   }
 };
 
-// segment_in_cell() on plane 0 of a CellPlanes bitmap with a running index (cells too wide
-// for OffsetPatterns).
+// segment_in_cell() on a CellBytes bitmap with a running index.
 inline bool visible_in_bitmap(const std::uint8_t* bits, int width, int ax, int ay, int bx, int by) {
   const int dx = bx - ax;
   const int dy = by - ay;
@@ -147,45 +248,7 @@ struct LocalCell {
   std::int64_t* sum_y = nullptr;
 };
 
-// Every unordered pair once; a visible pair adds d = b − a to a and −d to b. Branch-free per
-// pair: the walk always runs to the end (hidden pairs are rare), the result masks d.
-void pairs_with_patterns(const CellPlanes& planes, const OffsetPatterns& patterns,
-                         const LocalCell& cell) {
-  const std::uint8_t* bytes = planes.bytes.data();
-  const std::int32_t* offsets = patterns.offsets.data();
-  for (std::size_t a = 0; a + 1 < cell.n; ++a) {
-    const int ax = cell.i[a];
-    const int ay = cell.j[a];
-    const std::uint8_t* base = bytes + ay * planes.width + ax;
-    // begin index of (dx, dy) = dy·stride + bx − ax + ex.
-    const std::int32_t* begin = patterns.begin.data() + patterns.ex - ax;
-    std::int64_t a_x = 0;
-    std::int64_t a_y = 0;
-    for (std::size_t b = a + 1; b < cell.n; ++b) {
-      const int bx = cell.i[b];
-      const int dx = bx - ax;
-      const int dy = cell.j[b] - ay;
-      const std::int32_t* o = offsets + begin[dy * patterns.stride + bx];
-      const int groups =
-          (std::max(std::abs(dx), dy) + OffsetPatterns::kGroup - 1) / OffsetPatterns::kGroup;
-      int inside = 1;
-      for (int g = 0; g < groups; ++g, o += OffsetPatterns::kGroup) {
-        inside &= base[o[0]] & base[o[1]] & base[o[2]] & base[o[3]];
-      }
-      const std::int64_t mask = -static_cast<std::int64_t>(inside);
-      const std::int64_t fx = dx & mask;
-      const std::int64_t fy = dy & mask;
-      a_x += fx;
-      a_y += fy;
-      cell.sum_x[b] -= fx;
-      cell.sum_y[b] -= fy;
-    }
-    cell.sum_x[a] += a_x;
-    cell.sum_y[a] += a_y;
-  }
-}
-
-void pairs_walking(const CellPlanes& planes, const LocalCell& cell) {
+void pairs_walking(const CellBytes& cell_bytes, const LocalCell& cell) {
   for (std::size_t a = 0; a + 1 < cell.n; ++a) {
     const int ax = cell.i[a];
     const int ay = cell.j[a];
@@ -194,7 +257,7 @@ void pairs_walking(const CellPlanes& planes, const LocalCell& cell) {
     for (std::size_t b = a + 1; b < cell.n; ++b) {
       const int bx = cell.i[b];
       const int by = cell.j[b];
-      if (!visible_in_bitmap(planes.bytes.data(), planes.width, ax, ay, bx, by)) continue;
+      if (!visible_in_bitmap(cell_bytes.bytes.data(), cell_bytes.width, ax, ay, bx, by)) continue;
       a_x += bx - ax;
       a_y += by - ay;
       cell.sum_x[b] -= bx - ax;
@@ -205,45 +268,76 @@ void pairs_walking(const CellPlanes& planes, const LocalCell& cell) {
   }
 }
 
-// Cells up to this node extent use OffsetPatterns (at most (2·64+1)·65 patterns of ≤ 64
-// steps, ~2 MB); larger ones walk every pair with visible_in_bitmap().
-constexpr int kMaxPatternExtent = 64;
-
-// OffsetPatterns depend only on the bitmap size (w, h); cells of equal size share them, and
-// they are kept between calls. The cache is dropped when it holds more than this many
-// offsets (16 MB; the 300 × 300 network needs ~50 sizes of ~2000 offsets).
-constexpr std::size_t kMaxCachedOffsets = std::size_t{4} << 20;
-
 }  // namespace
 
 namespace traction_detail {
 
 struct LineOfSightScratch {
-  CellPlanes planes;
-  std::unordered_map<std::uint64_t, OffsetPatterns> patterns;
+  BitPlanes planes;
+  StepTable table;
+  CellBytes cell_bytes;
+  std::vector<std::uint64_t> visible;
+  std::vector<std::uint64_t> packed_sums;
   std::vector<std::int32_t> local_i;
   std::vector<std::int32_t> local_j;
   std::vector<std::int64_t> sum_x;
   std::vector<std::int64_t> sum_y;
-  std::size_t cached_offsets = 0;
-
-  // The patterns of a w × h bitmap (node extents w − 2, h − 2); `planes` must have that size.
-  const OffsetPatterns& patterns_for(int w, int h) {
-    const std::uint64_t key = static_cast<std::uint64_t>(w) << 32 | static_cast<std::uint32_t>(h);
-    auto found = patterns.find(key);
-    if (found != patterns.end()) return found->second;
-    if (cached_offsets > kMaxCachedOffsets) {
-      patterns.clear();
-      cached_offsets = 0;
-    }
-    OffsetPatterns& built = patterns[key];
-    built.build(planes, w - 2, h - 2);
-    cached_offsets += built.offsets.size() + built.begin.size();
-    return built;
-  }
 };
 
 }  // namespace traction_detail
+
+namespace {
+
+using traction_detail::LineOfSightScratch;
+using traction_detail::NodeCoord;
+
+// The cell's box [ox, ox + w) × [oy, oy + h) as BitPlanes, transposed when it is wider than
+// 64 sites; the sums of its nodes (in their order) into scratch.sum_x, sum_y.
+void line_of_sight_bit_rows(const Lattice& lattice, CellId cell, std::span<const NodeCoord> nodes,
+                            int ox, int oy, int w, int h, LineOfSightScratch& scratch) {
+  const bool transposed = w > BitPlanes::kMaxWidth;
+  const int bw = transposed ? h : w;
+  const int bh = transposed ? w : h;
+  if (transposed) {
+    scratch.planes.build(bw, bh,
+                         [&](int x, int y) { return site_row(lattice, oy + x)[ox + y] == cell; });
+  } else {
+    scratch.planes.build(bw, bh,
+                         [&](int x, int y) { return site_row(lattice, oy + y)[ox + x] == cell; });
+  }
+  std::uint64_t* node_rows = scratch.planes.nodes.data();
+  for (const NodeCoord& node : nodes) {
+    const int x = transposed ? node.j - oy : node.i - ox;
+    const int y = transposed ? node.i - ox : node.j - oy;
+    node_rows[y] |= std::uint64_t{1} << x;
+  }
+  if (scratch.table.rows() < bh - 1) scratch.table.extend_to(bh - 2);
+  pairs_with_bit_rows(scratch.planes, scratch.table, bw, bh, scratch.visible, scratch.packed_sums);
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const int x = transposed ? nodes[k].j - oy : nodes[k].i - ox;
+    const int y = transposed ? nodes[k].i - ox : nodes[k].j - oy;
+    const std::uint64_t sum =
+        scratch.packed_sums[static_cast<std::size_t>(y * BitPlanes::kMaxWidth + x)];
+    scratch.sum_x[k] = transposed ? unpacked_y(sum) : unpacked_x(sum);
+    scratch.sum_y[k] = transposed ? unpacked_x(sum) : unpacked_y(sum);
+  }
+}
+
+void line_of_sight_walking(const Lattice& lattice, CellId cell, std::span<const NodeCoord> nodes,
+                           int ox, int oy, int w, int h, LineOfSightScratch& scratch) {
+  scratch.cell_bytes.build(lattice, cell, ox, oy, w, h);
+  scratch.local_i.resize(nodes.size());
+  scratch.local_j.resize(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    scratch.local_i[k] = nodes[k].i - ox;
+    scratch.local_j[k] = nodes[k].j - oy;
+  }
+  const LocalCell local{nodes.size(), scratch.local_i.data(), scratch.local_j.data(),
+                        scratch.sum_x.data(), scratch.sum_y.data()};
+  pairs_walking(scratch.cell_bytes, local);
+}
+
+}  // namespace
 
 FmaTraction::~FmaTraction() = default;
 
@@ -294,8 +388,10 @@ void FmaTraction::compute_all_pairs(const CpmState& state, std::span<Vec2> nodal
   }
 }
 
-// Per cell: copy its bounding box into local byte planes, tabulate the tested sites of every
-// offset, then test every unordered pair of its nodes once and add ±d to the two ends.
+// Per cell: copy its bounding box into bit rows (transposed if it is wider than 64 sites but
+// not taller: segment_in_cell() is symmetric under the diagonal mirror, so the transposed
+// cell's visible pairs are the transposed pairs), test every unordered pair of its nodes once
+// and add ±d to the two ends. Cells larger than 64 sites both ways walk every pair.
 void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> nodal_force) const {
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
@@ -308,9 +404,6 @@ void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> n
   const double base = params_.traction / params_.thickness_m * params_.spacing_m;
   const int nodes_x = lattice.width() + 1;
   traction_detail::LineOfSightScratch& scratch = *line_of_sight_;
-  CellPlanes& planes = scratch.planes;
-  std::vector<std::int32_t>& local_i = scratch.local_i;
-  std::vector<std::int32_t>& local_j = scratch.local_j;
   std::vector<std::int64_t>& sum_x = scratch.sum_x;
   std::vector<std::int64_t>& sum_y = scratch.sum_y;
 
@@ -331,21 +424,15 @@ void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> n
     // nodes can test. Interior nodes keep them inside the lattice.
     const int ox = i0 - 1;
     const int oy = j0 - 1;
-    planes.build(lattice, c, ox, oy, i1 - i0 + 2, j1 - j0 + 2);
-
-    local_i.resize(n);
-    local_j.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      local_i[k] = nodes[k].i - ox;
-      local_j[k] = nodes[k].j - oy;
-    }
+    const int w = i1 - i0 + 2;
+    const int h = j1 - j0 + 2;
     sum_x.assign(n, 0);
     sum_y.assign(n, 0);
-    const LocalCell local{n, local_i.data(), local_j.data(), sum_x.data(), sum_y.data()};
-    if (std::max(i1 - i0, j1 - j0) <= kMaxPatternExtent) {
-      pairs_with_patterns(planes, scratch.patterns_for(planes.width, j1 - j0 + 2), local);
+    if (std::min(w, h) <= BitPlanes::kMaxWidth &&
+        (w <= BitPlanes::kMaxWidth ? h : w) - 2 <= kMaxTableRows) {
+      line_of_sight_bit_rows(lattice, c, {nodes, n}, ox, oy, w, h, scratch);
     } else {
-      pairs_walking(planes, local);
+      line_of_sight_walking(lattice, c, {nodes, n}, ox, oy, w, h, scratch);
     }
 
     const double scale = params_.divide_by_area ? base / static_cast<double>(cells.area(c)) : base;

@@ -23,11 +23,13 @@
 // other), and scaled to newtons only at the end.
 //
 // Implementation of line of sight (fma_traction.cpp): per cell, its bounding box is copied
-// into small byte planes (the cell's sites, and "site or its neighbour" for ties), the tested
-// sites of every node offset (dx, dy) are tabulated once per bounding-box size (cached
-// between calls), and every unordered pair is then tested branch-free by a few independent
-// lookups. Cells wider or taller than 64 nodes walk each pair instead. The 300 × 300 network
-// (≈ 450 cells of ≈ 47 sites, 0.9 M pairs) takes ≈ 4.3 ms per call, all pairs ≈ 0.4 ms.
+// into bit rows (64 sites per word; the cell's sites, and "site or its neighbour" for ties;
+// transposed if the box is wider than 64 sites), and the pairs are tested 64 at a time: for
+// each node offset (dx, dy), the words of start nodes whose partner at +d is also a node are
+// ANDed with the plane rows of the offset's tested sites, shifted by their column (the steps
+// depend on the offset only and are tabulated once). Each visible pair then adds ±d to its
+// two ends. Cells larger than 64 sites both ways walk each pair instead. A spread focal-
+// adhesion cell of ≈ 1000 nodes (0.5 M pairs) takes ≈ 0.8 ms per call, ≈ 1.5 ns per pair.
 #pragma once
 
 #include <cstdlib>

@@ -264,8 +264,10 @@ TEST(FmaTraction, ClosedFormsEqualTheBruteForceDoubleSum) {
 }
 
 TEST(FmaTraction, LongCellsAndReusedModelsAgreeWithTheBruteForce) {
-  // Node extents beyond 64 take the walking path instead of the tabulated offsets; one model
-  // object reused over many configurations (its cached offset patterns) matches fresh ones.
+  // Boxes wider than 64 sites are transposed into the bit rows (long_l, zigzag, the 65-wide
+  // bar); boxes larger than 64 both ways (the square frame) or with more than 128 rows after
+  // the transposition (the 140-site bars) walk every pair. One model object reused over many
+  // configurations (its step table) matches fresh ones.
   std::vector<std::string> long_l(3, std::string(70, 'A'));
   for (int r = 0; r < 6; ++r) long_l.push_back("AAA" + std::string(67, '.'));
   std::vector<std::string> zigzag;
@@ -276,7 +278,13 @@ TEST(FmaTraction, LongCellsAndReusedModelsAgreeWithTheBruteForce) {
     }
     zigzag.push_back(row);
   }
-  for (const auto& rows : {long_l, zigzag, std::vector<std::string>(2, std::string(65, 'A'))}) {
+  std::vector<std::string> frame(70, "AA" + std::string(66, '.') + "AA");
+  frame[0] = frame[1] = frame[68] = frame[69] = std::string(70, 'A');
+  frame[30] = std::string(70, 'A');  // a bar across: some long segments see, some do not
+  const std::vector<std::string> tall(140, "AAA");
+  const std::vector<std::string> wide(3, std::string(140, 'A'));
+  for (const auto& rows :
+       {long_l, zigzag, std::vector<std::string>(2, std::string(65, 'A')), frame, tall, wide}) {
     const CpmState state = from_picture(rows);
     for (bool divide : {false, true}) {
       const FmaParams p = fma(true, divide);
