@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -47,7 +48,7 @@ void FrameObserver::observe(const Observation& observation) {
   LegendValues values;
   std::vector<Rgb> background;
   if (overlay_.background != FrameBackground::kNone) {
-    background = background_colours(lattice, values.background_top);
+    background = background_colours(lattice, values.background_bottom, values.background_top);
     input.medium_colour = background;
   }
   std::vector<Rgb> underlay;
@@ -81,26 +82,44 @@ Rgb colour_map(double t) {
   return t < 0.5 ? mix(white, blue, 2 * t) : mix(blue, red, 2 * t - 1);
 }
 
+// A map whose values all agree to 1e-12 (relative) has no differences to show.
+bool uniform_map(double bottom, double top) {
+  return !(top - bottom > 1e-12 * std::abs(top));
+}
+
 }  // namespace
 
-std::vector<Rgb> FrameObserver::background_colours(const Lattice& lattice, double& top) const {
+std::vector<Rgb> FrameObserver::background_colours(const Lattice& lattice, double& bottom,
+                                                   double& top) const {
   auto value = [&](int x, int y) {
     if (overlay_.background == FrameBackground::kPrincipalStrain) {
       return std::abs(overlay_.background_strain->at(x, y).first);
     }
     return overlay_.background_scalar->at(x, y);
   };
+  double lowest = std::numeric_limits<double>::infinity();
   double largest = 0.0;
-  for (int y = 0; y < lattice.height(); ++y)
-    for (int x = 0; x < lattice.width(); ++x) largest = std::max(largest, value(x, y));
+  for (int y = 0; y < lattice.height(); ++y) {
+    for (int x = 0; x < lattice.width(); ++x) {
+      lowest = std::min(lowest, value(x, y));
+      largest = std::max(largest, value(x, y));
+    }
+  }
+  // Strain and stress from 0 (none) to the largest; E, positive everywhere, from its lowest to
+  // its largest value, since its differences are what a frame must show (a gradient, a
+  // remodelled matrix). A uniform E takes the middle colour, not the top one.
+  bottom = overlay_.background == FrameBackground::kYoungsModulus ? lowest : 0.0;
+  top = largest;
+  const double range = top - bottom;
+  const bool uniform = uniform_map(bottom, top);
   std::vector<Rgb> colours;
   colours.reserve(static_cast<std::size_t>(lattice.site_count()));
   for (int y = 0; y < lattice.height(); ++y) {
     for (int x = 0; x < lattice.width(); ++x) {
-      colours.push_back(colour_map(largest > 0.0 ? value(x, y) / largest : 0.0));
+      const double t = uniform ? (bottom > 0.0 ? 0.5 : 0.0) : (value(x, y) - bottom) / range;
+      colours.push_back(colour_map(t));
     }
   }
-  top = largest;
   return colours;
 }
 
@@ -349,10 +368,16 @@ RgbImage FrameObserver::with_legend(const RgbImage& frame, const Observation& ob
                              : overlay_.background == FrameBackground::kHydrostaticStress
                                  ? "hydrostatic stress"
                                  : "Young's modulus E";
-    pen.labelled_gradient(colour_map, "0 – " +
-                                          (strain ? number_text(100 * values.background_top) + " %"
-                                                  : pressure_text(values.background_top)) +
-                                          "  " + name + " (medium sites)");
+    auto text = [strain](double v) {
+      return strain ? number_text(100 * v) + " %" : pressure_text(v);
+    };
+    const std::string range =
+        values.background_bottom > 0.0 &&
+                uniform_map(values.background_bottom, values.background_top)
+            ? "uniform " + text(values.background_top)
+            : (values.background_bottom > 0.0 ? text(values.background_bottom) : "0") + " – " +
+                  text(values.background_top);
+    pen.labelled_gradient(colour_map, range + "  " + name + " (medium sites)");
   }
   if (overlay_.strain != nullptr || overlay_.adhesion_size != nullptr || overlay_.nodal_force) {
     pen.new_line();

@@ -23,8 +23,9 @@ namespace cellmatrix {
 //    compression, about 2/3 of a site thick; where the
 //    strain is uniform (a stretched substrate away from cells) only every third piece in each
 //    direction is drawn, so a uniform stretch shows as sparse lines instead of hatching;
-//  * a colour map under the cells (medium sites): |ε₁|, the hydrostatic stress or E, scaled
-//    from 0 to the frame's maximum (white → blue → dark red);
+//  * a colour map under the cells (medium sites): |ε₁| or the hydrostatic stress scaled from 0
+//    to the frame's maximum, E from the frame's minimum to its maximum (white → blue → dark
+//    red); a uniform E is drawn in the middle colour (blue);
 //  * traction arrows: on every `every`-th node, the nodal force, the largest spanning `every`
 //    sites, blue.
 enum class FrameBackground { kNone, kPrincipalStrain, kHydrostaticStress, kYoungsModulus };
@@ -85,9 +86,10 @@ class FrameObserver final : public Observer {
   };
   LineScale draw_strain(RgbImage& image, const Lattice& lattice) const;
   LineScale draw_traction(RgbImage& image, const Lattice& lattice) const;
-  // The colours and the value at the top of the map.
-  std::vector<Rgb> background_colours(const Lattice& lattice, double& top) const;
+  // The colours and the values at the bottom and the top of the map.
+  std::vector<Rgb> background_colours(const Lattice& lattice, double& bottom, double& top) const;
   struct LegendValues {
+    double background_bottom = 0.0;
     double background_top = 0.0;
     double field_top = 0.0;
     LineScale strain;

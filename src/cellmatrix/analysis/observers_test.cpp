@@ -71,6 +71,20 @@ struct FieldFixture : ::testing::Test {
     return pixels;
   }
 
+  // Renders MCS 3 with `field` as the frame's Young's-modulus background.
+  std::vector<std::uint32_t> modulus_frame() {
+    StrainOverlay overlay;
+    overlay.background = FrameBackground::kYoungsModulus;
+    overlay.background_scalar = &field;
+    FrameStyle style;
+    style.pixels_per_site = kPixelsPerSite;
+    style.draw_scale_bar = false;
+    FrameObserver observer(dir / "frames", style, 2.0, overlay);
+    observer.observe({state, Hamiltonian{}, 3});
+    int w = 0, h = 0;
+    return read_png_ids(dir / "frames" / mcs_file_name(3, "png"), w, h);
+  }
+
   // The centre pixel of site (x, y). read_png_ids returns rows bottom first, as the lattice.
   static Rgb site_pixel(const std::vector<std::uint32_t>& pixels, int x, int y) {
     const int px = kPixelsPerSite * x + 1, py = kPixelsPerSite * y + 1;
@@ -184,6 +198,23 @@ TEST_F(FieldFixture, StrainLinesAreThinnedWhereTheStrainIsUniform) {
   const std::size_t row = static_cast<std::size_t>(3 * 22 + 1) * w;
   EXPECT_EQ(pixels[row + 94], 0x141414u);
   EXPECT_EQ(pixels[row + 95], 0x141414u);
+}
+
+TEST_F(FieldFixture, YoungsModulusBackgroundSpansItsRangeAndAUniformOneIsNotSaturated) {
+  // E = 1 kPa + 100 Pa·c: white (250, 250, 250) at the lowest E (left edge), dark red
+  // (150, 20, 30) at the largest (bottom right), the cell's colour over both.
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) field.at(x, y) = 1000.0 + 100.0 * value(x, y);
+  std::vector<std::uint32_t> pixels = modulus_frame();
+  EXPECT_EQ(site_pixel(pixels, 0, 0), (Rgb{250, 250, 250}));
+  EXPECT_EQ(site_pixel(pixels, kWidth - 1, 0), (Rgb{150, 20, 30}));
+  // A uniform E (a run without a gradient or remodelling) is the middle colour, blue
+  // (70, 110, 200), not the top of the map.
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) field.at(x, y) = 10e3;
+  pixels = modulus_frame();
+  EXPECT_EQ(site_pixel(pixels, 0, 0), (Rgb{70, 110, 200}));
+  EXPECT_EQ(site_pixel(pixels, kWidth - 1, 0), (Rgb{70, 110, 200}));
 }
 
 TEST_F(FieldFixture, FieldMapAndSubstrateBackgroundAreExclusive) {

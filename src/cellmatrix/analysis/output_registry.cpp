@@ -109,7 +109,8 @@ std::vector<ParamSpec> frame_specs() {
       make_param("strain_line_every", ParamType::kInteger, "sites", 1.0, 100.0, "3",
                  "spacing of the strain line pieces and traction arrows"),
       make_param("frame_background", ParamType::kChoice, "", std::nullopt, std::nullopt, "\"none\"",
-                 "colour map of a substrate field under the cells in frames",
+                 "colour map of a substrate field under the cells in frames: strain and stress "
+                 "from 0, E from its lowest value, to the frame's largest (a uniform E is blue)",
                  {"none", "principal_strain", "hydrostatic_stress", "youngs_modulus"}),
       flag("traction_arrows", "false", "draw the nodal traction forces as arrows in frames"),
       flag("legend", "true",
