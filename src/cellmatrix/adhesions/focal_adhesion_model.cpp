@@ -492,21 +492,16 @@ ExplicitSitesKernel explicit_sites_kernel(bool avx2) {
   return explicit_sites_baseline;
 }
 
-FaKernels forced_kernels = FaKernels::automatic;
+KernelChoice forced_kernels = KernelChoice::automatic;
 
 }  // namespace
 
-void force_focal_adhesion_kernels(FaKernels kernels) {
+void force_focal_adhesion_kernels(KernelChoice kernels) {
   forced_kernels = kernels;
 }
 
 void FocalAdhesionModel::select_kernels() {
-  const bool avx2 = forced_kernels == FaKernels::avx2 ||
-                    (forced_kernels == FaKernels::automatic && cpu_has_avx2());
-  if (avx2 && !cpu_has_avx2()) {
-    throw std::logic_error("focal adhesions: AVX2 kernels asked for on a CPU or build without");
-  }
-  avx2_kernels_ = avx2;
+  avx2_kernels_ = use_avx2_kernels(forced_kernels, "focal adhesions");
 }
 
 void FocalAdhesionModel::explicit_substep(double dt) {

@@ -79,6 +79,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cellmatrix/core/cpu_features.hpp"
 #include "cellmatrix/core/random.hpp"
 #include "cellmatrix/core/tensor.hpp"
 #include "cellmatrix/cpm/copy_attempt.hpp"
@@ -163,8 +164,7 @@ struct CellAdhesionSummary {
 // bits); models constructed after this call use the build asked for (automatic: AVX2 where
 // the CPU has it). For tests; asking for AVX2 where it is not available makes the
 // constructor throw (cpu_has_avx2() of core/cpu_features.hpp says whether it is).
-enum class FaKernels { automatic, baseline, avx2 };
-void force_focal_adhesion_kernels(FaKernels kernels);
+void force_focal_adhesion_kernels(KernelChoice kernels);
 
 class FocalAdhesionModel {
  public:

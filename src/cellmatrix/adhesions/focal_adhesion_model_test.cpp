@@ -474,7 +474,7 @@ TEST(FocalAdhesion, Avx2KernelsAreBitIdenticalToBaseline) {
   if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
   std::vector<double> sizes[2];
   std::vector<Vec2> forces[2];
-  const FaKernels kernels[2] = {FaKernels::baseline, FaKernels::avx2};
+  const KernelChoice kernels[2] = {KernelChoice::baseline, KernelChoice::avx2};
   for (int k = 0; k < 2; ++k) {
     force_focal_adhesion_kernels(kernels[k]);
     FaWorld s(40, 40, 50e3);
@@ -491,7 +491,7 @@ TEST(FocalAdhesion, Avx2KernelsAreBitIdenticalToBaseline) {
     sizes[k] = s.cell_sizes(cell);
     forces[k].assign(s.model->force().begin(), s.model->force().end());
   }
-  force_focal_adhesion_kernels(FaKernels::automatic);
+  force_focal_adhesion_kernels(KernelChoice::automatic);
   ASSERT_EQ(sizes[0].size(), sizes[1].size());
   int mature = 0;
   for (std::size_t i = 0; i < sizes[0].size(); ++i) {

@@ -63,10 +63,8 @@ ReactionDiffusion::ReactionDiffusion(ReactionDiffusionParams params, const Latti
   }
 }
 
-void ReactionDiffusion::select_avx2_kernels(bool avx2) {
-  if (avx2 && !cpu_has_avx2())
-    throw std::invalid_argument("reaction-diffusion: this CPU has no AVX2 kernels");
-  use_avx2_ = avx2;
+void ReactionDiffusion::select_kernels(KernelChoice kernels) {
+  use_avx2_ = use_avx2_kernels(kernels, "reaction-diffusion");
 }
 
 double ReactionDiffusion::stable_dt() const {

@@ -34,6 +34,7 @@
 #include <span>
 #include <vector>
 
+#include "cellmatrix/core/cpu_features.hpp"
 #include "cellmatrix/lattice/site_field.hpp"
 
 namespace cellmatrix {
@@ -90,8 +91,8 @@ class ReactionDiffusion {
   int substeps_for(double dt) const;
   static constexpr double kMaxSubsteps = 1e6;
   // The forward-Euler steps run AVX2 kernels where the CPU has them (the same bits as the
-  // baseline ones); tests choose. std::invalid_argument for AVX2 on a CPU without it.
-  void select_avx2_kernels(bool avx2);
+  // baseline ones); tests choose. std::logic_error for AVX2 on a CPU without it.
+  void select_kernels(KernelChoice kernels);
   // Largest stable forward-Euler dt: 1 / (4D/h² + k_max).
   double stable_dt() const;
 

@@ -115,7 +115,7 @@ TEST(ReactionDiffusion, Avx2StepsAreBitIdenticalToBaseline) {
     for (const bool avx2 : {false, true}) {
       SiteField<double> field(LatticeGeometry(lattice), 0.0);
       ReactionDiffusion rd(params(walls), lattice, field);
-      rd.select_avx2_kernels(avx2);
+      rd.select_kernels(avx2 ? KernelChoice::avx2 : KernelChoice::baseline);
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
           const auto i = static_cast<std::size_t>(lattice.index(x, y));

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "cellmatrix/core/cpu_features.hpp"
 #include "cellmatrix/substrate/elastic_problem.hpp"
 
 namespace cellmatrix {
@@ -53,9 +54,7 @@ std::unique_ptr<LinearSolver> make_multigrid_solver(const IterativeSolverParams&
 // The multigrid kernels are built for the x86-64 baseline and for AVX2 (bit-identical
 // results); solvers set up after this call use the build asked for (automatic: AVX2 where
 // the CPU has it). For tests; asking for AVX2 where it is not available makes setup() throw.
-enum class MultigridKernels { automatic, baseline, avx2 };
-void force_multigrid_kernels(MultigridKernels kernels);
-bool multigrid_avx2_available();
+void force_multigrid_kernels(KernelChoice kernels);
 std::unique_ptr<LinearSolver> make_jacobi_pcg_solver(const IterativeSolverParams& params);
 
 // ‖f − K u‖₂ / ‖f‖₂ over the free DOFs (0 when f = 0 and u solves it).

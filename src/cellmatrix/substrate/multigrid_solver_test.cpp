@@ -296,7 +296,7 @@ TEST(MultigridSolver, LoadsOfAnyMagnitudeConvergeAlike) {
 // Same inputs, the baseline and the AVX2 build of the kernels: the same bits (the guarantee
 // that a run's outputs do not depend on the CPU it ran on).
 TEST(MultigridSolver, Avx2KernelsAreBitIdenticalToBaseline) {
-  if (!multigrid_avx2_available()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU or build has no AVX2 kernels";
   ElasticProblem pinned = uniform_problem(71, 57);
   pin_rigid_modes(pinned);
   ElasticProblem jump = make_problem(93, 61, [](int i, int) { return i < 27 ? 1e3 : 1e5; });
@@ -305,7 +305,7 @@ TEST(MultigridSolver, Avx2KernelsAreBitIdenticalToBaseline) {
     const std::vector<double> f1 = p == &pinned ? balanced_loads(*p, 12) : random_loads(*p, 12);
     std::vector<double> u[2];
     SolveReport reports[2][2];
-    const MultigridKernels kernels[2] = {MultigridKernels::baseline, MultigridKernels::avx2};
+    const KernelChoice kernels[2] = {KernelChoice::baseline, KernelChoice::avx2};
     for (int k = 0; k < 2; ++k) {
       force_multigrid_kernels(kernels[k]);
       auto solver = make_multigrid_solver({1e-9, 200});
@@ -314,7 +314,7 @@ TEST(MultigridSolver, Avx2KernelsAreBitIdenticalToBaseline) {
       reports[k][0] = solver->solve(f0, u[k]);
       reports[k][1] = solver->solve(f1, u[k]);  // warm-started, as in a run
     }
-    force_multigrid_kernels(MultigridKernels::automatic);
+    force_multigrid_kernels(KernelChoice::automatic);
     for (int s = 0; s < 2; ++s) {
       EXPECT_EQ(reports[0][s].iterations, reports[1][s].iterations);
       EXPECT_EQ(reports[0][s].relative_residual, reports[1][s].relative_residual);

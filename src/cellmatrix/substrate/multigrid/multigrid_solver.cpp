@@ -74,7 +74,7 @@ SolveReport conjugate_gradients_baseline(MultigridSolver& solver, double load_no
 SolveReport conjugate_gradients_avx2(MultigridSolver& solver, double load_norm);
 #endif
 
-MultigridKernels forced_kernels = MultigridKernels::automatic;
+KernelChoice forced_kernels = KernelChoice::automatic;
 
 class MultigridSolver final : public LinearSolver {
  public:
@@ -125,11 +125,7 @@ class MultigridSolver final : public LinearSolver {
     for (const Level& level : hierarchy) levels_.push_back(to_precision<float>(level));
     fine_ = std::move(hierarchy.front());
     hierarchy.clear();
-    const bool avx2 = forced_kernels == MultigridKernels::avx2 ||
-                      (forced_kernels == MultigridKernels::automatic && cpu_has_avx2());
-    if (avx2 && !cpu_has_avx2()) {
-      throw std::logic_error("multigrid: AVX2 kernels asked for on a CPU or build without them");
-    }
+    const bool avx2 = use_avx2_kernels(forced_kernels, "multigrid");
     conjugate_gradients_build_ = conjugate_gradients_baseline;
 #if CELLMATRIX_X86_AVX2
     if (avx2) conjugate_gradients_build_ = conjugate_gradients_avx2;
@@ -333,12 +329,8 @@ __attribute__((target("avx2"), flatten)) SolveReport conjugate_gradients_avx2(
 
 }  // namespace
 
-void force_multigrid_kernels(MultigridKernels kernels) {
+void force_multigrid_kernels(KernelChoice kernels) {
   forced_kernels = kernels;
-}
-
-bool multigrid_avx2_available() {
-  return cpu_has_avx2();
 }
 
 std::unique_ptr<LinearSolver> make_multigrid_solver(const IterativeSolverParams& params) {
