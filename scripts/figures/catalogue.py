@@ -17,10 +17,11 @@ from catalogue_ch3 import FIGURES_CH3
 from catalogue_ch7 import FIGURES_CH7
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
                     cells_table, column, group, last_frame, last_metric, last_sample,
-                    metrics_table, number, open_run, plot_errorbars, plot_frames, run_single,
+                    metrics_table, number, open_run, plot_errorbar_panels, plot_errorbars, plot_frames,
+                    run_single,
                     run_sweep, sample_at,
                     scenario_spacing, stat, stretch_axis_deg, track_analysis, welch_greater,
-                    write_table)
+                    welch_z, write_table)
 
 
 def final_mean(run_dir, name: str) -> float:
@@ -456,20 +457,46 @@ def fig_4_4(ctx: Context) -> Verdict:
                   {"adhesions.motor_velocity": velocities, "substrate.youngs_modulus": moduli},
                   replicates=3 if ctx.quick else 25, mcs=600 if ctx.quick else 2000)
     rows = run_sweep(ctx, "sweep", sweep)
-    at5 = [r for r in rows if r["substrate.youngs_modulus"] == "5000"]
-    area = group(at5, "adhesions.motor_velocity", lambda r: final_area_um2(r["dir"]))
-    ecc = group(at5, "adhesions.motor_velocity", lambda r: final_caption_eccentricity(r["dir"]))
-    write_table(ctx.out / "figure.csv", ["motor_velocity_nm_s", "area_mean", "area_sd",
-                                         "eccentricity_mean", "eccentricity_sd", "n"],
-                [[v, area[v].mean, area[v].sd, ecc[v].mean, ecc[v].sd, area[v].n]
-                 for v in velocities])
-    plot_errorbars(ctx.out / "plot.png", {"5 kPa": (xs(velocities), [area[v] for v in velocities])},
-                   "motor velocity v₀ (nm/s)", "cell area (µm²)", "Fig. 4.4C: area vs v₀",
-                   logx=True)
-    passed = welch_greater(area["1000"], area["10"])
-    return Verdict(passed, f"on 5 kPa: area v₀=10 {area['10'].text()} µm², v₀=1000 "
-                           f"{area['1000'].text()}; eccentricity {ecc['10'].text()} → "
-                           f"{ecc['1000'].text()}")
+    keys = ["adhesions.motor_velocity", "substrate.youngs_modulus"]
+    area = group(rows, keys, lambda r: final_area_um2(r["dir"]))
+    ecc = group(rows, keys, lambda r: final_caption_eccentricity(r["dir"]))
+    write_table(ctx.out / "figure.csv", ["motor_velocity_nm_s", "youngs_modulus_pa", "area_mean",
+                                         "area_sd", "eccentricity_mean", "eccentricity_sd", "n"],
+                [[v, m, area[(v, m)].mean, area[(v, m)].sd, ecc[(v, m)].mean, ecc[(v, m)].sd,
+                  area[(v, m)].n] for v in velocities for m in moduli])
+    # Fig. 4.4C and D: area and eccentricity against v₀, one line per E.
+    panels = [({f"{float(m) / 1e3:g} kPa": (xs(velocities), [stats[(v, m)] for v in velocities])
+                for m in moduli}, label, title)
+              for stats, label, title in ((area, "cell area (µm²)", "Fig. 4.4C: area vs v₀"),
+                                          (ecc, "eccentricity", "Fig. 4.4D: eccentricity vs v₀"))]
+    plot_errorbar_panels(ctx.out / "plot.png", panels, "motor velocity v₀ (nm/s)", logx=True)
+    slow, fast = velocities[0], velocities[-1]
+    spread_faster = welch_greater(area[(fast, "5000")], area[(slow, "5000")])
+    text = (f"on 5 kPa: area v₀=10 {area[(slow, '5000')].text()} µm², v₀=1000 "
+            f"{area[(fast, '5000')].text()}; eccentricity {ecc[(slow, '5000')].text()} → "
+            f"{ecc[(fast, '5000')].text()}")
+    if ctx.quick:  # 3 runs of 600 MCS: the area only (the cells have not finished elongating)
+        return Verdict(spread_faster, text)
+    # The thesis (§4.3.4): with 1000 nm/s "cell area saturates already at 5 kPa and cells
+    # elongate on a larger stiffness regime (5 kPa – 100 kPa)"; with 10 nm/s "cells do not
+    # elongate at all, while they still spread well on stiff matrices". Each by Welch z > 2
+    # (|z| < 2 for the saturation).
+    stiff = [m for m in moduli if float(m) >= 5000]
+    fast_elongate = all(welch_greater(ecc[(fast, m)], ecc[(slow, m)]) for m in stiff)
+    saturated = abs(welch_z(area[(fast, "5000")], area[(fast, moduli[-1])])) < 2
+    slow_spread = welch_greater(area[(slow, moduli[-1])], area[(slow, moduli[0])])
+    def ecc_of(v: str) -> str:
+        return ", ".join(f"{float(m) / 1e3:g} kPa {ecc[(v, m)].mean:.2f}" for m in moduli)
+
+    def area_of(v: str) -> str:
+        return ", ".join(f"{float(m) / 1e3:g} kPa {area[(v, m)].mean:.3g}" for m in moduli)
+
+    text += (f". Eccentricity v₀=10: {ecc_of(slow)}; v₀=100: {ecc_of('100')}; v₀=1000: "
+             f"{ecc_of(fast)} (faster elongate at 5–100 kPa: {'yes' if fast_elongate else 'NO'}). "
+             f"Area (µm²) v₀=10: {area_of(slow)} (slow motors spread on stiff matrices: "
+             f"{'yes' if slow_spread else 'NO'}); v₀=1000: {area_of(fast)} (saturated from 5 kPa: "
+             f"{'yes' if saturated else 'NO'}); n = {area[(fast, '5000')].n} each")
+    return Verdict(spread_faster and fast_elongate and saturated and slow_spread, text)
 
 
 def fig_4_5(ctx: Context) -> Verdict:

@@ -346,22 +346,33 @@ def plot_errorbars(path: Path, series: dict[str, tuple[list[float], list[Stat]]]
                    ylabel: str, title: str, logx: bool = False,
                    xticklabels: list[str] | None = None) -> None:
     """Mean ± SD bands per series; `xticklabels` names categorical x positions 0, 1, ..."""
+    plot_errorbar_panels(path, [(series, ylabel, title)], xlabel, logx, xticklabels)
+
+
+def plot_errorbar_panels(path: Path,
+                         panels: list[tuple[dict[str, tuple[list[float], list[Stat]]], str, str]],
+                         xlabel: str, logx: bool = False,
+                         xticklabels: list[str] | None = None) -> None:
+    """Side by side, one plot_errorbars panel per (series, ylabel, title), sharing the x axis
+    (the thesis's figure panels C and D, say)."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(4.5, 3.4), dpi=120)
-    for label, (xs, stats) in series.items():
-        m = np.array([s.mean for s in stats])
-        sd = np.array([s.sd for s in stats])
-        ax.plot(xs, m, "o-", label=label)
-        ax.fill_between(xs, m - sd, m + sd, alpha=0.25)
-    if logx:
-        ax.set_xscale("log")
-    if xticklabels is not None:
-        ax.set_xticks(range(len(xticklabels)), xticklabels)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=9)
-    if len(series) > 1:
-        ax.legend(fontsize=7)
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.4), dpi=120,
+                             squeeze=False)
+    for ax, (series, ylabel, title) in zip(axes[0], panels):
+        for label, (xs, stats) in series.items():
+            m = np.array([s.mean for s in stats])
+            sd = np.array([s.sd for s in stats])
+            ax.plot(xs, m, "o-", label=label)
+            ax.fill_between(xs, m - sd, m + sd, alpha=0.25)
+        if logx:
+            ax.set_xscale("log")
+        if xticklabels is not None:
+            ax.set_xticks(range(len(xticklabels)), xticklabels)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=9)
+        if len(series) > 1:
+            ax.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, path)
     plt.close(fig)
