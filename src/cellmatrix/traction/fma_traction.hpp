@@ -29,7 +29,7 @@
 // ANDed with the plane rows of the offset's tested sites, shifted by their column (the steps
 // depend on the offset only and are tabulated once). Each visible pair then adds ±d to its
 // two ends. Cells larger than 64 sites both ways walk each pair instead. A spread focal-
-// adhesion cell of ≈ 1000 nodes (0.5 M pairs) takes ≈ 0.8 ms per call, ≈ 1.5 ns per pair.
+// adhesion cell of ≈ 1000 nodes (0.5 M pairs) takes ≈ 0.9 ms per call, ≈ 1.7 ns per pair.
 #pragma once
 
 #include <cstdlib>
