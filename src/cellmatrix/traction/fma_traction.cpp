@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "cellmatrix/traction/cell_nodes.hpp"
@@ -17,7 +18,7 @@ using traction_detail::site_row;
 namespace {
 
 // One cell's bounding box as bit rows, for boxes at most 64 sites wide (after an optional
-// transposition, see LineOfSightScratch): bit x of row y is site (x, y) of the box. Four
+// transposition, see BitBox): bit x of row y is site (x, y) of the box. Four
 // planes of `height` words each, plane-major:
 //   plane 0: the cell's sites;
 //   plane 1: site or the site below it (y − 1) — the tie test of x-major segments (dy ≥ 0);
@@ -78,10 +79,12 @@ struct StepTable {
     return steps.data() + begin[static_cast<std::size_t>(dy * kStride + dx + kMaxDx)];
   }
 
-  // As segment_in_cell(), with dy ≥ 0: the height (or width) of the segment at the centre of
-  // step c is minor·(2c+1)/(2·major) = k + rem/(2·major). Offsets with sx < 0 (dx < 0) have
-  // every sx negative, those with dx ≥ 0 every sx ≥ 0.
+  // Makes the table hold every dy up to max_dy (rows are only added). As segment_in_cell(),
+  // with dy ≥ 0: the height (or width) of the segment at the centre of step c is
+  // minor·(2c+1)/(2·major) = k + rem/(2·major). Offsets with sx < 0 (dx < 0) have every sx
+  // negative, those with dx ≥ 0 every sx ≥ 0.
   void extend_to(int max_dy) {
+    if (rows() > max_dy) return;
     if (begin.empty()) begin.push_back(0);
     begin.pop_back();  // the end sentinel
     for (int dy = rows(); dy <= max_dy; ++dy) {
@@ -117,8 +120,28 @@ struct StepTable {
 };
 
 // Boxes up to this many node rows use StepTable (≈ 125·129·70 steps, 4.5 MB at most); taller
-// ones (after the transposition, i.e. wider than 64 sites both ways) walk every pair.
+// ones (after the transposition) walk every pair.
 constexpr int kMaxTableRows = 128;
+
+// How a w × h box is laid out in BitPlanes: transposed when it is wider than 64 sites
+// (segment_in_cell() is symmetric under the diagonal mirror, so the transposed cell's visible
+// pairs are the transposed pairs); `fits` whether the laid-out box is at most 64 sites wide
+// and within the step table's rows.
+struct BitBox {
+  bool transposed = false;
+  int width = 0;
+  int height = 0;
+  bool fits = false;
+
+  static BitBox of(int w, int h) {
+    BitBox box;
+    box.transposed = w > BitPlanes::kMaxWidth;
+    box.width = box.transposed ? h : w;
+    box.height = box.transposed ? w : h;
+    box.fits = box.width <= BitPlanes::kMaxWidth && box.height - 2 <= kMaxTableRows;
+    return box;
+  }
+};
 
 // Node sums packed in one word: Σdx in the low 32 bits, Σdy above (two's complement, so a
 // negative Σdx borrows from the upper half and unpacking gives it back). |Σ| < 2^31 holds for
@@ -291,13 +314,19 @@ namespace {
 using traction_detail::LineOfSightScratch;
 using traction_detail::NodeCoord;
 
-// The cell's box [ox, ox + w) × [oy, oy + h) as BitPlanes, transposed when it is wider than
-// 64 sites; the sums of its nodes (in their order) into scratch.sum_x, sum_y.
+// The cell's box, origin (ox, oy), laid out as `box` in BitPlanes; the sums of its nodes (in
+// their order) into scratch.sum_x, sum_y.
 void line_of_sight_bit_rows(const Lattice& lattice, CellId cell, std::span<const NodeCoord> nodes,
-                            int ox, int oy, int w, int h, LineOfSightScratch& scratch) {
-  const bool transposed = w > BitPlanes::kMaxWidth;
-  const int bw = transposed ? h : w;
-  const int bh = transposed ? w : h;
+                            int ox, int oy, const BitBox& box, LineOfSightScratch& scratch) {
+  const bool transposed = box.transposed;
+  const int bw = box.width;
+  const int bh = box.height;
+  // A node's column and row in the laid-out box (its bit in BitPlanes::nodes, its packed sum).
+  auto local = [&](const NodeCoord& node) {
+    const int x = transposed ? node.j - oy : node.i - ox;
+    const int y = transposed ? node.i - ox : node.j - oy;
+    return std::pair{x, y};
+  };
   if (transposed) {
     scratch.planes.build(bw, bh,
                          [&](int x, int y) { return site_row(lattice, oy + x)[ox + y] == cell; });
@@ -307,15 +336,13 @@ void line_of_sight_bit_rows(const Lattice& lattice, CellId cell, std::span<const
   }
   std::uint64_t* node_rows = scratch.planes.nodes.data();
   for (const NodeCoord& node : nodes) {
-    const int x = transposed ? node.j - oy : node.i - ox;
-    const int y = transposed ? node.i - ox : node.j - oy;
+    const auto [x, y] = local(node);
     node_rows[y] |= std::uint64_t{1} << x;
   }
-  if (scratch.table.rows() < bh - 1) scratch.table.extend_to(bh - 2);
+  scratch.table.extend_to(bh - 2);
   pairs_with_bit_rows(scratch.planes, scratch.table, bw, bh, scratch.visible, scratch.packed_sums);
   for (std::size_t k = 0; k < nodes.size(); ++k) {
-    const int x = transposed ? nodes[k].j - oy : nodes[k].i - ox;
-    const int y = transposed ? nodes[k].i - ox : nodes[k].j - oy;
+    const auto [x, y] = local(nodes[k]);
     const std::uint64_t sum =
         scratch.packed_sums[static_cast<std::size_t>(y * BitPlanes::kMaxWidth + x)];
     scratch.sum_x[k] = transposed ? unpacked_y(sum) : unpacked_x(sum);
@@ -388,10 +415,9 @@ void FmaTraction::compute_all_pairs(const CpmState& state, std::span<Vec2> nodal
   }
 }
 
-// Per cell: copy its bounding box into bit rows (transposed if it is wider than 64 sites but
-// not taller: segment_in_cell() is symmetric under the diagonal mirror, so the transposed
-// cell's visible pairs are the transposed pairs), test every unordered pair of its nodes once
-// and add ±d to the two ends. Cells larger than 64 sites both ways walk every pair.
+// Per cell: copy its bounding box into bit rows (BitBox: transposed if it is wider than 64
+// sites), test every unordered pair of its nodes once and add ±d to the two ends. Cells the
+// bit rows cannot hold walk every pair.
 void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> nodal_force) const {
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
@@ -428,9 +454,8 @@ void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> n
     const int h = j1 - j0 + 2;
     sum_x.assign(n, 0);
     sum_y.assign(n, 0);
-    if (std::min(w, h) <= BitPlanes::kMaxWidth &&
-        (w <= BitPlanes::kMaxWidth ? h : w) - 2 <= kMaxTableRows) {
-      line_of_sight_bit_rows(lattice, c, {nodes, n}, ox, oy, w, h, scratch);
+    if (const BitBox box = BitBox::of(w, h); box.fits) {
+      line_of_sight_bit_rows(lattice, c, {nodes, n}, ox, oy, box, scratch);
     } else {
       line_of_sight_walking(lattice, c, {nodes, n}, ox, oy, w, h, scratch);
     }
