@@ -87,6 +87,18 @@ bool uniform_map(double bottom, double top) {
   return !(top - bottom > 1e-12 * std::abs(top));
 }
 
+// A positive map spanning more than a decade (a remodelled matrix: 100 Pa free, 300 kPa under
+// cells) is drawn on a log scale; linearly, everything below a tenth of the top would be white.
+bool logarithmic_map(double bottom, double top) {
+  return bottom > 0.0 && top > 10.0 * bottom;
+}
+
+// Where `v` lies on the map from `bottom` to `top` (0 to 1; linear or logarithmic).
+double map_position(double v, double bottom, double top) {
+  if (logarithmic_map(bottom, top)) return std::log(v / bottom) / std::log(top / bottom);
+  return (v - bottom) / (top - bottom);
+}
+
 }  // namespace
 
 std::vector<Rgb> FrameObserver::background_colours(const Lattice& lattice, double& bottom,
@@ -107,16 +119,17 @@ std::vector<Rgb> FrameObserver::background_colours(const Lattice& lattice, doubl
   }
   // Strain and stress from 0 (none) to the largest; E, positive everywhere, from its lowest to
   // its largest value, since its differences are what a frame must show (a gradient, a
-  // remodelled matrix). A uniform E takes the middle colour, not the top one.
+  // remodelled matrix), on a log scale if that spans more than a decade. A uniform E takes the
+  // middle colour, not the top one.
   bottom = overlay_.background == FrameBackground::kYoungsModulus ? lowest : 0.0;
   top = largest;
-  const double range = top - bottom;
   const bool uniform = uniform_map(bottom, top);
   std::vector<Rgb> colours;
   colours.reserve(static_cast<std::size_t>(lattice.site_count()));
   for (int y = 0; y < lattice.height(); ++y) {
     for (int x = 0; x < lattice.width(); ++x) {
-      const double t = uniform ? (bottom > 0.0 ? 0.5 : 0.0) : (value(x, y) - bottom) / range;
+      const double t =
+          uniform ? (bottom > 0.0 ? 0.5 : 0.0) : map_position(value(x, y), bottom, top);
       colours.push_back(colour_map(t));
     }
   }
@@ -376,7 +389,9 @@ RgbImage FrameObserver::with_legend(const RgbImage& frame, const Observation& ob
                 uniform_map(values.background_bottom, values.background_top)
             ? "uniform " + text(values.background_top)
             : (values.background_bottom > 0.0 ? text(values.background_bottom) : "0") + " – " +
-                  text(values.background_top);
+                  text(values.background_top) +
+                  (logarithmic_map(values.background_bottom, values.background_top) ? " (log)"
+                                                                                    : "");
     pen.labelled_gradient(colour_map, range + "  " + name + " (medium sites)");
   }
   if (overlay_.strain != nullptr || overlay_.adhesion_size != nullptr || overlay_.nodal_force) {

@@ -25,7 +25,8 @@ namespace cellmatrix {
 //    direction is drawn, so a uniform stretch shows as sparse lines instead of hatching;
 //  * a colour map under the cells (medium sites): |ε₁| or the hydrostatic stress scaled from 0
 //    to the frame's maximum, E from the frame's minimum to its maximum (white → blue → dark
-//    red); a uniform E is drawn in the middle colour (blue);
+//    red; logarithmic where E spans more than a decade); a uniform E is drawn in the middle
+//    colour (blue);
 //  * traction arrows: on every `every`-th node, the nodal force, the largest spanning `every`
 //    sites, blue.
 enum class FrameBackground { kNone, kPrincipalStrain, kHydrostaticStress, kYoungsModulus };

@@ -217,6 +217,21 @@ TEST_F(FieldFixture, YoungsModulusBackgroundSpansItsRangeAndAUniformOneIsNotSatu
   EXPECT_EQ(site_pixel(pixels, kWidth - 1, 0), (Rgb{70, 110, 200}));
 }
 
+TEST_F(FieldFixture, YoungsModulusSpanningMoreThanADecadeIsMappedLogarithmically) {
+  // E from 100 Pa to 100 kPa (a remodelled matrix): the geometric middle, √(100 · 1e5) ≈
+  // 3.16 kPa, takes the map's middle colour, blue (70, 110, 200); a linear map would draw it
+  // almost white (t ≈ 0.03).
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) field.at(x, y) = 1000.0;
+  field.at(0, 0) = 100.0;
+  field.at(kWidth - 1, 0) = 1e5;
+  field.at(1, 0) = std::sqrt(100.0 * 1e5);
+  const std::vector<std::uint32_t> pixels = modulus_frame();
+  EXPECT_EQ(site_pixel(pixels, 0, 0), (Rgb{250, 250, 250}));
+  EXPECT_EQ(site_pixel(pixels, kWidth - 1, 0), (Rgb{150, 20, 30}));
+  EXPECT_EQ(site_pixel(pixels, 1, 0), (Rgb{70, 110, 200}));
+}
+
 TEST_F(FieldFixture, FieldMapAndSubstrateBackgroundAreExclusive) {
   StrainOverlay overlay;
   overlay.background = FrameBackground::kYoungsModulus;
