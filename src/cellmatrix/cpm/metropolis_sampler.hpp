@@ -108,11 +108,25 @@ class BoundarySampler final : public MetropolisSampler {
   std::uint64_t synced_version_ = ~std::uint64_t{0};
 };
 
+// The Metropolis test u < exp(−x) for x = d/T > 0 and u uniform in [0, 1), with the decisions
+// of std::exp but mostly without calling it: exp(−x) lies between 1 − x and 1/(1 + x + x²/2 +
+// x³/6) (the series of eˣ, all terms positive for x > 0), so u below the first accepts and u
+// above the second rejects; only u in between needs the exponential. The bounds are kept
+// 1e-12 (relative) clear of u, far beyond their rounding (a few ulp) and exp's (1 ulp), so a
+// decision by a bound is the one exp would give.
+inline bool metropolis_test(double x, double u) {
+  constexpr double kMargin = 1e-12;
+  if (u < (1.0 - x) * (1.0 - kMargin)) return true;
+  const double series = 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0)));
+  if (u * series >= 1.0 + kMargin) return false;
+  return u < std::exp(-x);
+}
+
 // Metropolis acceptance of a total energy change d = ΔH + Y at temperature T ≥ 0.
 inline bool metropolis_accepts(double d, double temperature, RandomStream& random) {
   if (d <= 0.0) return true;
   if (temperature <= 0.0) return false;
-  return random.uniform() < std::exp(-d / temperature);
+  return metropolis_test(d / temperature, random.uniform());
 }
 
 enum class SamplerKind { kPlain, kBoundary };

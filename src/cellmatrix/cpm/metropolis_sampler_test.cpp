@@ -72,6 +72,30 @@ TEST(Metropolis, AcceptanceOfFixedCostMatchesBoltzmann) {
   }
 }
 
+TEST(Metropolis, BracketedTestDecidesAsTheExponential) {
+  // metropolis_test decides most u by bounds on exp(−x) instead of calling it; every decision
+  // must be that of u < std::exp(−x). Checked on random (x, u) over the x of real runs and
+  // beyond (1e-6 to 800, log-uniform: the bounds are loosest at x ≈ 1–10), and at u on and
+  // next to the threshold itself, where a bound kept too close would first disagree.
+  RandomStream random(11, 1, 0);
+  long mismatches = 0;
+  for (int i = 0; i < 2'000'000; ++i) {
+    const double x = std::exp(std::log(1e-6) + random.uniform() * std::log(800.0 / 1e-6));
+    const double u = random.uniform();
+    mismatches += metropolis_test(x, u) != (u < std::exp(-x));
+    const double threshold = std::exp(-x);
+    for (double v : {threshold, std::nextafter(threshold, 0.0), std::nextafter(threshold, 1.0)}) {
+      mismatches += metropolis_test(x, v) != (v < std::exp(-x));
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  // u = 0 (the stream can draw it) accepts until exp(−x) underflows to 0.
+  EXPECT_TRUE(metropolis_test(700.0, 0.0));
+  EXPECT_FALSE(metropolis_test(800.0, 0.0));
+  EXPECT_FALSE(metropolis_test(INFINITY, 0.0));
+  EXPECT_FALSE(metropolis_test(NAN, 0.5));
+}
+
 TEST(Metropolis, EveryMcsMakesNAttempts) {
   CpmState state = make_random_state({}, 2);
   const Hamiltonian h = standard_hamiltonian(state, true);
