@@ -16,12 +16,11 @@ import numpy as np
 from catalogue_ch3 import FIGURES_CH3
 from catalogue_ch7 import FIGURES_CH7
 from figlib import (Context, Figure, Stat, Sweep, Verdict, axial_difference_deg, axial_mean_deg,
-                    cells_table, column, group, last_frame, last_metric, last_sample,
-                    metrics_table, number, open_run, plot_errorbar_panels, plot_errorbars, plot_frames,
-                    run_single,
-                    run_sweep, sample_at,
-                    scenario_spacing, stat, stretch_axis_deg, track_analysis, welch_greater,
-                    welch_z, write_table)
+                    cells_table, collective_sweep, column, group, last_metric, last_sample,
+                    metrics_table, number, open_run, pattern_text, per_value_table,
+                    plot_errorbar_panels, plot_errorbars, plot_frames, run_single, run_sweep,
+                    sample_at, scenario_spacing, stat, stretch_axis_deg, track_analysis,
+                    welch_greater, welch_z, write_table)
 
 
 def final_mean(run_dir, name: str) -> float:
@@ -48,24 +47,6 @@ def x_speed_um_per_h(ctx: Context, run_dir) -> float:
     """Durotaxis speed (µm/h): the slope of the cell's centroid x against time, least squares,
     from analysis.json (morphometry::durotaxis_speed)."""
     return number(track_analysis(ctx, run_dir)["tracks"]["durotaxis"]["mean_fit_um_per_h"])
-
-
-def per_value_table(ctx: Context, rows, key: str, measures: dict) -> dict[str, dict[str, Stat]]:
-    """Aggregates every measure per value of `key`, writes figure.csv, returns the stats."""
-    stats = {name: group(rows, key, fn) for name, fn in measures.items()}
-    values = list(next(iter(stats.values())).keys())
-    header = [key]
-    for name in measures:
-        header += [f"{name}_mean", f"{name}_sd", f"{name}_n"]
-    table = []
-    for v in values:
-        line = [v]
-        for name in measures:
-            s = stats[name][v]
-            line += [s.mean, s.sd, s.n]
-        table.append(line)
-    write_table(ctx.out / "figure.csv", header, table)
-    return stats
 
 
 def xs(values) -> list[float]:
@@ -332,29 +313,11 @@ def fig_2_4(ctx: Context) -> Verdict:
                                                       for m in (soft, mid, stiff)))
 
 
-COLLECTIVE_METRICS = ['output.metrics=["cell_count","compactness","branch_length_total"]']
+# Figs. 2.5 and 2.6: (replicates, MCS) per size, quick first; the quick runs on 200 × 200 sites.
+COLLECTIVE_SIZE = {True: (3, 1000), False: (25, 3000)}
 
 
-def collective_sweep(ctx: Context, scenario: str, moduli: list[str], quick_sets: list[str]):
-    """Figs. 2.5 and 2.6: the pattern after the run against stiffness, with the last frame of
-    each run and the tissue's compactness (largest component / its convex hull) and skeleton
-    length (§6.4.4 measures) in metrics.csv."""
-    mcs = 1000 if ctx.quick else 3000
-    sets = [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}"] + \
-        COLLECTIVE_METRICS + (quick_sets if ctx.quick else [])
-    rows = run_sweep(ctx, "sweep", Sweep(scenario, {"substrate.youngs_modulus": moduli},
-                                         replicates=3 if ctx.quick else 25, mcs=mcs, sets=sets))
-    key = "substrate.youngs_modulus"
-    s = per_value_table(ctx, rows, key, {
-        "compactness": lambda r: last_metric(r["dir"], "compactness"),
-        "skeleton_length": lambda r: last_metric(r["dir"], "branch_length_total")})
-    frames = []
-    for m in moduli:
-        first = next(r for r in rows if r[key] == m)
-        frame = last_frame(first["dir"])
-        if frame is not None:
-            frames.append((f"{float(m) / 1e3:g} kPa", frame))
-    return s["compactness"], s["skeleton_length"], frames
+QUICK_200_SITES = ["lattice.width=200", "lattice.height=200"]
 
 
 def fig_2_5(ctx: Context) -> Verdict:
@@ -362,7 +325,8 @@ def fig_2_5(ctx: Context) -> Verdict:
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "16000", "32000"]
     # Quick: 200 × 200 sites at the thesis's density (≈ 200 cells instead of ≈ 450).
     c, skeleton, frames = collective_sweep(ctx, "scenarios/ch2/network.toml", moduli,
-                                           ["lattice.width=200", "lattice.height=200"])
+                                           *COLLECTIVE_SIZE[ctx.quick],
+                                           QUICK_200_SITES if ctx.quick else [])
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png",
                    {"compactness": (kpa, [c[m] for m in moduli]),
@@ -378,11 +342,7 @@ def fig_2_5(ctx: Context) -> Verdict:
     net, soft, stiff = "10000", "4000", "32000"
     passed = all(welch_greater(c[o], c[net]) and welch_greater(skeleton[net], skeleton[o])
                  for o in (soft, stiff))
-    return Verdict(passed, "compactness " + ", ".join(f"{float(m) / 1e3:g} kPa {c[m].text()}"
-                                                        for m in moduli) +
-                   "; skeleton length " + ", ".join(f"{float(m) / 1e3:g} kPa "
-                                                     f"{skeleton[m].text('{:.0f}')}"
-                                                     for m in moduli) + " sites")
+    return Verdict(passed, pattern_text(c, skeleton, moduli))
 
 
 def fig_2_6(ctx: Context) -> Verdict:
@@ -390,7 +350,8 @@ def fig_2_6(ctx: Context) -> Verdict:
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
     # Quick: the same 113-cell disc on 200 × 200 sites (room for sprouts of ≈ 60 sites).
     c, skeleton, frames = collective_sweep(ctx, "scenarios/ch2/spheroid.toml", moduli,
-                                           ["lattice.width=200", "lattice.height=200"])
+                                           *COLLECTIVE_SIZE[ctx.quick],
+                                           QUICK_200_SITES if ctx.quick else [])
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png", {"compactness": (kpa, [c[m] for m in moduli])},
                    "E (kPa)", "compactness of the spheroid", "Fig. 2.6: spheroid sprouting",

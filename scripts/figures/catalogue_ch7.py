@@ -56,9 +56,10 @@ import math
 
 import numpy as np
 
-from figlib import (Context, Figure, Stat, Sweep, Verdict, cells_table, column, group, last_frame,
-                    last_metric, metrics_table, open_run, plot_errorbars, plot_frames, run_sweep,
-                    stat, stretch_axis_deg, welch_greater, welch_z, write_table)
+from figlib import (Context, Figure, Stat, Sweep, Verdict, cells_table, collective_sweep, column,
+                    group, last_frame, last_metric, metrics_table, open_run, pattern_text,
+                    plot_errorbars, plot_frames, run_sweep, stat, stretch_axis_deg,
+                    welch_greater, welch_z, write_table)
 
 # Bonferroni for up to 12 conditions at a 5 % family-wise rate: z = Φ⁻¹(1 − 0.05/24) ≈ 2.87;
 # 2.8 is the rounded bar (a slightly stricter family-wise rate of ≈ 6 %).
@@ -87,33 +88,18 @@ def fig_7_1(ctx: Context) -> Verdict:
     else:
         moduli, reps, mcs = ["1000", "5000", "10000", "20000", "50000", "100000"], 10, 2000
         sets = []
-    sets += [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}",
-             'output.metrics=["compactness","branch_length_total"]']
-    rows = run_sweep(ctx, "sweep", Sweep("scenarios/ch7/fa_network.toml",
-                                         {"substrate.youngs_modulus": moduli}, reps, mcs, sets))
-    key = "substrate.youngs_modulus"
-    c = group(rows, [key], lambda r: last_metric(r["dir"], "compactness"))
-    skeleton = group(rows, [key], lambda r: last_metric(r["dir"], "branch_length_total"))
-    write_table(ctx.out / "figure.csv", ["youngs_modulus_pa", "compactness_mean", "compactness_sd",
-                                         "skeleton_mean", "skeleton_sd", "n"],
-                [[m, c[(m,)].mean, c[(m,)].sd, skeleton[(m,)].mean, skeleton[(m,)].sd,
-                  c[(m,)].n] for m in moduli])
+    c, skeleton, frames = collective_sweep(ctx, "scenarios/ch7/fa_network.toml", moduli, reps,
+                                           mcs, sets)
     kpa = [float(m) / 1e3 for m in moduli]
-    plot_errorbars(ctx.out / "plot.png", {"compactness": (kpa, [c[(m,)] for m in moduli])},
+    plot_errorbars(ctx.out / "plot.png", {"compactness": (kpa, [c[m] for m in moduli])},
                    "E (kPa)", "compactness", "Fig. 7.1: FA model, many cells", logx=True)
-    frames = [(f"{float(r[key]) / 1e3:g} kPa", last_frame(r["dir"])) for r in rows
-              if r["replicate"] == "0"]
-    if all(f for _, f in frames):
+    if len(frames) == len(moduli):
         plot_frames(ctx.out / "frames.png", frames, "Fig. 7.1: patterns after the run")
-    inner = min(moduli[1:-1], key=lambda m: c[(m,)].mean)
+    inner = min(moduli[1:-1], key=lambda m: c[m].mean)
     ends = (moduli[0], moduli[-1])
-    passed = all(welch_greater(c[(e,)], c[(inner,)]) and
-                 welch_greater(skeleton[(inner,)], skeleton[(e,)]) for e in ends)
-    return Verdict(passed, "compactness " + ", ".join(f"{float(m) / 1e3:g} kPa {c[(m,)].text()}"
-                                                        for m in moduli)
-                   + "; skeleton length " + ", ".join(
-                       f"{float(m) / 1e3:g} kPa {skeleton[(m,)].text('{:.0f}')}" for m in moduli)
-                   + " sites")
+    passed = all(welch_greater(c[e], c[inner]) and welch_greater(skeleton[inner], skeleton[e])
+                 for e in ends)
+    return Verdict(passed, pattern_text(c, skeleton, moduli))
 
 
 def fig_7_cyclic(ctx: Context) -> Verdict:

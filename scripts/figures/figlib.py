@@ -325,6 +325,59 @@ def write_table(path: Path, header: list[str], rows: list[list]) -> None:
     os.replace(tmp, path)
 
 
+def per_value_table(ctx: Context, rows, key: str, measures: dict) -> dict[str, dict[str, Stat]]:
+    """Aggregates every measure per value of `key`, writes figure.csv, returns the stats."""
+    stats = {name: group(rows, key, fn) for name, fn in measures.items()}
+    values = list(next(iter(stats.values())).keys())
+    header = [key]
+    for name in measures:
+        header += [f"{name}_mean", f"{name}_sd", f"{name}_n"]
+    table = []
+    for v in values:
+        line = [v]
+        for name in measures:
+            s = stats[name][v]
+            line += [s.mean, s.sd, s.n]
+        table.append(line)
+    write_table(ctx.out / "figure.csv", header, table)
+    return stats
+
+
+COLLECTIVE_METRICS = ['output.metrics=["cell_count","compactness","branch_length_total"]']
+
+
+def collective_sweep(ctx: Context, scenario: str, moduli: list[str], replicates: int, mcs: int,
+                     sets: list[str]):
+    """Figs. 2.5, 2.6 and 7.1: the pattern after the run against stiffness. Returns the
+    tissue's compactness (largest component / its convex hull) and skeleton length (§6.4.4
+    measures, metrics.csv) per modulus (figure.csv), and the last frame of each modulus's first
+    run."""
+    sets = [f"output.metrics_every={mcs // 4}", f"output.frame_every={mcs}"] + \
+        COLLECTIVE_METRICS + sets
+    rows = run_sweep(ctx, "sweep", Sweep(scenario, {"substrate.youngs_modulus": moduli},
+                                         replicates=replicates, mcs=mcs, sets=sets))
+    key = "substrate.youngs_modulus"
+    s = per_value_table(ctx, rows, key, {
+        "compactness": lambda r: last_metric(r["dir"], "compactness"),
+        "skeleton_length": lambda r: last_metric(r["dir"], "branch_length_total")})
+    frames = []
+    for m in moduli:
+        first = next(r for r in rows if r[key] == m)
+        frame = last_frame(first["dir"])
+        if frame is not None:
+            frames.append((f"{float(m) / 1e3:g} kPa", frame))
+    return s["compactness"], s["skeleton_length"], frames
+
+
+def pattern_text(compactness: dict[str, Stat], skeleton: dict[str, Stat], moduli: list[str]) -> str:
+    """The measured line of a collective_sweep row: compactness and skeleton length per E."""
+    return ("compactness " + ", ".join(f"{float(m) / 1e3:g} kPa {compactness[m].text()}"
+                                       for m in moduli)
+            + "; skeleton length " + ", ".join(f"{float(m) / 1e3:g} kPa "
+                                               f"{skeleton[m].text('{:.0f}')}" for m in moduli)
+            + " sites")
+
+
 def pyplot():
     """matplotlib.pyplot on the file-only Agg backend."""
     import matplotlib
