@@ -379,6 +379,9 @@ FmaTraction::FmaTraction(FmaParams params)
 
 void FmaTraction::compute(const CpmState& state, std::span<Vec2> nodal_force) const {
   traction_detail::prepare_output(state.lattice(), nodal_force);
+  // μ = 0 (fig. 3.3's non-contractile cells): every force is 0 · an integer sum, +0 once added
+  // to the zeroed output, so the pairs need no testing.
+  if (params_.traction == 0.0) return;
   if (params_.line_of_sight) {
     compute_line_of_sight(state, nodal_force);
   } else {

@@ -315,6 +315,24 @@ TEST(FmaTraction, ForcesOfEachCellSumToZero) {
   }
 }
 
+TEST(FmaTraction, NoTractionGivesPositiveZeroForcesEverywhere) {
+  // μ = 0 skips the pair tests; the forces must be what the sums would give, +0 (not −0,
+  // not the previous call's forces: the span is filled with garbage first).
+  for (const CpmState& state : sample_states()) {
+    for (bool line_of_sight : {true, false}) {
+      for (bool divide_by_area : {true, false}) {
+        FmaParams p = fma(line_of_sight, divide_by_area);
+        p.traction = 0.0;
+        std::vector<Vec2> f(traction_node_count(state.lattice()), Vec2{1.0, -1.0});
+        FmaTraction(p).compute(state, f);
+        for (const Vec2& v : f) {
+          ASSERT_TRUE(v.x == 0.0 && v.y == 0.0 && !std::signbit(v.x) && !std::signbit(v.y));
+        }
+      }
+    }
+  }
+}
+
 TEST(FmaTraction, RectanglesSeeEveryPairAndPullTowardsTheNodeCentroid) {
   for (auto [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {1, 6}, {3, 5}, {7, 4}, {9, 9}}) {
     const CpmState state = rectangle(w, h);
