@@ -170,14 +170,20 @@ void visible_rows(const BitPlanes& planes, const LosStep* steps, int count, int 
 }
 
 // Every unordered pair of the cell's nodes once, 64 start nodes per word: for each offset
-// (dx, dy) (dy > 0, or dy = 0 and dx > 0) the candidate pairs are the AND of two node rows,
-// the segment test the AND of the shifted plane rows of its steps, and each visible pair adds
-// d to its start node and −d to its end node in `sums` (node (x, y) at y·64 + x, packed).
-void pairs_with_bit_rows(const BitPlanes& planes, const StepTable& table, int w, int h,
-                         std::vector<std::uint64_t>& visible, std::vector<std::uint64_t>& sums) {
+// (dx, dy) (dy > 0, or dy = 0 and dx > 0) the candidate pairs are the AND of two node rows and
+// the segment test the AND of the shifted plane rows of its steps. Each pair the test fails
+// adds d to its start node and −d to its end node in `hidden` (node (x, y) at y·64 + x,
+// packed): the visible pairs' sums are then the all-pairs sums less these. Most pairs of a
+// cell see each other, so this touches far fewer words than adding the visible ones.
+void hidden_pairs_with_bit_rows(const BitPlanes& planes, const StepTable& table, int w, int h,
+                                std::vector<std::uint64_t>& candidates,
+                                std::vector<std::uint64_t>& visible,
+                                std::vector<std::uint64_t>& hidden) {
   const std::uint64_t* nodes = planes.nodes.data();
+  candidates.resize(static_cast<std::size_t>(h));
   visible.resize(static_cast<std::size_t>(h));
-  sums.assign(static_cast<std::size_t>(h) * BitPlanes::kMaxWidth, 0);
+  hidden.assign(static_cast<std::size_t>(h) * BitPlanes::kMaxWidth, 0);
+  std::uint64_t* c = candidates.data();
   std::uint64_t* v = visible.data();
   // Node rows and columns are 1 … h − 1 and 1 … w − 1.
   for (int dy = 0; dy <= h - 2; ++dy) {
@@ -187,8 +193,8 @@ void pairs_with_bit_rows(const BitPlanes& planes, const StepTable& table, int w,
       std::uint64_t any = 0;
       for (int y = y0; y <= y1; ++y) {
         const std::uint64_t end = dx >= 0 ? nodes[y + dy] >> dx : nodes[y + dy] << -dx;
-        v[y] = nodes[y] & end;
-        any |= v[y];
+        c[y] = v[y] = nodes[y] & end;
+        any |= c[y];
       }
       if (any == 0) continue;
       const int count = std::max(std::abs(dx), dy);
@@ -200,8 +206,8 @@ void pairs_with_bit_rows(const BitPlanes& planes, const StepTable& table, int w,
       const std::uint64_t d = pack_offset(dx, dy);
       const std::ptrdiff_t to_end = dy * BitPlanes::kMaxWidth + dx;
       for (int y = y0; y <= y1; ++y) {
-        std::uint64_t* start = sums.data() + y * BitPlanes::kMaxWidth;
-        for (std::uint64_t bits = v[y]; bits != 0; bits &= bits - 1) {
+        std::uint64_t* start = hidden.data() + y * BitPlanes::kMaxWidth;
+        for (std::uint64_t bits = c[y] & ~v[y]; bits != 0; bits &= bits - 1) {
           const int x = std::countr_zero(bits);
           start[x] += d;
           start[x + to_end] -= d;
@@ -299,6 +305,7 @@ struct LineOfSightScratch {
   BitPlanes planes;
   StepTable table;
   CellBytes cell_bytes;
+  std::vector<std::uint64_t> candidates;
   std::vector<std::uint64_t> visible;
   std::vector<std::uint64_t> packed_sums;
   std::vector<std::int32_t> local_i;
@@ -340,13 +347,24 @@ void line_of_sight_bit_rows(const Lattice& lattice, CellId cell, std::span<const
     node_rows[y] |= std::uint64_t{1} << x;
   }
   scratch.table.extend_to(bh - 2);
-  pairs_with_bit_rows(scratch.planes, scratch.table, bw, bh, scratch.visible, scratch.packed_sums);
+  hidden_pairs_with_bit_rows(scratch.planes, scratch.table, bw, bh, scratch.candidates,
+                             scratch.visible, scratch.packed_sums);
+  // Over all pairs, node k's sum is Σ_j (x_j − x_k) = S − n·x_k (in the laid-out box).
+  std::int64_t all_x = 0, all_y = 0;
+  for (const NodeCoord& node : nodes) {
+    const auto [x, y] = local(node);
+    all_x += x;
+    all_y += y;
+  }
+  const auto n = static_cast<std::int64_t>(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const auto [x, y] = local(nodes[k]);
-    const std::uint64_t sum =
+    const std::uint64_t hidden =
         scratch.packed_sums[static_cast<std::size_t>(y * BitPlanes::kMaxWidth + x)];
-    scratch.sum_x[k] = transposed ? unpacked_y(sum) : unpacked_x(sum);
-    scratch.sum_y[k] = transposed ? unpacked_x(sum) : unpacked_y(sum);
+    const std::int64_t seen_x = all_x - n * x - unpacked_x(hidden);
+    const std::int64_t seen_y = all_y - n * y - unpacked_y(hidden);
+    scratch.sum_x[k] = transposed ? seen_y : seen_x;
+    scratch.sum_y[k] = transposed ? seen_x : seen_y;
   }
 }
 
