@@ -27,9 +27,11 @@
 // transposed if the box is wider than 64 sites), and the pairs are tested 64 at a time: for
 // each node offset (dx, dy), the words of start nodes whose partner at +d is also a node are
 // ANDed with the plane rows of the offset's tested sites, shifted by their column (the steps
-// depend on the offset only and are tabulated once). Each visible pair then adds ±d to its
-// two ends. Cells larger than 64 sites both ways walk each pair instead. A spread focal-
-// adhesion cell of ≈ 1000 nodes (0.5 M pairs) takes ≈ 0.9 ms per call, ≈ 1.7 ns per pair.
+// depend on the offset only and are tabulated once). Most pairs of a cell see each other, so
+// the pairs that fail add ±d to their two ends, and each node's sum is the all-pairs closed
+// form S − n·x less those (exact integers either way). Cells larger than 64 sites both ways
+// walk each pair instead. A spread focal-adhesion cell of ≈ 1000 nodes (0.5 M pairs) takes
+// ≈ 0.7 ms per call.
 #pragma once
 
 #include <cstdlib>
