@@ -313,20 +313,20 @@ def fig_2_4(ctx: Context) -> Verdict:
                                                       for m in (soft, mid, stiff)))
 
 
-# Figs. 2.5 and 2.6: (replicates, MCS) per size, quick first; the quick runs on 200 × 200 sites.
-COLLECTIVE_SIZE = {True: (3, 1000), False: (25, 3000)}
-
-
-QUICK_200_SITES = ["lattice.width=200", "lattice.height=200"]
+def ch2_collective_sweep(ctx: Context, scenario: str, moduli: list[str]):
+    """Figs. 2.5 and 2.6: collective_sweep with 25 runs of 3000 MCS, or quick 3 runs of 1000
+    MCS on 200 × 200 sites."""
+    if ctx.quick:
+        return collective_sweep(ctx, scenario, moduli, 3, 1000,
+                                ["lattice.width=200", "lattice.height=200"])
+    return collective_sweep(ctx, scenario, moduli, 25, 3000, [])
 
 
 def fig_2_5(ctx: Context) -> Verdict:
     moduli = ["1000", "4000", "10000", "32000"] if ctx.quick else [
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "16000", "32000"]
     # Quick: 200 × 200 sites at the thesis's density (≈ 200 cells instead of ≈ 450).
-    c, skeleton, frames = collective_sweep(ctx, "scenarios/ch2/network.toml", moduli,
-                                           *COLLECTIVE_SIZE[ctx.quick],
-                                           QUICK_200_SITES if ctx.quick else [])
+    c, skeleton, frames = ch2_collective_sweep(ctx, "scenarios/ch2/network.toml", moduli)
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png",
                    {"compactness": (kpa, [c[m] for m in moduli]),
@@ -349,9 +349,7 @@ def fig_2_6(ctx: Context) -> Verdict:
     moduli = ["4000", "10000", "32000"] if ctx.quick else [
         "500", "1000", "2000", "4000", "8000", "10000", "12000", "14000", "16000", "32000"]
     # Quick: the same 113-cell disc on 200 × 200 sites (room for sprouts of ≈ 60 sites).
-    c, skeleton, frames = collective_sweep(ctx, "scenarios/ch2/spheroid.toml", moduli,
-                                           *COLLECTIVE_SIZE[ctx.quick],
-                                           QUICK_200_SITES if ctx.quick else [])
+    c, skeleton, frames = ch2_collective_sweep(ctx, "scenarios/ch2/spheroid.toml", moduli)
     kpa = [float(m) / 1e3 for m in moduli]
     plot_errorbars(ctx.out / "plot.png", {"compactness": (kpa, [c[m] for m in moduli])},
                    "E (kPa)", "compactness of the spheroid", "Fig. 2.6: spheroid sprouting",

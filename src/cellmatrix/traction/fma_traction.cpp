@@ -437,8 +437,8 @@ void FmaTraction::compute_all_pairs(const CpmState& state, std::span<Vec2> nodal
 }
 
 // Per cell: copy its bounding box into bit rows (BitBox: transposed if it is wider than 64
-// sites), test every unordered pair of its nodes once and add ±d to the two ends. Cells the
-// bit rows cannot hold walk every pair.
+// sites), test every unordered pair of its nodes once and take each node's sum over the pairs
+// it sees. Cells the bit rows cannot hold walk every pair.
 void FmaTraction::compute_line_of_sight(const CpmState& state, std::span<Vec2> nodal_force) const {
   const Lattice& lattice = state.lattice();
   const CellRegistry& cells = state.cells();
